@@ -1,0 +1,25 @@
+# singulate_sim: the Bullet world, URDF robot, meshes, piles, the OSMesa Kinect and
+# the ground-truth oracle. It implements the robot interface the core consumes.
+
+# The default scenario is compiled in, so the binary runs with no files given.
+file(READ ${CMAKE_SOURCE_DIR}/scenarios/default.yaml SINGULATE_DEFAULT_SCENARIO)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/default.yaml)
+configure_file(scenario/default_scenario_text.h.in ${CMAKE_BINARY_DIR}/generated/sim/scenario/default_scenario_text.h @ONLY)
+
+add_library(singulate_sim
+  geometry/mesh.cc
+  objects/item_type.cc
+  robot/robot_model.cc
+  robot/robot_multibody.cc
+  scenario/scenario.cc
+  world/physics_config.cc
+  world/scene.cc
+  world/world.cc
+)
+target_include_directories(singulate_sim PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(singulate_sim PUBLIC singulate_core PkgConfig::BULLET PkgConfig::OSMESA PkgConfig::URDFDOM
+                                          assimp::assimp orocos-kdl)
+target_compile_definitions(singulate_sim PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")
+singulate_warnings(singulate_sim)
+# The renderer (issue 3) lives in sim/render and adds its sources here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/render/sources.cmake OPTIONAL)

@@ -1,0 +1,28 @@
+#pragma once
+// Physics settings of a scenario: integration, solver and the blow-up limits.
+
+#include <string>
+
+#include "common/error.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::sim {
+
+struct PhysicsConfig {
+  double time_step = 1.0 / 240.0;   ///< seconds per physics step
+  int solver_iterations = 30;       ///< sequential-impulse iterations per step
+  double gravity = 9.81;            ///< m/s^2, pointing down the base frame's -z
+  double max_linear_speed = 5.0;    ///< m/s; faster bodies count as a blow-up
+  double max_angular_speed = 200.0; ///< rad/s; faster bodies count as a blow-up
+  double workspace_radius = 5.0;    ///< metres from the robot base beyond which a body has blown up
+  double motor_kp = 1.0;            ///< position gain of the joint motors (Bullet's velocity-level units)
+  double motor_kd = 1.0;            ///< velocity gain of the joint motors
+
+  void load(YamlFields& fields);
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+};
+
+}  // namespace singulate::sim

@@ -1,0 +1,239 @@
+#include "sim/world/world.h"
+
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <fmt/format.h>
+
+#include "common/error.h"
+#include "sim/world/bullet_eigen.h"
+
+namespace singulate::sim {
+namespace {
+
+// Bullet's default 4 cm collision margin is as large as our items; 1 mm keeps contacts tight.
+constexpr double kCollisionMargin = 0.001;
+constexpr double kItemLinearDamping = 0.05;   // fraction of velocity lost per second
+constexpr double kItemAngularDamping = 0.2;
+
+std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type) {
+  auto hullOf = [](const std::vector<const TriMesh*>& parts) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const TriMesh* part : parts)
+      for (const auto& p : part->positions) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+    hull->recalcLocalAabb();
+    hull->optimizeConvexHull();
+    hull->setMargin(kCollisionMargin);
+    return hull;
+  };
+  if (type.collision == ItemType::Collision::kConvexHull || type.parts.size() == 1) {
+    std::vector<const TriMesh*> all;
+    for (const auto& p : type.parts) all.push_back(&p);
+    return hullOf(all);
+  }
+  auto compound = std::make_unique<btCompoundShape>();
+  for (const auto& part : type.parts) {
+    compound->addChildShape(btTransform::getIdentity(), hullOf({&part}).release());
+  }
+  return compound;
+}
+
+void deleteShape(btCollisionShape* shape) {
+  if (auto* compound = dynamic_cast<btCompoundShape*>(shape)) {
+    for (int i = 0; i < compound->getNumChildShapes(); ++i) delete compound->getChildShape(i);
+  }
+  delete shape;
+}
+
+}  // namespace
+
+struct World::Impl {
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+
+  std::vector<std::unique_ptr<btCollisionShape>> static_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
+  struct Item {
+    const ItemType* type;
+    btCollisionShape* shape;
+    std::unique_ptr<btRigidBody> body;
+  };
+  std::vector<Item> items;
+
+  btRigidBody* addStatic(std::unique_ptr<btCollisionShape> shape, const btTransform& X, double friction) {
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+    info.m_startWorldTransform = X;
+    info.m_friction = friction;
+    info.m_restitution = 0.0;
+    auto body = std::make_unique<btRigidBody>(info);
+    world.addRigidBody(body.get());
+    static_shapes.push_back(std::move(shape));
+    static_bodies.push_back(std::move(body));
+    return static_bodies.back().get();
+  }
+
+  ~Impl() {
+    for (auto& item : items) {
+      world.removeRigidBody(item.body.get());
+      deleteShape(item.shape);
+    }
+    for (auto& body : static_bodies) world.removeRigidBody(body.get());
+  }
+};
+
+World::World(const PhysicsConfig& physics, const TableSpec& table)
+    : impl_(std::make_unique<Impl>()), physics_(physics), table_(table) {
+  auto& w = impl_->world;
+  w.setGravity(btVector3(0, 0, -physics_.gravity));
+  w.getSolverInfo().m_numIterations = physics_.solver_iterations;
+  // Floor (lost items land here) and the table slab.
+  impl_->addStatic(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0), btTransform::getIdentity(), 0.8);
+  auto slab = std::make_unique<btBoxShape>(btVector3(0.5 * table.size.x(), 0.5 * table.size.y(), 0.5 * table.thickness));
+  slab->setMargin(kCollisionMargin);
+  const btTransform X_B_table(btQuaternion::getIdentity(),
+                              btVector3(table.centre.x(), table.centre.y(), table.height - 0.5 * table.thickness));
+  impl_->addStatic(std::move(slab), X_B_table, table.friction);
+}
+
+World::~World() {
+  robot_.reset();  // before the Bullet world it lives in
+}
+
+btMultiBodyDynamicsWorld* World::bullet() { return &impl_->world; }
+
+RobotMultibody& World::addRobot(const RobotModel& model, const std::string& source,
+                                const std::map<std::string, double>& q0) {
+  RobotBuildOptions options;
+  options.motor_kp = physics_.motor_kp;
+  options.motor_kd = physics_.motor_kd;
+  options.time_step = physics_.time_step;
+  robot_ = std::make_unique<RobotMultibody>(model, &impl_->world, Eigen::Isometry3d::Identity(), options, source);
+  robot_->resetJoints(q0);
+  return *robot_;
+}
+
+int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
+  Impl::Item item;
+  item.type = &type;
+  item.shape = makeItemShape(type).release();
+  btVector3 inertia(0, 0, 0);
+  item.shape->calculateLocalInertia(type.mass, inertia);
+  // No motion state: poses are read from the body itself, never interpolated.
+  btRigidBody::btRigidBodyConstructionInfo info(type.mass, nullptr, item.shape, inertia);
+  info.m_startWorldTransform = toBt(X_BM);
+  info.m_friction = type.friction;
+  info.m_restitution = type.restitution;
+  info.m_rollingFriction = type.rolling_friction;
+  info.m_spinningFriction = type.rolling_friction;
+  // Light damping stands in for air drag and contact losses so piles come to rest.
+  info.m_linearDamping = kItemLinearDamping;
+  info.m_angularDamping = kItemAngularDamping;
+  item.body = std::make_unique<btRigidBody>(info);
+  impl_->world.addRigidBody(item.body.get());
+  impl_->items.push_back(std::move(item));
+  return static_cast<int>(impl_->items.size());
+}
+
+void World::step(int steps) {
+  for (int i = 0; i < steps; ++i) {
+    if (robot_) robot_->compensateGravity(physics_.gravity);
+    // Fixed steps only: no sub-stepping or interpolation, so runs are reproducible.
+    impl_->world.stepSimulation(physics_.time_step, 0, physics_.time_step);
+    time_s_ += physics_.time_step;
+    checkForBlowUp();
+  }
+}
+
+int World::itemCount() const { return static_cast<int>(impl_->items.size()); }
+
+ItemState World::item(int id) const {
+  if (id < 1 || id > itemCount()) throw std::out_of_range(fmt::format("no item with id {}", id));
+  const auto& it = impl_->items[static_cast<std::size_t>(id - 1)];
+  ItemState s;
+  s.id = id;
+  s.type = it.type->name;
+  s.X_BM = toEigen(it.body->getWorldTransform());
+  s.v_B = toEigen(it.body->getLinearVelocity());
+  s.w_B = toEigen(it.body->getAngularVelocity());
+  s.sleeping = it.body->getActivationState() == ISLAND_SLEEPING;
+  return s;
+}
+
+std::vector<ItemState> World::items() const {
+  std::vector<ItemState> out;
+  for (int id = 1; id <= itemCount(); ++id) out.push_back(item(id));
+  return out;
+}
+
+const ItemType& World::itemType(int id) const {
+  if (id < 1 || id > itemCount()) throw std::out_of_range(fmt::format("no item with id {}", id));
+  return *impl_->items[static_cast<std::size_t>(id - 1)].type;
+}
+
+void World::setItemPose(int id, const Eigen::Isometry3d& X_BM) {
+  auto& body = *impl_->items.at(static_cast<std::size_t>(id - 1)).body;
+  body.setWorldTransform(toBt(X_BM));
+  body.activate(true);
+}
+
+void World::setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vector3d& w_B) {
+  auto& body = *impl_->items.at(static_cast<std::size_t>(id - 1)).body;
+  body.setLinearVelocity(toBt(v_B));
+  body.setAngularVelocity(toBt(w_B));
+  body.activate(true);
+}
+
+void World::checkForBlowUp() const {
+  const double t = time_s_;
+  for (std::size_t i = 0; i < impl_->items.size(); ++i) {
+    const auto& item = impl_->items[i];
+    const btRigidBody& body = *item.body;
+    const Eigen::Vector3d p = toEigen(body.getWorldTransform().getOrigin());
+    const Eigen::Vector3d v = toEigen(body.getLinearVelocity());
+    const Eigen::Vector3d w = toEigen(body.getAngularVelocity());
+    const std::string who = fmt::format("item {} ({})", i + 1, item.type->name);
+    if (!p.allFinite() || !v.allFinite() || !w.allFinite()) {
+      throw SimulationError(fmt::format("t={:.4f} s: {} has a non-finite state", t, who));
+    }
+    if (v.norm() > physics_.max_linear_speed) {
+      throw SimulationError(fmt::format("t={:.4f} s: {} moves at {:.2f} m/s (limit {:.2f})", t, who, v.norm(),
+                                        physics_.max_linear_speed));
+    }
+    if (w.norm() > physics_.max_angular_speed) {
+      throw SimulationError(fmt::format("t={:.4f} s: {} spins at {:.1f} rad/s (limit {:.1f})", t, who, w.norm(),
+                                        physics_.max_angular_speed));
+    }
+    if (p.norm() > physics_.workspace_radius || p.z() < -0.05) {
+      throw SimulationError(fmt::format("t={:.4f} s: {} left the workcell at ({:.2f}, {:.2f}, {:.2f})", t, who, p.x(),
+                                        p.y(), p.z()));
+    }
+    // Inside the table's footprint (shrunk by the item's size) but below its top: it went through.
+    const Eigen::Vector2d d = (p.head<2>() - table_.centre).cwiseAbs();
+    const Eigen::Vector2d inner = 0.5 * table_.size - Eigen::Vector2d::Constant(item.type->bounding_radius);
+    if ((d.array() < inner.array()).all() && p.z() < table_.height - 0.002 &&
+        p.z() > table_.height - table_.thickness - 0.5) {
+      throw SimulationError(fmt::format("t={:.4f} s: {} is inside or under the table at z={:.3f} (top {:.3f})", t, who,
+                                        p.z(), table_.height));
+    }
+  }
+  if (robot_) {
+    btMultiBody* mb = const_cast<RobotMultibody&>(*robot_).multibody();
+    for (int k = 0; k < mb->getNumLinks(); ++k) {
+      if (!std::isfinite(mb->getJointPos(k)) || !std::isfinite(mb->getJointVel(k))) {
+        throw SimulationError(fmt::format("t={:.4f} s: robot joint of link {} has a non-finite state", t, k));
+      }
+    }
+  }
+}
+
+}  // namespace singulate::sim

@@ -1,0 +1,78 @@
+#pragma once
+// The Bullet world of one workcell: floor, table, the robot multibody and the
+// items. Frames: the world frame is the robot base frame B (the robot stands at
+// the origin), z up, metres. Every step checks for blow-ups and throws
+// SimulationError instead of continuing from a broken state.
+
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/objects/item_type.h"
+#include "sim/robot/robot_model.h"
+#include "sim/robot/robot_multibody.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/physics_config.h"
+
+class btMultiBodyDynamicsWorld;
+
+namespace singulate::sim {
+
+/// Kinematic state of one item. Ground truth: for the simulator, metrics and tests only.
+struct ItemState {
+  int id = 0;                 ///< 1-based; also the item's label in label images
+  std::string type;
+  Eigen::Isometry3d X_BM = Eigen::Isometry3d::Identity();  ///< mesh (body) frame in the base frame
+  Eigen::Vector3d v_B = Eigen::Vector3d::Zero();           ///< linear velocity, m/s
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();           ///< angular velocity, rad/s
+  bool sleeping = false;
+};
+
+class World {
+ public:
+  World(const PhysicsConfig& physics, const TableSpec& table);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Adds the robot with its base frame at the world origin and its joints at `q0`.
+  RobotMultibody& addRobot(const RobotModel& model, const std::string& source, const std::map<std::string, double>& q0);
+  /// Adds an item at pose X_BM at rest; returns its id (1, 2, ...).
+  int addItem(const ItemType& type, const Eigen::Isometry3d& X_BM);
+
+  /// Advances `steps` physics steps. Throws SimulationError on a blow-up.
+  void step(int steps = 1);
+  /// Simulated seconds since the world was made.
+  double time() const { return time_s_; }
+  const PhysicsConfig& physics() const { return physics_; }
+  const TableSpec& table() const { return table_; }
+  double tableTop() const { return table_.height; }
+
+  int itemCount() const;
+  ItemState item(int id) const;
+  std::vector<ItemState> items() const;
+  const ItemType& itemType(int id) const;
+  /// Teleports or kicks an item (tests, fault injection). Wakes it up.
+  void setItemPose(int id, const Eigen::Isometry3d& X_BM);
+  void setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vector3d& w_B);
+
+  RobotMultibody* robot() { return robot_.get(); }
+  const RobotMultibody* robot() const { return robot_.get(); }
+  btMultiBodyDynamicsWorld* bullet();
+
+  /// Throws SimulationError if any body is non-finite, too fast, through the
+  /// table, below the floor or far outside the workcell. Called by step().
+  void checkForBlowUp() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PhysicsConfig physics_;
+  TableSpec table_;
+  std::unique_ptr<RobotMultibody> robot_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace singulate::sim

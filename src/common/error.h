@@ -1,0 +1,57 @@
+#pragma once
+// Typed errors for bad input and broken contracts.
+//
+// Bad input (a scenario, URDF, mesh, frame folder, config or CLI value) throws
+// InputError naming the file, the field and what is wrong with the value.
+// Expected algorithm outcomes (no plane found, IK unreachable) are not errors:
+// they come back as results with a status and a reason.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace singulate {
+
+/// One problem with user input: where it is and what is wrong.
+struct Problem {
+  std::string file;     ///< path of the file, or "<cli>" / "<memory>"
+  std::string field;    ///< dotted path of the field, e.g. "camera.fx"; may be empty
+  std::string message;  ///< what is wrong, including the offending value
+  std::string str() const;
+};
+
+/// Bad input. what() reads "file: field: message" (one line per problem).
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(std::vector<Problem> problems);
+  InputError(std::string file, std::string field, std::string message);
+  const std::vector<Problem>& problems() const { return problems_; }
+
+ private:
+  std::vector<Problem> problems_;
+};
+
+/// Raised when the simulation leaves its valid state (non-finite values, bodies
+/// through the table, runaway speeds). Callers may record it and go on.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Collects problems so that a validator can report all of them at once.
+class Problems {
+ public:
+  void add(std::string file, std::string field, std::string message);
+  /// Adds a problem when `ok` is false; returns ok.
+  bool check(bool ok, const std::string& file, const std::string& field, std::string message);
+  void append(const Problems& other);
+  bool empty() const { return list_.empty(); }
+  const std::vector<Problem>& list() const { return list_; }
+  /// Throws InputError with every problem collected, if there is any.
+  void throwIfAny() const;
+
+ private:
+  std::vector<Problem> list_;
+};
+
+}  // namespace singulate

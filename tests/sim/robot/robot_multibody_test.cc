@@ -1,0 +1,88 @@
+#include "sim/robot/robot_multibody.h"
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "common/paths.h"
+#include "common/random.h"
+#include "sim/world/world.h"
+
+namespace singulate::sim {
+namespace {
+
+const RobotModel& pr2() {
+  static const RobotModel model = RobotModel::fromFile(dataPath("assets/pr2/pr2.urdf"));
+  return model;
+}
+
+std::map<std::string, double> randomConfiguration(const RobotModel& model, RandomGenerator& rng) {
+  std::map<std::string, double> q;
+  for (const auto& j : model.joints()) {
+    if (!j.movable()) continue;
+    q[j.name] = j.hasLimits() ? rng.uniform(j.lower, j.upper) : rng.uniform(-3.0, 3.0);
+  }
+  return q;
+}
+
+TEST(RobotMultibody, LinkPosesMatchTheUrdfForwardKinematics) {
+  World world(PhysicsConfig{}, TableSpec{});
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", {});
+  RandomGenerator rng(11);
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto q = randomConfiguration(pr2(), rng);
+    robot.resetJoints(q);
+    const auto expected = pr2().forwardKinematics(q);
+    const auto actual = robot.linkPoses();
+    for (std::size_t l = 0; l < expected.size(); ++l) {
+      // Observed residual ~1e-15 (double-precision Bullet); 1e-9 leaves room for other builds.
+      EXPECT_NEAR((expected[l].translation() - actual[l].translation()).norm(), 0, 1e-9) << pr2().links()[l].name;
+      EXPECT_NEAR((expected[l].linear() - actual[l].linear()).norm(), 0, 1e-9) << pr2().links()[l].name;
+    }
+    for (const auto& [name, value] : q) EXPECT_NEAR(robot.jointPosition(name), value, 1e-12) << name;
+  }
+}
+
+TEST(RobotMultibody, MotorsHoldThePoseUnderGravity) {
+  World world(PhysicsConfig{}, TableSpec{});
+  const std::map<std::string, double> q = {{"torso_lift_joint", 0.2},
+                                           {"r_shoulder_lift_joint", 0.3},
+                                           {"r_elbow_flex_joint", -1.0},
+                                           {"head_tilt_joint", 1.0}};
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", q);
+  world.step(240);
+  for (const auto& [name, value] : q) EXPECT_NEAR(robot.jointPosition(name), value, 0.01) << name;
+}
+
+TEST(RobotMultibody, MotorsTrackNewTargets) {
+  World world(PhysicsConfig{}, TableSpec{});
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", {{"r_elbow_flex_joint", -0.5}});
+  robot.setJointTargets({{"r_elbow_flex_joint", -1.2}, {"r_gripper_l_finger_joint", 0.04}});
+  world.step(480);
+  EXPECT_NEAR(robot.jointPosition("r_elbow_flex_joint"), -1.2, 0.01);
+  EXPECT_NEAR(robot.jointPosition("r_gripper_l_finger_joint"), 0.04, 0.002);
+}
+
+TEST(RobotMultibody, JointLimitsHoldAgainstTheMotor) {
+  World world(PhysicsConfig{}, TableSpec{});
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", {});
+  robot.setJointTargets({{"r_elbow_flex_joint", 1.0}});  // upper limit is 0
+  world.step(480);
+  EXPECT_LT(robot.jointPosition("r_elbow_flex_joint"), 0.02);
+}
+
+TEST(RobotMultibody, MovingLinkWithoutMassIsAnInputError) {
+  const std::string urdf = R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  const RobotModel model = RobotModel::fromString(urdf, "massless.urdf");
+  World world(PhysicsConfig{}, TableSpec{});
+  try {
+    world.addRobot(model, "massless.urdf", {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'b'"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace singulate::sim

@@ -1,0 +1,114 @@
+#include "sim/world/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/error.h"
+#include "common/paths.h"
+#include "common/yaml_fields.h"
+
+namespace singulate::sim {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<fs::path> shippedScenarios() {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dataPath("scenarios")))
+    if (e.path().extension() == ".yaml") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool samePoses(const World& a, const World& b) {
+  if (a.itemCount() != b.itemCount()) return false;
+  for (int id = 1; id <= a.itemCount(); ++id) {
+    if (a.item(id).type != b.item(id).type) return false;
+    if (a.item(id).X_BM.matrix() != b.item(id).X_BM.matrix()) return false;  // bit-identical
+  }
+  return true;
+}
+
+class ShippedScenarioPiles : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(ShippedScenarioPiles, TwentySeedsSettleWithEveryItemAtRestOnTheTable) {
+  const ScenarioSpec spec = loadScenario(GetParam());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
+    const World& world = scene->world();
+    ASSERT_EQ(world.itemCount(), spec.itemCount());
+    EXPECT_EQ(Scene::checkPile(world, spec), "") << "seed " << seed;
+    for (const ItemState& s : world.items()) {
+      EXPECT_TRUE(s.sleeping || (s.v_B.norm() <= spec.pile.rest_linear_speed &&
+                                 s.w_B.norm() <= spec.pile.rest_angular_speed))
+          << "seed " << seed << " item " << s.id;
+      EXPECT_GT(s.X_BM.translation().z(), spec.table.height) << "seed " << seed << " item " << s.id;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenarioPiles, ::testing::ValuesIn(shippedScenarios()),
+                         [](const auto& info) { return info.param.stem().string(); });
+
+TEST(Scene, SameSeedGivesBitIdenticalPoses) {
+  const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));
+  auto a = Scene::build(spec, 5, ItemLibrary::shipped());
+  auto b = Scene::build(spec, 5, ItemLibrary::shipped());
+  EXPECT_TRUE(samePoses(a->world(), b->world()));
+}
+
+TEST(Scene, DifferentSeedsGiveDifferentPiles) {
+  const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));
+  auto a = Scene::build(spec, 5, ItemLibrary::shipped());
+  auto b = Scene::build(spec, 6, ItemLibrary::shipped());
+  EXPECT_FALSE(samePoses(a->world(), b->world()));
+}
+
+ScenarioSpec parse(const std::string& yaml) {
+  Problems p;
+  ScenarioSpec s = parseScenario(parseYaml(yaml, "inline.yaml"), "inline.yaml", &p);
+  p.throwIfAny();
+  return s;
+}
+
+TEST(Scene, UnknownItemTypeNamesTheField) {
+  try {
+    Scene::build(parse("items: [{type: unicorn, count: 1}]\n"), 1, ItemLibrary::shipped());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("items[0].type"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unicorn"), std::string::npos);
+  }
+}
+
+TEST(Scene, AnImpossiblePileIsRejectedAfterMaxAttempts) {
+  // A pile at the table's corner with a huge spread: items always fall off.
+  const ScenarioSpec spec = parse(
+      "items: [{type: can_checker, count: 6}]\n"
+      "pile: {centre: [1.14, 0.49], spread: 0.3, max_attempts: 2, settle_time_max: 3}\n");
+  try {
+    Scene::build(spec, 1, ItemLibrary::shipped());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pile"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("2 attempts"), std::string::npos);
+  }
+}
+
+TEST(Scene, RejectedPilesAreRegeneratedFromTheNextSubSeed) {
+  // A pile near the edge: some seeds lose an item and are regenerated.
+  const ScenarioSpec spec = parse(
+      "items: [{type: box_checker, count: 4}]\n"
+      "pile: {centre: [0.385, -0.1], spread: 0.03, max_attempts: 20}\n");
+  int regenerated = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
+    EXPECT_EQ(Scene::checkPile(scene->world(), spec), "");
+    EXPECT_EQ(scene->pileReport().rejections.size(), static_cast<std::size_t>(scene->pileReport().attempts - 1));
+    regenerated += scene->pileReport().attempts > 1;
+  }
+  EXPECT_GT(regenerated, 0);
+}
+
+}  // namespace
+}  // namespace singulate::sim

@@ -1,0 +1,71 @@
+#include "sim/world/world.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "common/error.h"
+
+namespace singulate::sim {
+namespace {
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+class WorldTest : public ::testing::Test {
+ protected:
+  WorldTest() : world_(PhysicsConfig{}, TableSpec{}) {}
+  const ItemType& box() { return ItemLibrary::shipped().get("box_checker"); }
+  World world_;
+};
+
+TEST_F(WorldTest, AnItemFallsOntoTheTableAndRests) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.85));
+  world_.step(480);
+  const ItemState s = world_.item(id);
+  // The box is 3 cm tall lying flat: its centre rests 1.5 cm above the top (1 mm margin).
+  EXPECT_NEAR(s.X_BM.translation().z(), world_.tableTop() + 0.015, 0.002);
+  EXPECT_LT(s.v_B.norm(), 0.01);
+  EXPECT_NEAR(world_.time(), 2.0, 1e-9);
+}
+
+TEST_F(WorldTest, BlowUpFiresOnANonFiniteVelocity) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.8));
+  world_.setItemVelocity(id, Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0), Eigen::Vector3d::Zero());
+  try {
+    world_.step();
+    FAIL() << "expected SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos);
+  }
+}
+
+TEST_F(WorldTest, BlowUpFiresOnAnItemPushedThroughTheTable) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.8));
+  world_.step(10);
+  world_.setItemPose(id, at(0.7, -0.1, world_.tableTop() - 0.03));
+  try {
+    world_.step();
+    FAIL() << "expected SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("table"), std::string::npos);
+  }
+}
+
+TEST_F(WorldTest, BlowUpFiresOnARunawaySpeed) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 1.2));
+  world_.setItemVelocity(id, Eigen::Vector3d(0, 0, 50), Eigen::Vector3d::Zero());
+  EXPECT_THROW(world_.step(), SimulationError);
+}
+
+TEST_F(WorldTest, AnItemOffTheTableLandsOnTheFloorWithoutABlowUp) {
+  const int id = world_.addItem(box(), at(1.5, -0.1, 0.3));
+  EXPECT_NO_THROW(world_.step(480));
+  EXPECT_NEAR(world_.item(id).X_BM.translation().z(), 0.015, 0.003);
+}
+
+}  // namespace
+}  // namespace singulate::sim

@@ -1,0 +1,40 @@
+// The `singulate` command line: one binary, one subcommand per job.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "common/error.h"
+#include "tools/singulate/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"singulate: interactive singulation of objects from a pile, on a simulated PR2"};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "log debug messages");
+
+  singulate::cli::Run run;
+  singulate::cli::addSceneCommands(app, &run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  // Logs go to stderr so that stdout stays machine-readable (--json, tables).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("singulate"));
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_pattern("[%l] %v");
+  try {
+    return run ? run() : 0;
+  } catch (const singulate::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const singulate::SimulationError& e) {
+    std::fprintf(stderr, "simulation error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 1;
+  }
+}
