@@ -13,7 +13,7 @@ namespace singulate::sim {
 
 struct PhysicsConfig {
   double time_step = 1.0 / 240.0;   ///< seconds per physics step
-  int solver_iterations = 30;       ///< sequential-impulse iterations per step
+  int solver_iterations = 10;       ///< sequential-impulse iterations per step
   double gravity = 9.81;            ///< m/s^2, pointing down the base frame's -z
   double max_linear_speed = 5.0;    ///< m/s; faster bodies count as a blow-up
   double max_angular_speed = 200.0; ///< rad/s; faster bodies count as a blow-up

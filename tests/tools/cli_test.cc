@@ -1,0 +1,94 @@
+// Runs the real `singulate` binary and checks exit codes and messages for good and bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempFile(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("singulate_cli_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(Cli, SceneWithTheDefaultScenarioPrintsItsItems) {
+  const Result r = run("scene");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("scenario default"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("items settled"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SceneJsonIsDeterministic) {
+  const Result a = run("scene --scenario " SINGULATE_SOURCE_DATA_DIR "/scenarios/single_item.yaml --seed 3 --json");
+  const Result b = run("scene --scenario " SINGULATE_SOURCE_DATA_DIR "/scenarios/single_item.yaml --seed 3 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_EQ(a.output, b.output);
+  EXPECT_NE(a.output.find("\"items\""), std::string::npos);
+}
+
+TEST(Cli, ScenarioCheckAcceptsShippedScenarios) {
+  const Result r = run("scenario check " SINGULATE_SOURCE_DATA_DIR "/scenarios/paper_a.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("ok"), std::string::npos);
+}
+
+TEST(Cli, ScenarioCheckListsEveryProblem) {
+  const fs::path p = tempFile("bad.yaml",
+                              "items: [{type: unicorn, count: 1}, {type: box_checker, count: -3}]\n"
+                              "physics: {time_step: -1}\n");
+  const Result r = run("scenario check " + p.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("items[0].type"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("items[1].count"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("physics.time_step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 problems"), std::string::npos) << r.output;
+  fs::remove(p);
+}
+
+TEST(Cli, MalformedScenarioIsAClearErrorNotACrash) {
+  const fs::path p = tempFile("malformed.yaml", "items: [{type: box\n ]: :");
+  const Result r = run("scene --scenario " + p.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(p.string()), std::string::npos) << r.output;
+  fs::remove(p);
+}
+
+TEST(Cli, UnknownItemTypeFailsTheSceneWithTheField) {
+  const fs::path p = tempFile("unknown.yaml", "items: [{type: unicorn}]\n");
+  const Result r = run("scene --scenario " + p.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("items[0].type"), std::string::npos) << r.output;
+  fs::remove(p);
+}
+
+TEST(Cli, BadFlagsAreRejected) {
+  EXPECT_NE(run("scene --seed minus-one").exit_code, 0);
+  EXPECT_NE(run("scene --scenario /nonexistent.yaml").exit_code, 0);
+  EXPECT_NE(run("no-such-command").exit_code, 0);
+  EXPECT_NE(run("").exit_code, 0);
+}
+
+}  // namespace
