@@ -14,6 +14,6 @@ items:
   - {type: box_blocks, count: 1}
 pile: {centre: [0.6, -0.15], spread: 0.05, drop_height: 0.01}
 workspace: {min: [0.35, -0.7, 0.7], max: [1.15, 0.5, 1.3]}
-robot: {urdf: assets/pr2/pr2.urdf, torso_lift: 0.2, head_pan: 0.0, head_tilt: 1.05}
+robot: {urdf: assets/pr2/pr2.urdf, torso_lift: 0.2, head_pan: -0.2, head_tilt: 1.1}
 camera: {width: 640, height: 480, fx: 525, fy: 525, cx: 319.5, cy: 239.5, min_range: 0.5, max_range: 4.0}
 physics: {time_step: 0.004166666666666667, solver_iterations: 10}

@@ -12,4 +12,4 @@ items:
   - {type: toy_ring, count: 1}
   - {type: toiletry_tube, count: 1}
 pile: {centre: [0.6, -0.15], spread: 0.05, drop_height: 0.01}
-robot: {torso_lift: 0.2, head_tilt: 1.05}
+robot: {torso_lift: 0.2, head_pan: -0.2, head_tilt: 1.1}

@@ -4,4 +4,4 @@ seed: 106
 items:
   - {type: box_checker, count: 1}
 pile: {centre: [0.6, -0.15], spread: 0.03, drop_height: 0.01}
-robot: {torso_lift: 0.2, head_tilt: 1.05}
+robot: {torso_lift: 0.2, head_pan: -0.2, head_tilt: 1.1}

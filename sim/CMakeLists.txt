@@ -14,6 +14,7 @@ add_library(singulate_sim
   scenario/scenario.cc
   world/physics_config.cc
   world/scene.cc
+  world/scene_camera.cc
   world/world.cc
 )
 target_include_directories(singulate_sim PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

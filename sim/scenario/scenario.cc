@@ -108,6 +108,7 @@ void validate(const ScenarioSpec& s, Problems* p) {
            fmt::format("must be within the joint limits [-0.471, 1.396] rad, got {}", s.robot.head_tilt));
   s.camera.validate(p, f, "camera");
   s.physics.validate(p, f, "physics");
+  s.noise.validate(p, f, "noise");
 }
 
 }  // namespace
@@ -147,7 +148,11 @@ ScenarioSpec parseScenario(const YAML::Node& root, const std::string& file, Prob
     s.camera.load(c);
     c.finish();
   }
-  s.noise = y.raw("noise");
+  {
+    YamlFields n = y.child("noise");
+    s.noise.load(n);
+    n.finish();
+  }
   {
     YamlFields ph = y.child("physics");
     s.physics.load(ph);

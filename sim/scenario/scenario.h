@@ -16,6 +16,7 @@
 
 #include "common/error.h"
 #include "frame/camera.h"
+#include "sim/render/kinect_noise.h"
 #include "sim/world/physics_config.h"
 
 namespace singulate::sim {
@@ -79,7 +80,7 @@ struct ScenarioSpec {
   WorkspaceBox workspace;
   RobotPoseSpec robot;
   CameraIntrinsics camera;
-  YAML::Node noise;      ///< Kinect noise settings, parsed by the renderer's config
+  KinectNoiseConfig noise;  ///< synthetic Kinect noise (sim/render/kinect_noise.h)
   PhysicsConfig physics;
 
   int itemCount() const;

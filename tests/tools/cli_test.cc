@@ -84,6 +84,46 @@ TEST(Cli, UnknownItemTypeFailsTheSceneWithTheField) {
   fs::remove(p);
 }
 
+std::string readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(Cli, RenderWritesAFrameFolderThatIsByteIdenticalAcrossRuns) {
+  const fs::path base = fs::temp_directory_path() / ("singulate_cli_render_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const std::string scenario = " --scenario " SINGULATE_SOURCE_DATA_DIR "/scenarios/paper_a.yaml --seed 2";
+  const Result a = run("render" + scenario + " --out " + (base / "a").string());
+  const Result b = run("render" + scenario + " --out " + (base / "b").string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_NE(a.output.find("items placed 12"), std::string::npos) << a.output;
+  for (const char* name : {"rgb.png", "depth.png", "labels.png", "camera.yaml", "cloud.pcd", "depth_preview.png"}) {
+    const std::string bytes = readBytes(base / "a" / name);
+    EXPECT_FALSE(bytes.empty()) << name;
+    EXPECT_EQ(bytes, readBytes(base / "b" / name)) << name;
+  }
+  // An existing non-empty folder is refused without --force, and kept as it was.
+  const std::string before = readBytes(base / "a" / "rgb.png");
+  const Result again = run("render" + scenario + " --no-noise --out " + (base / "a").string());
+  EXPECT_EQ(again.exit_code, 2) << again.output;
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  EXPECT_EQ(readBytes(base / "a" / "rgb.png"), before);
+  EXPECT_EQ(run("render" + scenario + " --force --out " + (base / "a").string()).exit_code, 0);
+  fs::remove_all(base);
+}
+
+TEST(Cli, RenderRejectsBadCameraParameters) {
+  const fs::path p = tempFile("camera.yaml", "items: [{type: box_checker}]\ncamera: {fx: 0, min_range: 3, max_range: 2}\n");
+  const fs::path out = fs::temp_directory_path() / ("singulate_cli_badcam_" + std::to_string(::getpid()));
+  const Result r = run("render --scenario " + p.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("camera.fx"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("camera.max_range"), std::string::npos) << r.output;
+  fs::remove(p);
+  fs::remove_all(out);
+}
+
 TEST(Cli, BadFlagsAreRejected) {
   EXPECT_NE(run("scene --seed minus-one").exit_code, 0);
   EXPECT_NE(run("scene --scenario /nonexistent.yaml").exit_code, 0);

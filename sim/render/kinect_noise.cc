@@ -1,0 +1,454 @@
+#include "sim/render/kinect_noise.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <thread>
+#include <vector>
+
+#include "common/yaml_fields.h"
+
+namespace singulate::sim {
+namespace {
+
+constexpr const char* kSource = "<kinect noise>";
+
+// Standard normal CDF.
+double phi(double t) { return 0.5 * std::erfc(-t / std::numbers::sqrt2); }
+
+// Inverse-CDF table of round(N(0, sigma)): entry i is the integer k whose
+// probability interval holds (i + 1/2) / 65536. A 16-bit uniform indexes it, so
+// one 64-bit draw gives up to four samples of a Gaussian rounded to integers.
+std::vector<std::int16_t> roundedGaussianTable(double sigma) {
+  const int k_max = std::min(1000, static_cast<int>(std::ceil(8.0 * sigma)) + 1);
+  std::vector<double> upper;  // upper[j]: P(round(N) <= j - k_max)
+  for (int k = -k_max; k <= k_max; ++k) upper.push_back(phi((k + 0.5) / sigma));
+  std::vector<std::int16_t> table(65536, 0);
+  std::size_t j = 0;
+  for (int i = 0; i < 65536; ++i) {
+    const double x = (i + 0.5) / 65536.0;
+    while (j + 1 < upper.size() && x > upper[j]) ++j;
+    table[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(static_cast<int>(j) - k_max);
+  }
+  return table;
+}
+
+// Standard normal deviates by Marsaglia & Tsang's ziggurat (128 layers, in
+// Doornik's 2005 "ZIGNOR" form): exact, and about five times cheaper than the
+// polar method, which dominated the noise model's time. One 64-bit draw per
+// deviate in 99% of cases: the low 7 bits pick the layer, the top 53 the value.
+class ZigguratNormal {
+ public:
+  ZigguratNormal() {
+    constexpr double r = 3.442619855899, v = 9.91256303526217e-3;  // tail start, layer area
+    double f = std::exp(-0.5 * r * r);
+    x_[0] = v / f;
+    x_[1] = r;
+    x_[kLayers] = 0.0;
+    for (int i = 2; i < kLayers; ++i) {
+      x_[i] = std::sqrt(-2.0 * std::log(v / x_[i - 1] + f));
+      f = std::exp(-0.5 * x_[i] * x_[i]);
+    }
+    for (int i = 0; i < kLayers; ++i) ratio_[i] = x_[i + 1] / x_[i];
+  }
+
+  double operator()(RandomGenerator& rng) const {
+    for (;;) {
+      const std::uint64_t bits = rng.bits();
+      const int i = static_cast<int>(bits & (kLayers - 1));
+      const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1)
+      if (std::abs(u) < ratio_[i]) return u * x_[i];  // inside a layer's rectangle
+      if (i == 0) return tail(rng, u < 0);
+      // A wedge: accept under the density.
+      const double x = u * x_[i];
+      const double f0 = std::exp(-0.5 * (x_[i] * x_[i] - x * x));
+      const double f1 = std::exp(-0.5 * (x_[i + 1] * x_[i + 1] - x * x));
+      if (f1 + rng.uniform01() * (f0 - f1) < 1.0) return x;
+    }
+  }
+
+ private:
+  static constexpr int kLayers = 128;
+  // Marsaglia's tail method beyond x_[1] = r.
+  double tail(RandomGenerator& rng, bool negative) const {
+    const double r = x_[1];
+    double x = 0.0, y = 0.0;
+    do {
+      x = std::log(1.0 - rng.uniform01()) / r;  // 1 - U is in (0, 1]
+      y = std::log(1.0 - rng.uniform01());
+    } while (-2.0 * y < x * x);
+    return negative ? x - r : r - x;
+  }
+  std::array<double, kLayers + 1> x_{};
+  std::array<double, kLayers> ratio_{};
+};
+
+const ZigguratNormal& zigguratNormal() {
+  static const ZigguratNormal z;
+  return z;
+}
+
+// Cosine of the angle between the surface normal and the camera ray at each
+// pixel (CV_32FC1), from the ideal depth of neighbours on the same surface, where
+// the angle exceeds 30 degrees; 1 elsewhere and where it cannot tell (edges).
+void incidenceCosineRows(const cv::Mat& depth_m, const CameraIntrinsics& k, double jump_ratio, cv::Mat* cosines,
+                         int v_begin, int v_end) {
+  const int w = depth_m.cols, h = depth_m.rows;
+  const float ratio = static_cast<float>(jump_ratio);
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  auto same = [&](float a, float b) { return b > 0.0f && std::abs(a - b) <= ratio * std::min(a, b); };
+  for (int v = v_begin; v < v_end; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    const float* up = v > 0 ? depth_m.ptr<float>(v - 1) : nullptr;
+    const float* down = v + 1 < h ? depth_m.ptr<float>(v + 1) : nullptr;
+    float* c = cosines->ptr<float>(v);
+    std::fill(c, c + w, 1.0f);
+    const float ry = (static_cast<float>(v) - cy) * inv_fy;
+    for (int u = 0; u < w; ++u) {
+      const float z0 = z[u];
+      if (z0 <= 0.0f) continue;
+      // Depth derivatives along u and v from a neighbour on the same surface.
+      float dzdu = 0.0f, dzdv = 0.0f;
+      if (u + 1 < w && same(z0, z[u + 1])) dzdu = z[u + 1] - z0;
+      else if (u > 0 && same(z0, z[u - 1])) dzdu = z0 - z[u - 1];
+      else continue;
+      if (down && same(z0, down[u])) dzdv = down[u] - z0;
+      else if (up && same(z0, up[u])) dzdv = z0 - up[u];
+      else continue;
+      // Surface P(u, v) = z(u, v) r(u, v), r = ((u - cx) / fx, (v - cy) / fy, 1):
+      // tangents P_u = dz r + z r_u, P_v = dz r + z r_v, with r_u = (1/fx, 0, 0), r_v = (0, 1/fy, 0).
+      const float rx = (static_cast<float>(u) - cx) * inv_fx;
+      const float tu[3] = {dzdu * rx + z0 * inv_fx, dzdu * ry, dzdu};
+      const float tv[3] = {dzdv * rx, dzdv * ry + z0 * inv_fy, dzdv};
+      const float n[3] = {tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2], tu[0] * tv[1] - tu[1] * tv[0]};
+      const float nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+      const float rr = rx * rx + ry * ry + 1.0f;
+      const float dot = n[0] * rx + n[1] * ry + n[2];
+      // Only steeper than 30 degrees matters (see below): skip the sqrt otherwise.
+      if (nn <= 0.0f || dot * dot >= 0.75f * nn * rr) continue;
+      c[u] = std::abs(dot) / std::sqrt(nn * rr);
+    }
+  }
+}
+
+void checkImages(const KinectRenderer::Images& im, const CameraIntrinsics& k) {
+  Problems p;
+  auto check = [&](const cv::Mat& m, int type, const char* name) {
+    p.check(m.rows == k.height && m.cols == k.width && m.type() == type, kSource, name,
+            fmt::format("expected a {}x{} image of type {}, got {}x{} of type {}", k.width, k.height, type, m.cols,
+                        m.rows, m.type()));
+  };
+  check(im.rgb, CV_8UC3, "images.rgb");
+  check(im.depth_m, CV_32FC1, "images.depth_m");
+  check(im.labels, CV_16UC1, "images.labels");
+  p.throwIfAny();
+}
+
+// Nearest millimetre of a non-negative depth, saturated at the format's limit.
+std::uint16_t toMillimetres(double z_m) {
+  return static_cast<std::uint16_t>(std::min(65535.0, z_m * 1000.0 + 0.5));
+}
+
+
+// Rows [v_begin, v_end) of projectorShadowMask; each row is independent.
+void shadowRows(const cv::Mat& depth_m, const CameraIntrinsics& k, const KinectNoiseConfig& c, cv::Mat* mask,
+                int v_begin, int v_end) {
+  // The projector is the camera shifted by sign * b along x, so a point at depth z
+  // and camera column u lands on projector column u - sign * fx b / z in the same
+  // row. Walking the row from the projector's side, a point is lit only if its
+  // projector column lies beyond every column seen so far; otherwise a surface
+  // between it and the projector (nearer on the same projector ray) hides it.
+  const double sign = c.projectorSign();
+  const double fb = k.fx * c.baseline_m;
+  for (int v = v_begin; v < v_end; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    std::uint8_t* out = mask->ptr<std::uint8_t>(v);
+    std::fill(out, out + depth_m.cols, std::uint8_t{0});
+    double extreme = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < depth_m.cols; ++i) {
+      const int u = sign > 0 ? depth_m.cols - 1 - i : i;
+      if (z[u] <= 0.0f) continue;
+      // Projector column, mirrored for a left projector so "beyond" is always "less than".
+      const double up = sign * (u - sign * fb / z[u]);
+      if (up < extreme) {
+        extreme = up;
+      } else {
+        out[u] = 255;
+      }
+    }
+  }
+}
+
+// Rows [v_begin, v_end) of depthDiscontinuityMask.
+void edgeRows(const cv::Mat& depth_m, const KinectNoiseConfig& c, cv::Mat* mask, int v_begin, int v_end) {
+  const float ratio = static_cast<float>(c.edge_jump_ratio);
+  auto jump = [&](float a, float b) { return a <= 0.0f || b <= 0.0f || std::abs(a - b) > ratio * std::min(a, b); };
+  for (int v = v_begin; v < v_end; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    const float* up = v > 0 ? depth_m.ptr<float>(v - 1) : nullptr;
+    const float* down = v + 1 < depth_m.rows ? depth_m.ptr<float>(v + 1) : nullptr;
+    std::uint8_t* out = mask->ptr<std::uint8_t>(v);
+    for (int u = 0; u < depth_m.cols; ++u) {
+      const bool edge = z[u] > 0.0f && ((u > 0 && jump(z[u], z[u - 1])) ||
+                                        (u + 1 < depth_m.cols && jump(z[u], z[u + 1])) ||
+                                        (up && jump(z[u], up[u])) || (down && jump(z[u], down[u])));
+      out[u] = edge ? 255 : 0;
+    }
+  }
+}
+
+// Runs body(v_begin, v_end) over contiguous bands of [0, rows) on up to `threads`
+// threads (the caller's thread among them). Bands never share output rows.
+template <typename Body>
+void parallelRows(int rows, int threads, const Body& body) {
+  threads = std::clamp(threads, 1, std::max(1, rows));
+  if (threads == 1) {
+    body(0, rows);
+    return;
+  }
+  std::vector<std::thread> workers;
+  const int band = (rows + threads - 1) / threads;
+  for (int t = 1; t < threads; ++t) {
+    const int v0 = t * band, v1 = std::min(rows, v0 + band);
+    if (v0 < v1) workers.emplace_back([&body, v0, v1] { body(v0, v1); });
+  }
+  body(0, std::min(rows, band));
+  for (std::thread& worker : workers) worker.join();
+}
+
+// Random streams: rows are grouped in fixed blocks, each with its own generator
+// seeded from one draw of the caller's, so the result does not depend on the
+// number of threads.
+constexpr int kRowsPerStream = 16;
+
+}  // namespace
+
+void KinectNoiseConfig::load(YamlFields& y) {
+  y.read("enabled", &enabled);
+  y.read("axial_base_m", &axial_base_m);
+  y.read("axial_quadratic_per_m", &axial_quadratic_per_m);
+  y.read("axial_offset_m", &axial_offset_m);
+  y.read("axial_angle_m_sqrt_m", &axial_angle_m_sqrt_m);
+  y.read("max_incidence_angle_rad", &max_incidence_angle_rad);
+  y.read("lateral_stddev_px", &lateral_stddev_px);
+  y.read("baseline_m", &baseline_m);
+  y.read("disparity_step_px", &disparity_step_px);
+  y.read("projector_shadow", &projector_shadow);
+  y.read("projector_side", &projector_side);
+  y.read("edge_jump_ratio", &edge_jump_ratio);
+  y.read("edge_dropout_probability", &edge_dropout_probability);
+  y.read("rgb_noise_stddev", &rgb_noise_stddev);
+  y.read("threads", &threads);
+}
+
+void KinectNoiseConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  auto non_negative = [&](double value, const char* name) {
+    p->check(value >= 0 && std::isfinite(value), file, f(name), fmt::format("must be non-negative, got {}", value));
+  };
+  non_negative(axial_base_m, "axial_base_m");
+  non_negative(axial_quadratic_per_m, "axial_quadratic_per_m");
+  p->check(std::isfinite(axial_offset_m), file, f("axial_offset_m"), fmt::format("must be finite, got {}", axial_offset_m));
+  non_negative(axial_angle_m_sqrt_m, "axial_angle_m_sqrt_m");
+  p->check(max_incidence_angle_rad >= 0 && max_incidence_angle_rad < std::numbers::pi / 2, file,
+           f("max_incidence_angle_rad"), fmt::format("must be in [0, pi/2), got {}", max_incidence_angle_rad));
+  p->check(lateral_stddev_px >= 0 && lateral_stddev_px <= 20, file, f("lateral_stddev_px"),
+           fmt::format("must be in [0, 20] pixels, got {}", lateral_stddev_px));
+  p->check(baseline_m > 0 && std::isfinite(baseline_m), file, f("baseline_m"),
+           fmt::format("must be positive, got {}", baseline_m));
+  non_negative(disparity_step_px, "disparity_step_px");
+  p->check(projector_side == "right" || projector_side == "left", file, f("projector_side"),
+           fmt::format("must be 'right' or 'left', got '{}'", projector_side));
+  p->check(edge_jump_ratio > 0 && std::isfinite(edge_jump_ratio), file, f("edge_jump_ratio"),
+           fmt::format("must be positive, got {}", edge_jump_ratio));
+  p->check(edge_dropout_probability >= 0 && edge_dropout_probability <= 1, file, f("edge_dropout_probability"),
+           fmt::format("must be in [0, 1], got {}", edge_dropout_probability));
+  p->check(rgb_noise_stddev >= 0 && rgb_noise_stddev <= 100, file, f("rgb_noise_stddev"),
+           fmt::format("must be in [0, 100] levels, got {}", rgb_noise_stddev));
+  p->check(threads >= 0 && threads <= 256, file, f("threads"), fmt::format("must be in [0, 256], got {}", threads));
+}
+
+double kinectAxialStddev(const KinectNoiseConfig& c, double z_m, double theta_rad) {
+  // Nguyen, Izadi & Lovell 2012, eq. for sigma_z: quadratic in depth, plus an
+  // incidence-angle term that matters only beyond about 60 degrees.
+  const double dz = z_m - c.axial_offset_m;
+  double sigma = c.axial_base_m + c.axial_quadratic_per_m * dz * dz;
+  const double theta = std::clamp(theta_rad, 0.0, c.max_incidence_angle_rad);
+  if (c.axial_angle_m_sqrt_m > 0 && theta > 0 && z_m > 0) {
+    const double g = std::numbers::pi / 2 - theta;
+    sigma += c.axial_angle_m_sqrt_m / std::sqrt(z_m) * theta * theta / (g * g);
+  }
+  return sigma;
+}
+
+double kinectDepthStep(const KinectNoiseConfig& c, double fx, double z_m) {
+  // Khoshelham & Elberink 2012: dZ = Z^2 (1/8) / (f b).
+  return z_m * z_m * c.disparity_step_px / (fx * c.baseline_m);
+}
+
+double quantiseKinectDepth(const KinectNoiseConfig& c, double fx, double z_m) {
+  if (c.disparity_step_px <= 0) return z_m;
+  if (z_m <= 0) return 0.0;
+  // Z = f b / d with the disparity d rounded to the nearest 1/8 px.
+  const double fb = fx * c.baseline_m;
+  const double d = std::round(fb / z_m / c.disparity_step_px) * c.disparity_step_px;
+  return d > 0 ? fb / d : 0.0;
+}
+
+cv::Mat projectorShadowMask(const cv::Mat& depth_m, const CameraIntrinsics& k, const KinectNoiseConfig& c) {
+  cv::Mat mask(depth_m.size(), CV_8UC1);
+  shadowRows(depth_m, k, c, &mask, 0, depth_m.rows);
+  return mask;
+}
+
+cv::Mat depthDiscontinuityMask(const cv::Mat& depth_m, const KinectNoiseConfig& c) {
+  cv::Mat mask(depth_m.size(), CV_8UC1);
+  edgeRows(depth_m, c, &mask, 0, depth_m.rows);
+  return mask;
+}
+
+Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsics& k, const Eigen::Isometry3d& X_BC,
+                      const KinectNoiseConfig& c, RandomGenerator& rng) {
+  {
+    Problems p;
+    k.validate(&p, kSource, "camera");
+    c.validate(&p, kSource, "noise");
+    p.throwIfAny();
+  }
+  checkImages(images, k);
+  Frame frame;
+  frame.intrinsics = k;
+  frame.X_BC = X_BC;
+  frame.depth_scale = 0.001;
+  frame.labels = images.labels.clone();  // ground truth stays ideal
+  frame.depth.create(k.height, k.width, CV_16UC1);
+  const int w = k.width, h = k.height;
+
+  // Noise off: the ideal depth in millimetres, within the camera's range.
+  if (!c.enabled) {
+    frame.rgb = images.rgb.clone();
+    for (int v = 0; v < h; ++v) {
+      const float* z = images.depth_m.ptr<float>(v);
+      std::uint16_t* out = frame.depth.ptr<std::uint16_t>(v);
+      for (int u = 0; u < w; ++u) out[u] = (z[u] >= k.min_range && z[u] <= k.max_range) ? toMillimetres(z[u]) : 0;
+    }
+    return frame;
+  }
+
+  const int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool lateral = c.lateral_stddev_px > 0;
+  const std::vector<std::int16_t> lateral_table =
+      lateral ? roundedGaussianTable(c.lateral_stddev_px) : std::vector<std::int16_t>();
+  const std::vector<std::int16_t> rgb_table =
+      c.rgb_noise_stddev > 0 ? roundedGaussianTable(c.rgb_noise_stddev) : std::vector<std::int16_t>();
+  const bool quantise = c.disparity_step_px > 0;
+  const bool angle_term = c.axial_angle_m_sqrt_m > 0;
+  const bool dropout = c.edge_dropout_probability > 0;
+  const double fb = k.fx * c.baseline_m;
+
+  // Phase 1, no randomness: what the projector cannot light, pixels beside depth
+  // discontinuities, and the standard deviation of the axial noise to add at
+  // each pixel (metres; -1 = no reading: nothing there, or in shadow).
+  // Axial noise after Nguyen et al. 2012. Their fit is of real, already quantised
+  // depth, so only the variance the quantisation does not supply (step^2 / 12)
+  // is added: the measured spread then matches the published sigma_z.
+  cv::Mat shadow(h, w, CV_8UC1, cv::Scalar(0)), edges(h, w, CV_8UC1, cv::Scalar(0));
+  cv::Mat cosines = angle_term ? cv::Mat(h, w, CV_32FC1) : cv::Mat();
+  cv::Mat sigma_add(h, w, CV_32FC1);
+  // Below 30 degrees the angle term is under 0.03 mm: its acos is skipped there.
+  const float cos_30deg = static_cast<float>(std::cos(std::numbers::pi / 6));
+  parallelRows(h, threads, [&](int v0, int v1) {
+    if (c.projector_shadow) shadowRows(images.depth_m, k, c, &shadow, v0, v1);
+    if (dropout) edgeRows(images.depth_m, c, &edges, v0, v1);
+    if (angle_term) incidenceCosineRows(images.depth_m, k, c.edge_jump_ratio, &cosines, v0, v1);
+    for (int v = v0; v < v1; ++v) {
+      const float* z = images.depth_m.ptr<float>(v);
+      const std::uint8_t* shadowed = shadow.ptr<std::uint8_t>(v);
+      const float* cosine = angle_term ? cosines.ptr<float>(v) : nullptr;
+      float* out = sigma_add.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        if (z[u] <= 0.0f || shadowed[u]) {
+          out[u] = -1.0f;
+          continue;
+        }
+        const double theta = (cosine && cosine[u] < cos_30deg) ? std::acos(static_cast<double>(cosine[u])) : 0.0;
+        const double sigma = kinectAxialStddev(c, z[u], theta);
+        double variance = sigma * sigma;
+        if (quantise) {
+          const double step = kinectDepthStep(c, k.fx, z[u]);
+          variance -= step * step / 12.0;
+        }
+        out[u] = variance > 0 ? static_cast<float>(std::sqrt(variance)) : 0.0f;
+      }
+    }
+  });
+
+  // Phase 2, random: each block of rows draws from its own stream, pixels in
+  // row-major order within it. Depth streams are 2i, colour streams 2i + 1.
+  const std::uint64_t frame_seed = rng.bits();
+  const ZigguratNormal& normal = zigguratNormal();
+  const double step_px = c.disparity_step_px;
+  frame.rgb = images.rgb.clone();
+  const int blocks = (h + kRowsPerStream - 1) / kRowsPerStream;
+  parallelRows(blocks, threads, [&](int b0, int b1) {
+    for (int block = b0; block < b1; ++block) {
+      const int v0 = block * kRowsPerStream, v1 = std::min(h, v0 + kRowsPerStream);
+      RandomGenerator depth_rng(deriveSeed(frame_seed, 2 * static_cast<std::uint64_t>(block)));
+      for (int v = v0; v < v1; ++v) {
+        std::uint16_t* out = frame.depth.ptr<std::uint16_t>(v);
+        std::uint64_t lateral_bits = 0;
+        for (int u = 0; u < w; ++u) {
+          // Lateral jitter (Nguyen et al. 2012, sigma_L = 0.8 px): read a displaced
+          // neighbour, so edges wander by a pixel or two. 16 bits per offset.
+          int su = u, sv = v;
+          if (lateral) {
+            if (u % 2 == 0) lateral_bits = depth_rng.bits();
+            su = std::clamp(u + lateral_table[lateral_bits & 0xFFFF], 0, w - 1);
+            sv = std::clamp(v + lateral_table[(lateral_bits >> 16) & 0xFFFF], 0, h - 1);
+            lateral_bits >>= 32;
+          }
+          out[u] = 0;
+          const float sigma = sigma_add.ptr<float>(sv)[su];
+          if (sigma < 0.0f) continue;
+          if (dropout && edges.ptr<std::uint8_t>(sv)[su] && depth_rng.uniform01() < c.edge_dropout_probability) {
+            continue;
+          }
+          double z = images.depth_m.ptr<float>(sv)[su];
+          if (sigma > 0.0f) z += sigma * normal(depth_rng);
+          // Disparity quantisation (Khoshelham & Elberink 2012): Z = f b / d with d
+          // rounded to the nearest 1/8 px; then the camera's range.
+          if (quantise) {
+            if (z <= 0.0) continue;
+            const auto steps = static_cast<double>(static_cast<std::int64_t>(fb / z / step_px + 0.5));  // z > 0
+            if (steps <= 0.0) continue;
+            z = fb / (steps * step_px);
+          }
+          if (z >= k.min_range && z <= k.max_range) out[u] = toMillimetres(z);
+        }
+      }
+
+      // Mild colour noise: each channel plus round(N(0, sigma)) levels, saturated;
+      // four channels per 64-bit draw.
+      if (rgb_table.empty()) continue;
+      RandomGenerator rgb_rng(deriveSeed(frame_seed, 2 * static_cast<std::uint64_t>(block) + 1));
+      for (int v = v0; v < v1; ++v) {
+        std::uint8_t* px = frame.rgb.ptr<std::uint8_t>(v);
+        std::uint64_t bits = 0;
+        for (int i = 0; i < 3 * w; ++i) {
+          if (i % 4 == 0) bits = rgb_rng.bits();
+          const int value = px[i] + rgb_table[bits & 0xFFFF];
+          bits >>= 16;
+          px[i] = static_cast<std::uint8_t>(std::clamp(value, 0, 255));
+        }
+      }
+    }
+  });
+  return frame;
+}
+
+}  // namespace singulate::sim
