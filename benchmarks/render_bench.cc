@@ -205,15 +205,18 @@ BENCHMARK(BM_RenderSubset)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Com
 void BM_KinectNoise(benchmark::State& state) {
   Scene& s = scene();
   const KinectRenderer::Images im = s.renderer->render(s.X_BC);
+  // 0: noise off (millimetre conversion only); 1: full model; 2: full model on one thread.
   KinectNoiseConfig c;
   c.enabled = state.range(0) != 0;
+  if (state.range(0) == 2) c.threads = 1;
+  state.SetLabel(state.range(0) == 0 ? "off" : state.range(0) == 1 ? "on" : "on, 1 thread");
   RandomGenerator rng(1);
   for (auto _ : state) {
     Frame f = makeKinectFrame(im, s.k, s.X_BC, c, rng);
     benchmark::DoNotOptimize(f.depth.data);
   }
 }
-BENCHMARK(BM_KinectNoise)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
+BENCHMARK(BM_KinectNoise)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
 
 void BM_KinectNoiseWithout(benchmark::State& state) {
   // Where the noise model's time goes: the full model with one effect switched off.

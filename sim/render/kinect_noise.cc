@@ -38,9 +38,10 @@ std::vector<std::int16_t> roundedGaussianTable(double sigma) {
 }
 
 // Standard normal deviates by Marsaglia & Tsang's ziggurat (128 layers, in
-// Doornik's 2005 "ZIGNOR" form): exact, and about five times cheaper than the
-// polar method, which dominated the noise model's time. One 64-bit draw per
-// deviate in 99% of cases: the low 7 bits pick the layer, the top 53 the value.
+// Doornik's 2005 "ZIGNOR" form): exact up to the 25-bit resolution of its
+// uniforms, and several times cheaper than the polar method, which dominated the
+// noise model's time. In 99% of cases a deviate costs 32 random bits: the low 7
+// pick the layer, the next 25 the value; one 64-bit draw serves two deviates.
 class ZigguratNormal {
  public:
   ZigguratNormal() {
@@ -56,11 +57,21 @@ class ZigguratNormal {
     for (int i = 0; i < kLayers; ++i) ratio_[i] = x_[i + 1] / x_[i];
   }
 
-  double operator()(RandomGenerator& rng) const {
+  /// One deviate; `spare` holds 32 unused random bits between calls (has_spare says whether).
+  double operator()(RandomGenerator& rng, std::uint64_t* spare, bool* has_spare) const {
     for (;;) {
-      const std::uint64_t bits = rng.bits();
+      std::uint32_t bits = 0;
+      if (*has_spare) {
+        bits = static_cast<std::uint32_t>(*spare);
+        *has_spare = false;
+      } else {
+        const std::uint64_t draw = rng.bits();
+        bits = static_cast<std::uint32_t>(draw);
+        *spare = draw >> 32;
+        *has_spare = true;
+      }
       const int i = static_cast<int>(bits & (kLayers - 1));
-      const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;  // [-1, 1)
+      const double u = (static_cast<double>(bits >> 7) + 0.5) * 0x1.0p-24 - 1.0;  // (-1, 1)
       if (std::abs(u) < ratio_[i]) return u * x_[i];  // inside a layer's rectangle
       if (i == 0) return tail(rng, u < 0);
       // A wedge: accept under the density.
@@ -399,6 +410,8 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
     for (int block = b0; block < b1; ++block) {
       const int v0 = block * kRowsPerStream, v1 = std::min(h, v0 + kRowsPerStream);
       RandomGenerator depth_rng(deriveSeed(frame_seed, 2 * static_cast<std::uint64_t>(block)));
+      std::uint64_t spare_bits = 0;
+      bool has_spare = false;
       for (int v = v0; v < v1; ++v) {
         std::uint16_t* out = frame.depth.ptr<std::uint16_t>(v);
         std::uint64_t lateral_bits = 0;
@@ -419,7 +432,7 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
             continue;
           }
           double z = images.depth_m.ptr<float>(sv)[su];
-          if (sigma > 0.0f) z += sigma * normal(depth_rng);
+          if (sigma > 0.0f) z += sigma * normal(depth_rng, &spare_bits, &has_spare);
           // Disparity quantisation (Khoshelham & Elberink 2012): Z = f b / d with d
           // rounded to the nearest 1/8 px; then the camera's range.
           if (quantise) {

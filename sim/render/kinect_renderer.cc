@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "common/yaml_fields.h"
@@ -144,6 +145,7 @@ struct KinectRenderer::Impl {
   std::vector<Instance> instances;
   std::vector<std::pair<double, std::size_t>> draw_order;  // (front depth, instance), reused per frame
   RenderStats stats;
+  cv::Mat bgra;  // colour read-back buffer, reused
 
   Impl(const CameraIntrinsics& k, const KinectRendererConfig& c) : intrinsics(k), config(c) {}
 
@@ -360,17 +362,18 @@ KinectRenderer::Images KinectRenderer::render(const Eigen::Isometry3d& X_BC) {
   glClearBufferfv(GL_COLOR, 2, clear_depth_out);
   glClearBufferfv(GL_DEPTH, 0, &clear_z);
 
-  // Draw order: nearest first by the depth of each instance's bounding-sphere
-  // front, so that the z-test rejects hidden fragments (the table behind the
-  // pile, the pile behind the arm) before llvmpipe shades them. Ties keep the
-  // order of addition, so a scene always draws in the same order.
+  // Draw order: by the depth of the far side of each instance's bounding sphere,
+  // so that small near things (the arm, then the pile) come first and large
+  // background ones (the table) last, and the z-test rejects hidden fragments
+  // before llvmpipe shades them. Ties keep the order of addition, so equal
+  // poses always draw in the same order.
   const Eigen::Isometry3d X_CB = X_BC.inverse();
   s.draw_order.clear();
   for (std::size_t i = 0; i < s.instances.size(); ++i) {
     const Instance& inst = s.instances[i];
     if (!inst.visible) continue;
     const GpuMesh& g = s.meshes[static_cast<std::size_t>(inst.mesh)];
-    const double z = (X_CB * (inst.X_BM * g.centre_M)).z() - g.radius;
+    const double z = (X_CB * (inst.X_BM * g.centre_M)).z() + g.radius;
     s.draw_order.emplace_back(z, i);
   }
   std::stable_sort(s.draw_order.begin(), s.draw_order.end(),
@@ -407,17 +410,20 @@ KinectRenderer::Images KinectRenderer::render(const Eigen::Isometry3d& X_BC) {
   // Read back: rows come out top-first (see kinectProjection).
   const int w = s.intrinsics.width, h = s.intrinsics.height;
   Images out;
-  out.rgb.create(h, w, CV_8UC3);
   out.labels.create(h, w, CV_16UC1);
   out.depth_m.create(h, w, CV_32FC1);
+  // Colour is stored B, G, R, 1: reading all four channels is a plain copy in
+  // Mesa, and OpenCV drops the fourth faster than GL's format conversion.
+  s.bgra.create(h, w, CV_8UC4);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data);  // stored B, G, R
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, s.bgra.data);
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_SHORT, out.labels.data);
   glReadBuffer(GL_COLOR_ATTACHMENT2);
   glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, out.depth_m.data);
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR) throw RenderError(fmt::format("OpenGL error 0x{:x} while rendering", error));
+  cv::cvtColor(s.bgra, out.rgb, cv::COLOR_BGRA2BGR);
   s.stats.draw_s = seconds(t1 - t0);
   s.stats.readback_s = seconds(std::chrono::steady_clock::now() - t1);
   return out;

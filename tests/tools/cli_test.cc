@@ -124,6 +124,36 @@ TEST(Cli, RenderRejectsBadCameraParameters) {
   fs::remove_all(out);
 }
 
+// Simulated frames through the perception core: the path every episode takes.
+TEST(Cli, SegmentAndEvaluatePushOnARenderedFrame) {
+  const fs::path base = fs::temp_directory_path() / ("singulate_cli_seg_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const Result r = run("render --scenario " SINGULATE_SOURCE_DATA_DIR "/scenarios/paper_b.yaml --out " +
+                       (base / "frame").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Result seg = run("segment --frame " + (base / "frame").string() + " --out " + (base / "seg").string());
+  ASSERT_EQ(seg.exit_code, 0) << seg.output;
+  EXPECT_NE(seg.output.find("\"status\": \"ok\""), std::string::npos) << seg.output;
+  // 12 items in a pile make several spatial units, but fewer than 12 (touching items merge).
+  std::size_t units = 0;
+  for (std::size_t at = seg.output.find("\"point_count\""); at != std::string::npos;
+       at = seg.output.find("\"point_count\"", at + 1)) {
+    ++units;
+  }
+  EXPECT_GE(units, 2u) << seg.output;
+  EXPECT_LE(units, 12u) << seg.output;
+  EXPECT_TRUE(fs::exists(base / "seg" / "units.png"));
+  // The same frame before and after: nothing moved.
+  const std::string frame = (base / "frame").string();
+  const Result same = run("evaluate-push --before " + frame + " --after " + frame + " --target 1");
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find("no_motion"), std::string::npos) << same.output;
+  const Result bad = run("evaluate-push --before " + frame + " --after " + frame + " --target 99");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--target"), std::string::npos) << bad.output;
+  fs::remove_all(base);
+}
+
 TEST(Cli, BadFlagsAreRejected) {
   EXPECT_NE(run("scene --seed minus-one").exit_code, 0);
   EXPECT_NE(run("scene --scenario /nonexistent.yaml").exit_code, 0);

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
 
   singulate::cli::Run run;
   singulate::cli::addSceneCommands(app, &run);
+  singulate::cli::addRenderCommand(app, &run);
+  singulate::cli::addPerceptionCommands(app, &run);
 
   try {
     app.parse(argc, argv);

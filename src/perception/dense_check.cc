@@ -1,0 +1,178 @@
+#include "perception/dense_check.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/yaml_fields.h"
+#include "perception/color.h"
+#include "perception/rigid_ransac.h"
+
+namespace singulate::perception {
+
+void DenseCheckConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(match_radius > 0, file, f("match_radius"), fmt::format("must be positive, got {}", match_radius));
+  p->check(color_threshold >= 0, file, f("color_threshold"),
+           fmt::format("must not be negative, got {}", color_threshold));
+}
+
+void DenseCheckConfig::load(YamlFields& y) {
+  y.read("match_radius", &match_radius);
+  y.read("color_threshold", &color_threshold);
+}
+
+// A dense grid over the after unit's bounding box with cells of side 2 * radius, the
+// points sorted by cell (counting sort): any ball of the radius touches at most 2x2x2 cells.
+struct DenseChecker::Impl {
+  DenseCheckConfig config;
+  std::vector<Eigen::Vector3f> before_points, after_points;
+  std::vector<Eigen::Vector3f> before_lab, after_lab;
+  Eigen::Vector3f origin;
+  float cell = 0;
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<int> cell_start;  // (nx * ny * nz + 1) offsets into order
+  std::vector<int> order;       // after point indices sorted by cell
+
+  int cellIndex(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
+
+  // Calls visit(j) for every after point j that may lie within the radius of p; stops when visit returns true.
+  template <typename Visit>
+  bool forNeighbours(const Eigen::Vector3f& p, Visit visit) const {
+    const float r = static_cast<float>(config.match_radius);
+    const int x0 = static_cast<int>(std::floor((p.x() - r - origin.x()) / cell));
+    const int y0 = static_cast<int>(std::floor((p.y() - r - origin.y()) / cell));
+    const int z0 = static_cast<int>(std::floor((p.z() - r - origin.z()) / cell));
+    for (int iz = std::max(z0, 0); iz <= std::min(z0 + 1, nz - 1); ++iz) {
+      for (int iy = std::max(y0, 0); iy <= std::min(y0 + 1, ny - 1); ++iy) {
+        for (int ix = std::max(x0, 0); ix <= std::min(x0 + 1, nx - 1); ++ix) {
+          const int c = cellIndex(ix, iy, iz);
+          for (int k = cell_start[static_cast<std::size_t>(c)]; k < cell_start[static_cast<std::size_t>(c) + 1]; ++k) {
+            if (visit(order[static_cast<std::size_t>(k)])) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+};
+
+DenseChecker::DenseChecker(const SpatialUnit& before, const SpatialUnit& after, const DenseCheckConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  Problems problems;
+  config.validate(&problems, "<config>", "dense");
+  problems.throwIfAny();
+  Impl& m = *impl_;
+  m.config = config;
+  auto copy = [](const SpatialUnit& u, std::vector<Eigen::Vector3f>* pts, std::vector<Eigen::Vector3f>* lab) {
+    pts->resize(static_cast<std::size_t>(u.size()));
+    lab->resize(static_cast<std::size_t>(u.size()));
+    for (int i = 0; i < u.size(); ++i) {
+      (*pts)[static_cast<std::size_t>(i)] = u.points_B.row(i).transpose().cast<float>();
+      (*lab)[static_cast<std::size_t>(i)] = rgbToLab(u.colors_rgb(i, 0), u.colors_rgb(i, 1), u.colors_rgb(i, 2));
+    }
+  };
+  copy(before, &m.before_points, &m.before_lab);
+  copy(after, &m.after_points, &m.after_lab);
+  if (m.after_points.empty()) return;
+
+  // Grid over the after points, cells grown if the box would need too many.
+  Eigen::Vector3f lo = m.after_points.front(), hi = lo;
+  for (const auto& p : m.after_points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  m.origin = lo;
+  m.cell = static_cast<float>(2.0 * config.match_radius);
+  auto dims = [&] {
+    m.nx = static_cast<int>((hi.x() - lo.x()) / m.cell) + 1;
+    m.ny = static_cast<int>((hi.y() - lo.y()) / m.cell) + 1;
+    m.nz = static_cast<int>((hi.z() - lo.z()) / m.cell) + 1;
+  };
+  dims();
+  while (static_cast<double>(m.nx) * m.ny * m.nz > 4e6) {
+    m.cell *= 2;
+    dims();
+  }
+  const auto num_cells = static_cast<std::size_t>(m.nx) * m.ny * m.nz;
+  std::vector<int> cell_of(m.after_points.size());
+  m.cell_start.assign(num_cells + 1, 0);
+  for (std::size_t j = 0; j < m.after_points.size(); ++j) {
+    const Eigen::Vector3f d = (m.after_points[j] - lo) / m.cell;
+    const int c = m.cellIndex(std::min(static_cast<int>(d.x()), m.nx - 1), std::min(static_cast<int>(d.y()), m.ny - 1),
+                              std::min(static_cast<int>(d.z()), m.nz - 1));
+    cell_of[j] = c;
+    ++m.cell_start[static_cast<std::size_t>(c) + 1];
+  }
+  for (std::size_t c = 0; c < num_cells; ++c) m.cell_start[c + 1] += m.cell_start[c];
+  m.order.resize(m.after_points.size());
+  std::vector<int> fill(m.cell_start.begin(), m.cell_start.end() - 1);
+  for (std::size_t j = 0; j < m.after_points.size(); ++j) {
+    m.order[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[j])]++)] = static_cast<int>(j);
+  }
+}
+
+DenseChecker::~DenseChecker() = default;
+
+double DenseChecker::score(const Eigen::Isometry3d& motion_B) const {
+  const Impl& m = *impl_;
+  if (m.before_points.empty() || m.after_points.empty()) return 0.0;
+  const Eigen::Matrix3f R = motion_B.linear().cast<float>();
+  const Eigen::Vector3f t = motion_B.translation().cast<float>();
+  const float r2 = static_cast<float>(m.config.match_radius * m.config.match_radius);
+  const float c_thr = static_cast<float>(m.config.color_threshold);
+  int matched = 0;
+  for (std::size_t i = 0; i < m.before_points.size(); ++i) {
+    const Eigen::Vector3f p = R * m.before_points[i] + t;
+    const Eigen::Vector3f& lab = m.before_lab[i];
+    if (m.forNeighbours(p, [&](int j) {
+          return (m.after_points[static_cast<std::size_t>(j)] - p).squaredNorm() <= r2 &&
+                 deltaE(m.after_lab[static_cast<std::size_t>(j)], lab) <= c_thr;
+        })) {
+      ++matched;
+    }
+  }
+  return static_cast<double>(matched) / static_cast<double>(m.before_points.size());
+}
+
+Eigen::Isometry3d DenseChecker::refine(const Eigen::Isometry3d& motion_B, int iterations) const {
+  const Impl& m = *impl_;
+  Eigen::Isometry3d X = motion_B;
+  const float r2 = static_cast<float>(m.config.match_radius * m.config.match_radius);
+  const float c_thr = static_cast<float>(m.config.color_threshold);
+  for (int it = 0; it < iterations; ++it) {
+    // Nearest compatible neighbour of each moved before point.
+    const Eigen::Matrix3f R = X.linear().cast<float>();
+    const Eigen::Vector3f t = X.translation().cast<float>();
+    std::vector<Eigen::Vector3d> from, to;
+    for (std::size_t i = 0; i < m.before_points.size(); ++i) {
+      const Eigen::Vector3f p = R * m.before_points[i] + t;
+      int best = -1;
+      float best_d2 = std::numeric_limits<float>::max();
+      m.forNeighbours(p, [&](int j) {
+        const float d2 = (m.after_points[static_cast<std::size_t>(j)] - p).squaredNorm();
+        if (d2 <= r2 && d2 < best_d2 && deltaE(m.after_lab[static_cast<std::size_t>(j)], m.before_lab[i]) <= c_thr) {
+          best_d2 = d2;
+          best = j;
+        }
+        return false;
+      });
+      if (best < 0) continue;
+      from.push_back(m.before_points[i].cast<double>());
+      to.push_back(m.after_points[static_cast<std::size_t>(best)].cast<double>());
+    }
+    if (from.size() < 10) break;
+    Eigen::Matrix<double, Eigen::Dynamic, 3> a(static_cast<Eigen::Index>(from.size()), 3), b(a.rows(), 3);
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      a.row(static_cast<Eigen::Index>(k)) = from[k].transpose();
+      b.row(static_cast<Eigen::Index>(k)) = to[k].transpose();
+    }
+    X = fitRigid(a, b);
+  }
+  return X;
+}
+
+}  // namespace singulate::perception

@@ -1,0 +1,51 @@
+#pragma once
+// Dense check of a candidate motion (paper Sec. V-C): every point of the before unit is
+// moved by the candidate; it matches when the after unit has a point within
+// match_radius whose colour is within color_threshold (CIE76 delta-E in L*a*b*, see
+// color.h). Score = matched points / before points, in [0, 1].
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "perception/segmentation.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::perception {
+
+struct DenseCheckConfig {
+  double match_radius = 0.006;     ///< neighbourhood of a moved point, m
+  double color_threshold = 20.0;   ///< largest CIE76 delta-E for similar colour
+
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+  void load(YamlFields& fields);
+};
+
+/// Scores candidate motions of one before unit against one after unit. Builds a voxel
+/// grid of the after points once, so each score costs one grid lookup per before point.
+class DenseChecker {
+ public:
+  /// Keeps references to nothing: the points and colours are copied. Throws InputError for a bad config.
+  DenseChecker(const SpatialUnit& before, const SpatialUnit& after, const DenseCheckConfig& config);
+  ~DenseChecker();
+  DenseChecker(const DenseChecker&) = delete;
+  DenseChecker& operator=(const DenseChecker&) = delete;
+
+  /// Fraction of before points that, moved by motion_B (base frame), find a similar after point.
+  double score(const Eigen::Isometry3d& motion_B) const;
+
+  /// A few ICP steps from motion_B: pair each moved before point with its nearest
+  /// colour-compatible after point within match_radius and refit (Umeyama). Returns the
+  /// refined motion, or motion_B when too few pairs are found.
+  Eigen::Isometry3d refine(const Eigen::Isometry3d& motion_B, int iterations) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace singulate::perception

@@ -1,0 +1,177 @@
+#include "perception/likelihood_model.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "common/yaml_fields.h"
+
+namespace singulate::perception {
+namespace {
+
+constexpr const char* kMotionKey[2] = {"small_motion", "large_motion"};
+constexpr const char* kLabelKey[2] = {"single", "multiple"};
+
+std::string formatCounts(const std::vector<double>& c) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < c.size(); ++i) out += fmt::format("{}{}", i ? ", " : "", c[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+LikelihoodModel::LikelihoodModel(int bins) : bins_(std::max(bins, 1)) {
+  for (auto& m : counts_)
+    for (auto& l : m) l.assign(static_cast<std::size_t>(bins_), 0.0);
+}
+
+int LikelihoodModel::bin(double score) const {
+  const int b = static_cast<int>(std::floor(std::clamp(score, 0.0, 1.0) * bins_));
+  return std::min(b, bins_ - 1);
+}
+
+MotionClass LikelihoodModel::classify(double translation_m, double rotation_deg) const {
+  return translation_m >= split_translation_m || rotation_deg >= split_rotation_deg ? MotionClass::kLarge
+                                                                                     : MotionClass::kSmall;
+}
+
+const std::vector<double>& LikelihoodModel::counts(MotionClass motion, PileLabel label) const {
+  return counts_[static_cast<std::size_t>(motion)][static_cast<std::size_t>(label)];
+}
+
+void LikelihoodModel::setCounts(MotionClass motion, PileLabel label, std::vector<double> counts) {
+  const std::string field = fmt::format("{}.{}", kMotionKey[static_cast<int>(motion)], kLabelKey[static_cast<int>(label)]);
+  if (static_cast<int>(counts.size()) != bins_) {
+    throw InputError("<memory>", field, fmt::format("expected {} counts (score_bins), got {}", bins_, counts.size()));
+  }
+  for (double c : counts) {
+    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
+  }
+  counts_[static_cast<std::size_t>(motion)][static_cast<std::size_t>(label)] = std::move(counts);
+}
+
+void LikelihoodModel::addExample(double score, MotionClass motion, PileLabel label) {
+  counts_[static_cast<std::size_t>(motion)][static_cast<std::size_t>(label)][static_cast<std::size_t>(bin(score))] += 1.0;
+}
+
+double LikelihoodModel::probability(double score, MotionClass motion, PileLabel label) const {
+  const std::vector<double>& c = counts(motion, label);
+  const double total = std::accumulate(c.begin(), c.end(), 0.0);
+  return (c[static_cast<std::size_t>(bin(score))] + smoothing) / (total + smoothing * bins_);
+}
+
+double LikelihoodModel::ratio(double score, MotionClass motion) const {
+  return probability(score, motion, PileLabel::kSingle) / probability(score, motion, PileLabel::kMultiple);
+}
+
+void LikelihoodModel::validate(Problems* p, const std::string& file) const {
+  p->check(split_translation_m > 0, file, "motion_split.translation_m",
+           fmt::format("must be positive, got {}", split_translation_m));
+  p->check(split_rotation_deg > 0, file, "motion_split.rotation_deg",
+           fmt::format("must be positive, got {}", split_rotation_deg));
+  p->check(smoothing > 0, file, "smoothing",
+           fmt::format("must be positive (a zero count would give a zero or infinite ratio), got {}", smoothing));
+}
+
+std::string LikelihoodModel::toYaml(const std::string& header) const {
+  std::string out;
+  if (!header.empty()) {
+    std::size_t start = 0;
+    while (start <= header.size()) {
+      const std::size_t end = header.find('\n', start);
+      const std::string line = header.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      out += line.empty() ? "#\n" : "# " + line + "\n";
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  out += fmt::format("score_bins: {}\nsmoothing: {}\nmotion_split:\n  translation_m: {}\n  rotation_deg: {}\n", bins_,
+                     smoothing, split_translation_m, split_rotation_deg);
+  for (int m = 0; m < 2; ++m) {
+    out += fmt::format("{}:\n", kMotionKey[m]);
+    for (int l = 0; l < 2; ++l) {
+      out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)]));
+    }
+  }
+  return out;
+}
+
+LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::string& source) {
+  const YAML::Node root = parseYaml(text, source);
+  Problems problems;
+  YamlFields y(root, source, "", &problems);
+  int bins = 10;
+  y.read("score_bins", &bins);
+  if (bins < 1 || bins > 1000) {
+    problems.add(source, "score_bins", fmt::format("must be in [1, 1000], got {}", bins));
+    bins = 10;
+  }
+  LikelihoodModel model(bins);
+  y.read("smoothing", &model.smoothing);
+  YamlFields split = y.child("motion_split");
+  split.read("translation_m", &model.split_translation_m);
+  split.read("rotation_deg", &model.split_rotation_deg);
+  split.finish();
+  for (int m = 0; m < 2; ++m) {
+    YamlFields motion = y.child(kMotionKey[m]);
+    for (int l = 0; l < 2; ++l) {
+      std::vector<double> c;
+      const std::string field = motion.fieldPath(kLabelKey[l]);
+      if (!motion.has(kLabelKey[l])) {
+        problems.add(source, field, "missing histogram counts");
+        continue;
+      }
+      motion.read(kLabelKey[l], &c);
+      if (static_cast<int>(c.size()) != bins) {
+        problems.add(source, field, fmt::format("expected {} counts (score_bins), got {}", bins, c.size()));
+        continue;
+      }
+      if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
+        problems.add(source, field, fmt::format("counts must not be negative, got {}", c));
+        continue;
+      }
+      model.counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)] = std::move(c);
+    }
+    motion.finish();
+  }
+  y.finish();
+  model.validate(&problems, source);
+  problems.throwIfAny();
+  return model;
+}
+
+LikelihoodModel LikelihoodModel::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open likelihood model file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return fromYaml(text, path);
+}
+
+void LikelihoodModel::save(const std::string& path, const std::string& header) const {
+  std::ofstream out(path, std::ios::binary);
+  out << toYaml(header);
+  if (!out) throw InputError(path, "", "cannot write likelihood model file");
+}
+
+void LikelihoodAccumulator::add(double ratio) {
+  if (!(ratio > 0) || !std::isfinite(ratio)) {
+    throw InputError("<memory>", "ratio", fmt::format("a likelihood ratio must be positive and finite, got {}", ratio));
+  }
+  log_sum_ += std::log(ratio);
+  ++num_pushes_;
+}
+
+void LikelihoodAccumulator::reset() {
+  log_sum_ = 0.0;
+  num_pushes_ = 0;
+}
+
+double LikelihoodAccumulator::ratio() const { return std::exp(log_sum_); }
+
+std::string toString(MotionClass motion) { return motion == MotionClass::kSmall ? "small" : "large"; }
+
+}  // namespace singulate::perception

@@ -1,0 +1,81 @@
+#pragma once
+// Singulation evidence from one push (paper Sec. V-D): the likelihood ratio
+//   P(score | motion class, single item) / P(score | motion class, multiple items)
+// from smoothed histograms of the dense score, one pair per motion class (small or
+// large motion of the best transform), and its accumulation over the pushes of one
+// target as a sum of logs.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+
+namespace singulate::perception {
+
+enum class MotionClass { kSmall, kLarge };
+/// Histogram counts per label.
+enum class PileLabel { kSingle, kMultiple };
+
+class LikelihoodModel {
+ public:
+  /// An empty model (all counts zero: every ratio is 1) with `bins` bins on [0, 1].
+  explicit LikelihoodModel(int bins = 10);
+
+  double split_translation_m = 0.02;  ///< motions with translation at or above this are large
+  double split_rotation_deg = 10.0;   ///< ... or with rotation at or above this
+  double smoothing = 1.0;             ///< additive (Laplace) pseudo-count per bin
+
+  int bins() const { return bins_; }
+  /// Bin of a dense score in [0, 1] (clamped).
+  int bin(double score) const;
+  MotionClass classify(double translation_m, double rotation_deg) const;
+
+  /// Counts of one histogram, (bins) entries.
+  const std::vector<double>& counts(MotionClass motion, PileLabel label) const;
+  /// Replaces one histogram; throws InputError when the size is not bins() or a count is negative.
+  void setCounts(MotionClass motion, PileLabel label, std::vector<double> counts);
+  /// Adds one training example.
+  void addExample(double score, MotionClass motion, PileLabel label);
+
+  /// Smoothed P(score bin | motion, label); sums to 1 over the bins.
+  double probability(double score, MotionClass motion, PileLabel label) const;
+  /// The per-push likelihood ratio single / multiple.
+  double ratio(double score, MotionClass motion) const;
+
+  /// Appends a problem for each invalid field.
+  void validate(Problems* problems, const std::string& file) const;
+  /// YAML text of the model; byte-identical for identical models. `header` is written as leading comments.
+  std::string toYaml(const std::string& header = "") const;
+  /// Parses a model (strict keys); throws InputError naming `source` and the field.
+  static LikelihoodModel fromYaml(const std::string& text, const std::string& source);
+  static LikelihoodModel load(const std::string& path);
+  /// Writes toYaml() to path; throws InputError when it cannot.
+  void save(const std::string& path, const std::string& header = "") const;
+
+ private:
+  int bins_;
+  // [motion][label] -> counts
+  std::array<std::array<std::vector<double>, 2>, 2> counts_;
+};
+
+/// Evidence accumulated for one target: the product of per-push ratios, kept as a sum
+/// of logs so long sequences neither overflow nor underflow.
+class LikelihoodAccumulator {
+ public:
+  /// Multiplies in one push's ratio; throws InputError when ratio is not positive and finite.
+  void add(double ratio);
+  /// Forgets the target (after a topology change or a new target).
+  void reset();
+  double logRatio() const { return log_sum_; }
+  double ratio() const;
+  int numPushes() const { return num_pushes_; }
+
+ private:
+  double log_sum_ = 0.0;
+  int num_pushes_ = 0;
+};
+
+std::string toString(MotionClass motion);
+
+}  // namespace singulate::perception

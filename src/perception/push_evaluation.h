@@ -1,0 +1,96 @@
+#pragma once
+// Evaluation of one push (paper Sec. V-B to V-D, VI-D): match the target across the
+// before and after frames, find candidate rigid motions (sparse corners + cascaded
+// RANSAC, or shape-based registration), keep the one the dense check likes best, and
+// turn its score and motion into a per-push likelihood ratio. Base frame throughout.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/random.h"
+#include "frame/frame.h"
+#include "perception/dense_check.h"
+#include "perception/likelihood_model.h"
+#include "perception/rigid_ransac.h"
+#include "perception/segmentation.h"
+#include "perception/shape_registration.h"
+#include "perception/sparse_correspondences.h"
+#include "perception/unit_matching.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::perception {
+
+/// Which candidate generator(s) evaluatePush uses.
+enum class RegistrationMethod {
+  kSparseThenShape,  ///< sparse corners; shape-based when fewer than min_sparse_pairs pairs (default)
+  kSparse,           ///< sparse corners only
+  kShape,            ///< shape-based only (textureless items)
+};
+
+struct PushEvaluationConfig {
+  UnitMatchingConfig matching;
+  SparseCorrespondenceConfig sparse;
+  RigidRansacConfig ransac;
+  DenseCheckConfig dense;
+  ShapeRegistrationConfig shape;
+  RegistrationMethod registration = RegistrationMethod::kSparseThenShape;
+  int min_sparse_pairs = 8;   ///< fewer pairs than this counts as "textureless"
+  int refine_iterations = 0;  ///< ICP steps on the best sparse candidate (0 = none: the inlier refit is already sub-mm)
+
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+  void load(YamlFields& fields);
+};
+
+enum class PushOutcome {
+  kNoMotion,        ///< nothing moved: no evidence, the accumulator is unchanged
+  kTopologyChange,  ///< evidence of several items: the caller resets the target
+  kEvaluated,       ///< one moved unit, a best transform and a likelihood ratio
+  kNoTransform,     ///< one moved unit but no candidate motion was found
+};
+
+/// Everything one push evaluation found, for the CLI and the episode log.
+struct PushEvaluation {
+  PushOutcome outcome = PushOutcome::kNoMotion;
+  std::string reason;  ///< a sentence saying why this outcome
+  int target_before_id = 0;
+  int target_after_id = 0;  ///< 0 unless kEvaluated / kNoTransform
+  std::vector<int> moved_before_ids;
+  std::vector<int> moved_after_ids;
+  bool topology_change = false;
+  std::string topology_reason;  ///< empty unless topology_change
+  std::string registration_used;  ///< "sparse", "shape" or "" when none ran
+  int num_corners = 0;
+  int num_sparse_pairs = 0;
+  SparseCorrespondences sparse;            ///< the pairs, for pictures
+  std::vector<RigidCandidate> candidates;  ///< every candidate with its dense score, in generation order
+  int best_candidate = -1;                 ///< index into candidates, -1 when none
+  Eigen::Isometry3d best_motion_B = Eigen::Isometry3d::Identity();  ///< before -> after, base frame
+  double best_score = 0.0;
+  Eigen::Vector3d target_centroid_B = Eigen::Vector3d::Zero();  ///< before centroid, where motions are measured
+  double translation_m = 0.0;  ///< displacement of the target's before centroid under the best motion, m
+  double rotation_deg = 0.0;   ///< rotation angle of the best motion, degrees
+  MotionClass motion_class = MotionClass::kSmall;
+  std::optional<double> likelihood_ratio;  ///< set only when kEvaluated
+};
+
+/// Evaluates a push of target `target_id` (a unit of before_scene). The scenes must be
+/// segmentations of the given frames. Throws InputError for an unknown target id, a bad
+/// config or frames of different cameras; everything else is an outcome. Draws from `rng` only.
+PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
+                            const SceneState& after_scene, int target_id, const PushEvaluationConfig& config,
+                            const LikelihoodModel& model, RandomGenerator& rng);
+
+/// Folds one push into a target's evidence: a topology change resets it (the target is
+/// gone), an evaluated push multiplies in its ratio, anything else leaves it unchanged.
+void accumulate(const PushEvaluation& evaluation, LikelihoodAccumulator* accumulator);
+
+std::string toString(PushOutcome outcome);
+std::string toString(RegistrationMethod method);
+
+}  // namespace singulate::perception

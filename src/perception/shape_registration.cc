@@ -1,0 +1,105 @@
+#include "perception/shape_registration.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "common/yaml_fields.h"
+
+namespace singulate::perception {
+namespace {
+
+struct Frame3 {
+  Eigen::Vector3d centroid;
+  Eigen::Matrix3d axes;  // columns: principal axes, largest variance first, right-handed
+};
+
+Frame3 principalFrame(const Eigen::Matrix<double, Eigen::Dynamic, 3>& points) {
+  Frame3 f;
+  f.centroid = points.colwise().mean().transpose();
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> centred = points.rowwise() - f.centroid.transpose();
+  const Eigen::Matrix3d cov = centred.transpose() * centred / static_cast<double>(points.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  // Eigen sorts ascending; reverse so column 0 is the main axis.
+  f.axes.col(0) = eig.eigenvectors().col(2);
+  f.axes.col(1) = eig.eigenvectors().col(1);
+  f.axes.col(2) = f.axes.col(0).cross(f.axes.col(1));
+  return f;
+}
+
+// Rotation by a uniformly random axis and an angle uniform in [0, max_rad].
+Eigen::Matrix3d randomRotation(RandomGenerator& rng, double max_rad) {
+  Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+  if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitZ();
+  return Eigen::AngleAxisd(rng.uniform(0.0, max_rad), axis.normalized()).toRotationMatrix();
+}
+
+}  // namespace
+
+void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(num_perturbations >= 0, file, f("num_perturbations"),
+           fmt::format("must not be negative, got {}", num_perturbations));
+  p->check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, file, f("max_perturbation_deg"),
+           fmt::format("must be in [0, 90], got {}", max_perturbation_deg));
+  p->check(refine_iterations >= 0, file, f("refine_iterations"),
+           fmt::format("must not be negative, got {}", refine_iterations));
+  p->check(max_candidates >= 1, file, f("max_candidates"), fmt::format("must be at least 1, got {}", max_candidates));
+}
+
+void ShapeRegistrationConfig::load(YamlFields& y) {
+  y.read("num_perturbations", &num_perturbations);
+  y.read("max_perturbation_deg", &max_perturbation_deg);
+  y.read("refine_iterations", &refine_iterations);
+  y.read("max_candidates", &max_candidates);
+}
+
+std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,
+                                            const DenseChecker& checker, const ShapeRegistrationConfig& config,
+                                            RandomGenerator& rng) {
+  Problems problems;
+  config.validate(&problems, "<config>", "shape");
+  problems.throwIfAny();
+  if (before.size() < 3 || after.size() < 3) return {};
+  const Frame3 fb = principalFrame(before.points_B), fa = principalFrame(after.points_B);
+
+  auto candidate = [&](const Eigen::Matrix3d& R) {
+    RigidCandidate c;
+    c.source = CandidateSource::kShape;
+    c.motion_B.linear() = R;
+    c.motion_B.translation() = fa.centroid - R * fb.centroid;
+    c.dense_score = checker.score(c.motion_B);
+    return c;
+  };
+
+  // Reference alignments: the principal axes are known up to sign, four proper rotations.
+  std::vector<RigidCandidate> all;
+  const double signs[4][3] = {{1, 1, 1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}};
+  for (const auto& s : signs) {
+    const Eigen::Matrix3d S = Eigen::Vector3d(s[0], s[1], s[2]).asDiagonal();
+    all.push_back(candidate(fa.axes * S * fb.axes.transpose()));
+  }
+  const RigidCandidate reference =
+      *std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.dense_score < b.dense_score; });
+
+  // Small random rotations about the after centroid, from the best reference.
+  const double max_rad = config.max_perturbation_deg * M_PI / 180.0;
+  for (int i = 0; i < config.num_perturbations; ++i) {
+    all.push_back(candidate(randomRotation(rng, max_rad) * reference.motion_B.linear()));
+  }
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.dense_score > b.dense_score; });
+
+  // ICP on the winner corrects the centroid bias of partial views.
+  if (config.refine_iterations > 0) {
+    RigidCandidate refined = all.front();
+    refined.motion_B = checker.refine(refined.motion_B, config.refine_iterations);
+    refined.dense_score = checker.score(refined.motion_B);
+    if (refined.dense_score >= all.front().dense_score) all.insert(all.begin(), refined);
+  }
+  if (static_cast<int>(all.size()) > config.max_candidates) all.resize(static_cast<std::size_t>(config.max_candidates));
+  return all;
+}
+
+}  // namespace singulate::perception

@@ -1,0 +1,39 @@
+#pragma once
+// Shape-based registration for textureless units (paper Sec. VI-D): align the
+// centroids and principal axes of the before and after clouds, perturb that alignment
+// with small random rotations, and score every candidate with the dense check.
+
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "common/random.h"
+#include "perception/dense_check.h"
+#include "perception/rigid_ransac.h"
+#include "perception/segmentation.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::perception {
+
+struct ShapeRegistrationConfig {
+  int num_perturbations = 24;          ///< random rotations around the best principal-axis alignment
+  double max_perturbation_deg = 8.0;   ///< largest perturbation angle, degrees (about the after centroid)
+  int refine_iterations = 10;          ///< ICP steps on the best candidate (0 = none)
+  int max_candidates = 5;              ///< best-scoring candidates returned
+
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+  void load(YamlFields& fields);
+};
+
+/// Candidates from shape alone, scored by `checker` (built on the same two units), best
+/// first. The four sign choices of the principal axes are tried; the best one is
+/// perturbed with random rotations drawn from `rng`; the winner is refined by ICP.
+/// Throws InputError for a bad config. Empty when either unit has fewer than 3 points.
+std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,
+                                            const DenseChecker& checker, const ShapeRegistrationConfig& config,
+                                            RandomGenerator& rng);
+
+}  // namespace singulate::perception

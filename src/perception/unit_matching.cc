@@ -1,0 +1,159 @@
+#include "perception/unit_matching.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "common/yaml_fields.h"
+#include "perception/color.h"
+
+namespace singulate::perception {
+namespace {
+
+// Fraction of a unit's points that the other frame still shows, unchanged, at or next
+// to the same pixel.
+double unchangedFraction(const SpatialUnit& unit, int width, const Frame& other, const UnitMatchingConfig& config) {
+  if (unit.size() == 0) return 1.0;
+  const CameraIntrinsics& k = other.intrinsics;
+  const Eigen::Isometry3d& X_BC = other.X_BC;
+  const int w = config.stationary_window_px;
+  const double max_d2 = config.stationary_distance * config.stationary_distance;
+  // Window offsets, the pixel itself first: a stationary point is almost always found there.
+  std::vector<std::pair<int, int>> offsets{{0, 0}};
+  for (int dv = -w; dv <= w; ++dv)
+    for (int du = -w; du <= w; ++du)
+      if (du != 0 || dv != 0) offsets.emplace_back(du, dv);
+  int unchanged = 0;
+  for (int i = 0; i < unit.size(); ++i) {
+    const int pixel = unit.pixel_indices[static_cast<std::size_t>(i)];
+    const int u0 = pixel % width, v0 = pixel / width;
+    const Eigen::Vector3d p_B = unit.points_B.row(i).transpose();
+    bool lab_ready = false;
+    Eigen::Vector3f lab = Eigen::Vector3f::Zero();
+    // Cheap depth test first; colour only for points at the right place.
+    for (const auto& [du, dv] : offsets) {
+      const int u = u0 + du, v = v0 + dv;
+      if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
+      const double z = other.depthAt(u, v);
+      if (z <= 0) continue;
+      const Eigen::Vector3d q_B = X_BC * backProject(k, u, v, z);
+      if ((q_B - p_B).squaredNorm() > max_d2) continue;
+      const cv::Vec3b& bgr = other.rgb.at<cv::Vec3b>(v, u);
+      const bool same_rgb = bgr[2] == unit.colors_rgb(i, 0) && bgr[1] == unit.colors_rgb(i, 1) && bgr[0] == unit.colors_rgb(i, 2);
+      if (!same_rgb) {
+        if (!lab_ready) {
+          lab = rgbToLab(unit.colors_rgb(i, 0), unit.colors_rgb(i, 1), unit.colors_rgb(i, 2));
+          lab_ready = true;
+        }
+        if (deltaE(lab, rgbToLab(bgr[2], bgr[1], bgr[0])) > config.stationary_color_distance) continue;
+      }
+      ++unchanged;
+      break;
+    }
+  }
+  return static_cast<double>(unchanged) / unit.size();
+}
+
+}  // namespace
+
+void UnitMatchingConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(stationary_distance > 0, file, f("stationary_distance"),
+           fmt::format("must be positive, got {}", stationary_distance));
+  p->check(stationary_color_distance >= 0, file, f("stationary_color_distance"),
+           fmt::format("must not be negative, got {}", stationary_color_distance));
+  p->check(stationary_window_px >= 0 && stationary_window_px <= 10, file, f("stationary_window_px"),
+           fmt::format("must be in [0, 10], got {}", stationary_window_px));
+  p->check(stationary_min_fraction > 0 && stationary_min_fraction <= 1, file, f("stationary_min_fraction"),
+           fmt::format("must be in (0, 1], got {}", stationary_min_fraction));
+  p->check(max_match_distance > 0, file, f("max_match_distance"),
+           fmt::format("must be positive, got {}", max_match_distance));
+}
+
+void UnitMatchingConfig::load(YamlFields& y) {
+  y.read("stationary_distance", &stationary_distance);
+  y.read("stationary_color_distance", &stationary_color_distance);
+  y.read("stationary_window_px", &stationary_window_px);
+  y.read("stationary_min_fraction", &stationary_min_fraction);
+  y.read("max_match_distance", &max_match_distance);
+}
+
+std::string toString(MatchOutcome outcome) {
+  switch (outcome) {
+    case MatchOutcome::kNoMotion: return "no_motion";
+    case MatchOutcome::kSingleMoved: return "single_moved";
+    case MatchOutcome::kTopologyChange: return "topology_change";
+  }
+  return "?";
+}
+
+const SpatialUnit& requireUnit(const SceneState& scene, int target_id) {
+  if (const SpatialUnit* unit = scene.find(target_id)) return *unit;
+  std::vector<int> ids;
+  for (const SpatialUnit& u : scene.units) ids.push_back(u.id);
+  throw InputError("<cli>", "--target",
+                   ids.empty() ? fmt::format("no unit with id {}: the before scene has no units", target_id)
+                               : fmt::format("no unit with id {}; the before scene has units {}", target_id, ids));
+}
+
+UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
+                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config) {
+  Problems problems;
+  config.validate(&problems, "<config>", "matching");
+  problems.throwIfAny();
+  const SpatialUnit& target = requireUnit(before_scene, target_id);
+
+  // Background subtraction both ways: before units against the after frame and back.
+  UnitMatchResult r;
+  for (const SpatialUnit& u : before_scene.units) {
+    const double f = unchangedFraction(u, before_scene.width, after_frame, config);
+    r.before_unchanged_fraction.push_back(f);
+    if (f < config.stationary_min_fraction) r.moved_before_ids.push_back(u.id);
+  }
+  for (const SpatialUnit& u : after_scene.units) {
+    const double f = unchangedFraction(u, after_scene.width, before_frame, config);
+    r.after_unchanged_fraction.push_back(f);
+    if (f < config.stationary_min_fraction) r.moved_after_ids.push_back(u.id);
+  }
+
+  // Decide what the changes mean for the target.
+  const bool target_moved = std::find(r.moved_before_ids.begin(), r.moved_before_ids.end(), target_id) !=
+                            r.moved_before_ids.end();
+  if (r.moved_before_ids.empty() && r.moved_after_ids.empty()) {
+    r.outcome = MatchOutcome::kNoMotion;
+    r.reason = "no unit changed";
+  } else if (!target_moved) {
+    r.outcome = MatchOutcome::kTopologyChange;
+    r.reason = fmt::format("the target did not move but other units changed (before {}, after {})",
+                           r.moved_before_ids, r.moved_after_ids);
+  } else if (r.moved_before_ids.size() > 1) {
+    r.outcome = MatchOutcome::kTopologyChange;
+    r.reason = fmt::format("{} before units changed ({}): the target merged or others moved", r.moved_before_ids.size(),
+                           r.moved_before_ids);
+  } else if (r.moved_after_ids.empty()) {
+    r.outcome = MatchOutcome::kTopologyChange;
+    r.reason = "the target vanished: no changed unit after the push";
+  } else if (r.moved_after_ids.size() > 1) {
+    r.outcome = MatchOutcome::kTopologyChange;
+    r.reason = fmt::format("the target split or others moved: {} changed units after the push ({})",
+                           r.moved_after_ids.size(), r.moved_after_ids);
+  } else {
+    const SpatialUnit& after = *after_scene.find(r.moved_after_ids.front());
+    const double d = (after.centroid_B - target.centroid_B).norm();
+    if (d > config.max_match_distance) {
+      r.outcome = MatchOutcome::kTopologyChange;
+      r.reason = fmt::format("the only changed after unit {} is {:.3f} m from the target, more than {} m", after.id, d,
+                             config.max_match_distance);
+    } else {
+      r.outcome = MatchOutcome::kSingleMoved;
+      r.target_after_id = after.id;
+      r.reason = fmt::format("only the target moved, into after unit {} ({:.3f} m between centroids)", after.id, d);
+    }
+  }
+  return r;
+}
+
+}  // namespace singulate::perception

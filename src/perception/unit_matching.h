@@ -1,0 +1,57 @@
+#pragma once
+// Spatial unit matching between the before and after frames of a push (paper Sec. V-B).
+// The camera does not move, so a unit whose points are still there, at the same
+// pixels with the same depth and colour, is stationary (background subtraction) and
+// ignored. What is left decides whether the push can be evaluated.
+
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "frame/frame.h"
+#include "perception/segmentation.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::perception {
+
+struct UnitMatchingConfig {
+  double stationary_distance = 0.005;      ///< a point is unchanged if the other frame has one this close, m
+  double stationary_color_distance = 15.0; ///< ... and of a colour within this CIE76 delta-E
+  int stationary_window_px = 1;            ///< ... at a pixel within this many pixels of its own
+  double stationary_min_fraction = 0.95;   ///< a unit is stationary when this fraction of its points is unchanged
+  double max_match_distance = 0.3;         ///< the moved after unit must have its centroid this close to the target's, m
+
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+  void load(YamlFields& fields);
+};
+
+enum class MatchOutcome {
+  kNoMotion,        ///< no unit changed
+  kSingleMoved,     ///< only the target changed, into exactly one after unit: evaluate the push
+  kTopologyChange,  ///< several units changed, or the target split, merged or vanished
+};
+
+struct UnitMatchResult {
+  MatchOutcome outcome = MatchOutcome::kNoMotion;
+  std::string reason;                ///< a sentence saying why, for every outcome
+  std::vector<int> moved_before_ids; ///< before units that are not stationary, ascending
+  std::vector<int> moved_after_ids;  ///< after units that are not stationary, ascending
+  std::vector<double> before_unchanged_fraction;  ///< per before unit (index id - 1)
+  std::vector<double> after_unchanged_fraction;   ///< per after unit (index id - 1)
+  int target_after_id = 0;           ///< the after unit the target became, when kSingleMoved
+};
+
+/// Matches the target unit across a push. Both scenes must come from the given frames
+/// (same camera). Throws InputError when target_id is not a unit of before_scene.
+UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
+                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config);
+
+std::string toString(MatchOutcome outcome);
+
+/// Throws InputError naming the valid ids when `target_id` is not a unit of `scene`.
+const SpatialUnit& requireUnit(const SceneState& scene, int target_id);
+
+}  // namespace singulate::perception

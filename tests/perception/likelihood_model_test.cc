@@ -1,0 +1,147 @@
+// Tests for perception/likelihood_model: histograms, YAML I/O and accumulation.
+#include "perception/likelihood_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/paths.h"
+
+namespace singulate::perception {
+namespace {
+
+LikelihoodModel sampleModel() {
+  LikelihoodModel m(5);
+  m.smoothing = 0.5;
+  m.split_translation_m = 0.015;
+  m.setCounts(MotionClass::kSmall, PileLabel::kSingle, {1, 1, 2, 3, 3});
+  m.setCounts(MotionClass::kSmall, PileLabel::kMultiple, {1, 2, 2, 3, 2});
+  m.setCounts(MotionClass::kLarge, PileLabel::kSingle, {0, 0, 1, 4, 10});
+  m.setCounts(MotionClass::kLarge, PileLabel::kMultiple, {3, 6, 4, 2, 0.5});
+  return m;
+}
+
+TEST(LikelihoodModel, ProbabilitiesAreSmoothedAndNormalised) {
+  const LikelihoodModel m = sampleModel();
+  for (MotionClass c : {MotionClass::kSmall, MotionClass::kLarge}) {
+    for (PileLabel l : {PileLabel::kSingle, PileLabel::kMultiple}) {
+      double sum = 0;
+      for (int b = 0; b < m.bins(); ++b) sum += m.probability((b + 0.5) / m.bins(), c, l);
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+  }
+  // Empty bin 0 of large/single still has mass: (0 + 0.5) / (15 + 2.5).
+  EXPECT_DOUBLE_EQ(m.probability(0.05, MotionClass::kLarge, PileLabel::kSingle), 0.5 / 17.5);
+  EXPECT_GT(m.ratio(0.95, MotionClass::kLarge), 1.0);
+  EXPECT_LT(m.ratio(0.1, MotionClass::kLarge), 1.0);
+}
+
+TEST(LikelihoodModel, BinsAndMotionClasses) {
+  const LikelihoodModel m = sampleModel();
+  EXPECT_EQ(m.bin(-1), 0);
+  EXPECT_EQ(m.bin(0.0), 0);
+  EXPECT_EQ(m.bin(0.2), 1);
+  EXPECT_EQ(m.bin(1.0), 4);
+  EXPECT_EQ(m.bin(7), 4);
+  EXPECT_EQ(m.classify(0.01, 2), MotionClass::kSmall);
+  EXPECT_EQ(m.classify(0.015, 2), MotionClass::kLarge);
+  EXPECT_EQ(m.classify(0.0, 10), MotionClass::kLarge);
+}
+
+TEST(LikelihoodModel, YamlRoundTripIsExact) {
+  const LikelihoodModel m = sampleModel();
+  const std::string text = m.toYaml("a test model\n\nsecond line");
+  EXPECT_EQ(text.rfind("# a test model\n#\n# second line\n", 0), 0u) << text;
+  const LikelihoodModel back = LikelihoodModel::fromYaml(text, "mem");
+  EXPECT_EQ(back.toYaml("a test model\n\nsecond line"), text);
+  EXPECT_EQ(back.bins(), 5);
+  EXPECT_EQ(back.smoothing, 0.5);
+  EXPECT_EQ(back.split_translation_m, 0.015);
+  EXPECT_EQ(back.counts(MotionClass::kLarge, PileLabel::kMultiple), (std::vector<double>{3, 6, 4, 2, 0.5}));
+  // Through a file as well.
+  const auto path = std::filesystem::temp_directory_path() / "singulate_likelihood_roundtrip.yaml";
+  m.save(path.string());
+  EXPECT_EQ(LikelihoodModel::load(path.string()).toYaml(), m.toYaml());
+  std::filesystem::remove(path);
+}
+
+TEST(LikelihoodModel, BadYamlNamesTheField) {
+  const std::string good = sampleModel().toYaml();
+  auto expectProblem = [](const std::string& text, const std::string& field) {
+    try {
+      LikelihoodModel::fromYaml(text, "model.yaml");
+      ADD_FAILURE() << "expected InputError for " << field;
+    } catch (const InputError& e) {
+      bool found = false;
+      for (const Problem& p : e.problems()) found |= p.field == field;
+      EXPECT_TRUE(found) << e.what();
+    }
+  };
+  expectProblem("score_bins: 3\n" + good.substr(good.find("smoothing")), "small_motion.single");
+  expectProblem(good + "extra: 1\n", "extra");
+  std::string negative = good;
+  negative.replace(negative.find("smoothing: 0.5"), 14, "smoothing: -1");
+  expectProblem(negative, "smoothing");
+  expectProblem("score_bins: 5\n", "large_motion.multiple");
+  EXPECT_THROW(LikelihoodModel::load("/nonexistent/model.yaml"), InputError);
+}
+
+TEST(LikelihoodModel, ShippedDefaultModelLoads) {
+  const LikelihoodModel m = LikelihoodModel::load(dataPath("assets/models/likelihood_default.yaml").string());
+  // Large motions with a high score favour a single item, low scores favour several.
+  EXPECT_GT(m.ratio(0.95, MotionClass::kLarge), 3.0);
+  EXPECT_LT(m.ratio(0.4, MotionClass::kLarge), 0.5);
+  // Small motions say little either way.
+  for (double s : {0.1, 0.5, 0.95}) {
+    EXPECT_GT(m.ratio(s, MotionClass::kSmall), 0.5);
+    EXPECT_LT(m.ratio(s, MotionClass::kSmall), 2.0);
+  }
+}
+
+TEST(LikelihoodModel, SetCountsChecksSize) {
+  LikelihoodModel m(4);
+  EXPECT_THROW(m.setCounts(MotionClass::kSmall, PileLabel::kSingle, {1, 2}), InputError);
+  EXPECT_THROW(m.setCounts(MotionClass::kSmall, PileLabel::kSingle, {1, 2, -1, 0}), InputError);
+  m.addExample(0.9, MotionClass::kSmall, PileLabel::kSingle);
+  EXPECT_EQ(m.counts(MotionClass::kSmall, PileLabel::kSingle), (std::vector<double>{0, 0, 0, 1}));
+  // An empty model gives no evidence.
+  EXPECT_DOUBLE_EQ(LikelihoodModel(4).ratio(0.3, MotionClass::kLarge), 1.0);
+}
+
+TEST(LikelihoodAccumulator, AccumulatesTheProductOfRatios) {
+  const LikelihoodModel m = sampleModel();
+  LikelihoodAccumulator acc;
+  EXPECT_EQ(acc.ratio(), 1.0);
+  double product = 1.0;
+  for (double s : {0.95, 0.85, 0.99, 0.7}) {
+    const double r = m.ratio(s, MotionClass::kLarge);
+    product *= r;
+    acc.add(r);
+  }
+  EXPECT_EQ(acc.numPushes(), 4);
+  EXPECT_NEAR(acc.ratio(), product, 1e-12 * product);
+  EXPECT_NEAR(acc.logRatio(), std::log(product), 1e-12);
+}
+
+TEST(LikelihoodAccumulator, ResetForgetsTheTarget) {
+  LikelihoodAccumulator acc;
+  acc.add(6.0);
+  acc.add(2.0);
+  acc.reset();
+  EXPECT_EQ(acc.ratio(), 1.0);
+  EXPECT_EQ(acc.numPushes(), 0);
+  acc.add(3.0);
+  EXPECT_DOUBLE_EQ(acc.ratio(), 3.0);
+}
+
+TEST(LikelihoodAccumulator, RejectsNonPositiveRatios) {
+  LikelihoodAccumulator acc;
+  EXPECT_THROW(acc.add(0.0), InputError);
+  EXPECT_THROW(acc.add(-1.0), InputError);
+  EXPECT_THROW(acc.add(std::nan("")), InputError);
+  EXPECT_EQ(acc.numPushes(), 0);
+}
+
+}  // namespace
+}  // namespace singulate::perception

@@ -1,0 +1,88 @@
+// Tests for perception/shape_registration: motions of untextured boxes from shape alone.
+#include "perception/shape_registration.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/perception/synthetic_scene.h"
+
+namespace singulate::perception {
+namespace {
+
+using testing::boxOnTable;
+using testing::movedBox;
+using testing::renderScene;
+
+SpatialUnit onlyUnit(const testing::SyntheticScene& scene) {
+  RandomGenerator rng(1);
+  const SegmentationResult r = segmentScene(renderScene(scene), SegmentationConfig{}, rng);
+  EXPECT_EQ(r.scene.units.size(), 1u);
+  return r.scene.units.at(0);
+}
+
+// Error of a motion against the truth for a box, modulo the box's 180-degree symmetry
+// about its vertical axis: distance of the predicted box centre, and yaw difference.
+void motionError(const Eigen::Isometry3d& motion, const testing::SyntheticBox& before,
+                 const testing::SyntheticBox& after, double* centre_m, double* yaw_deg) {
+  const Eigen::Isometry3d predicted = motion * before.X_BO;
+  *centre_m = (predicted.translation() - after.X_BO.translation()).norm();
+  const Eigen::Matrix3d d = after.X_BO.linear().transpose() * predicted.linear();
+  double yaw = std::abs(std::atan2(d(1, 0), d(0, 0))) * 180 / M_PI;
+  *yaw_deg = std::min(yaw, 180 - yaw);
+}
+
+TEST(ShapeRegistrationConfig, DefaultsValidate) {
+  Problems p;
+  ShapeRegistrationConfig{}.validate(&p, "f", "shape");
+  EXPECT_TRUE(p.empty());
+  ShapeRegistrationConfig bad;
+  bad.max_perturbation_deg = 120;
+  bad.validate(&p, "f", "shape");
+  ASSERT_EQ(p.list().size(), 1u);
+  EXPECT_EQ(p.list()[0].field, "shape.max_perturbation_deg");
+}
+
+TEST(ShapeRegistration, RecoversTheMotionOfAnUntexturedBox) {
+  testing::SyntheticBox box = boxOnTable(0.72, -0.02, 0.2, {0.10, 0.06, 0.05}, 1);
+  box.textured = false;
+  const testing::SyntheticBox after_box = movedBox(box, 0.04, 0.02, 15 * M_PI / 180);
+  testing::SyntheticScene before_scene, after_scene;
+  before_scene.boxes = {box};
+  after_scene.boxes = {after_box};
+  const SpatialUnit before = onlyUnit(before_scene), after = onlyUnit(after_scene);
+  const DenseChecker checker(before, after, DenseCheckConfig{});
+  RandomGenerator rng(2);
+  const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, rng);
+  ASSERT_FALSE(cands.empty());
+  EXPECT_EQ(cands[0].source, CandidateSource::kShape);
+  for (std::size_t i = 1; i < cands.size(); ++i) EXPECT_GE(cands[0].dense_score, cands[i].dense_score);
+  double centre = 0, yaw = 0;
+  motionError(cands[0].motion_B, box, after_box, &centre, &yaw);
+  // Observed 1.0 mm and 0.96 deg; tolerance 1 cm and 5 deg.
+  EXPECT_LT(centre, 0.01);
+  EXPECT_LT(yaw, 5.0);
+  EXPECT_GT(cands[0].dense_score, 0.8);
+}
+
+TEST(ShapeRegistration, SameSeedSameCandidates) {
+  testing::SyntheticBox box = boxOnTable(0.72, 0.0, 0.0, {0.08, 0.05, 0.05}, 1);
+  box.textured = false;
+  testing::SyntheticScene a, b;
+  a.boxes = {box};
+  b.boxes = {movedBox(box, 0.03, 0.0, 0.1)};
+  const SpatialUnit before = onlyUnit(a), after = onlyUnit(b);
+  const DenseChecker checker(before, after, DenseCheckConfig{});
+  RandomGenerator r1(5), r2(5);
+  const auto c1 = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, r1);
+  const auto c2 = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, r2);
+  ASSERT_EQ(c1.size(), c2.size());
+  for (std::size_t i = 0; i < c1.size(); ++i) EXPECT_EQ(c1[i].motion_B.matrix(), c2[i].motion_B.matrix());
+}
+
+TEST(ShapeRegistration, TooFewPointsGiveNoCandidate) {
+  const DenseChecker checker(SpatialUnit{}, SpatialUnit{}, DenseCheckConfig{});
+  RandomGenerator rng(1);
+  EXPECT_TRUE(shapeCandidates(SpatialUnit{}, SpatialUnit{}, checker, ShapeRegistrationConfig{}, rng).empty());
+}
+
+}  // namespace
+}  // namespace singulate::perception

@@ -1,0 +1,134 @@
+// Tests for perception/unit_matching: stationary units, single moved unit, topology changes.
+#include "perception/unit_matching.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/perception/synthetic_scene.h"
+
+namespace singulate::perception {
+namespace {
+
+using testing::boxOnTable;
+using testing::movedBox;
+using testing::renderScene;
+using testing::segmentOrDie;
+using testing::SyntheticScene;
+using testing::unitIdNear;
+
+SyntheticScene threeBoxes() {
+  SyntheticScene s;
+  s.boxes.push_back(boxOnTable(0.70, -0.15, 0.0, {0.08, 0.06, 0.05}, 1));
+  s.boxes.push_back(boxOnTable(0.72, 0.00, 0.3, {0.06, 0.06, 0.08}, 2));
+  s.boxes.push_back(boxOnTable(0.85, 0.15, -0.2, {0.10, 0.05, 0.04}, 3));
+  return s;
+}
+
+struct Pair {
+  Frame before_frame, after_frame;
+  SceneState before, after;
+};
+
+Pair render(const SyntheticScene& a, const SyntheticScene& b) {
+  Pair p{renderScene(a), renderScene(b), {}, {}};
+  p.before = segmentOrDie(p.before_frame);
+  p.after = segmentOrDie(p.after_frame);
+  return p;
+}
+
+TEST(UnitMatchingConfig, DefaultsValidate) {
+  Problems p;
+  UnitMatchingConfig{}.validate(&p, "f", "matching");
+  EXPECT_TRUE(p.empty());
+  UnitMatchingConfig bad;
+  bad.stationary_min_fraction = 1.5;
+  bad.validate(&p, "f", "matching");
+  ASSERT_EQ(p.list().size(), 1u);
+  EXPECT_EQ(p.list()[0].field, "matching.stationary_min_fraction");
+}
+
+TEST(UnitMatching, NothingMovedIsNoMotion) {
+  const Pair p = render(threeBoxes(), threeBoxes());
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, 1, UnitMatchingConfig{});
+  EXPECT_EQ(r.outcome, MatchOutcome::kNoMotion);
+  EXPECT_TRUE(r.moved_before_ids.empty());
+  EXPECT_TRUE(r.moved_after_ids.empty());
+  for (double f : r.before_unchanged_fraction) EXPECT_EQ(f, 1.0);
+}
+
+TEST(UnitMatching, OnlyTheTargetMoved) {
+  SyntheticScene after = threeBoxes();
+  after.boxes[1] = movedBox(after.boxes[1], 0.04, 0.0, 0.1);
+  const Pair p = render(threeBoxes(), after);
+  const int target = unitIdNear(p.before, 0.72, 0.0);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
+  EXPECT_EQ(r.moved_before_ids, std::vector<int>{target});
+  EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.76, 0.0));
+  // The other two units are stationary.
+  EXPECT_EQ(r.moved_after_ids.size(), 1u);
+}
+
+TEST(UnitMatching, SmallPushOfATexturedBoxIsNotStationary) {
+  // 1 cm: most top-face pixels still see the box at the same depth, but the texture moved.
+  SyntheticScene after = threeBoxes();
+  after.boxes[0] = movedBox(after.boxes[0], 0.01, 0.0, 0.0);
+  const Pair p = render(threeBoxes(), after);
+  const int target = unitIdNear(p.before, 0.70, -0.15);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
+}
+
+TEST(UnitMatching, TargetSplitIsATopologyChange) {
+  SyntheticScene before;
+  before.boxes.push_back(boxOnTable(0.75, -0.04, 0.0, {0.08, 0.08, 0.05}, 1));
+  before.boxes.push_back(boxOnTable(0.75, 0.04, 0.0, {0.08, 0.08, 0.05}, 2));
+  SyntheticScene after = before;
+  after.boxes[1] = movedBox(after.boxes[1], 0.0, 0.05, 0.0);
+  after.boxes[0] = movedBox(after.boxes[0], 0.01, -0.01, 0.0);
+  const Pair p = render(before, after);
+  ASSERT_EQ(p.before.units.size(), 1u);
+  ASSERT_EQ(p.after.units.size(), 2u);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, 1, UnitMatchingConfig{});
+  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(r.reason.find("split"), std::string::npos) << r.reason;
+}
+
+TEST(UnitMatching, AnotherUnitMovingIsATopologyChange) {
+  SyntheticScene after = threeBoxes();
+  after.boxes[0] = movedBox(after.boxes[0], 0.03, 0.0, 0.0);
+  after.boxes[2] = movedBox(after.boxes[2], 0.0, 0.03, 0.0);
+  const Pair p = render(threeBoxes(), after);
+  const int target = unitIdNear(p.before, 0.70, -0.15);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_EQ(r.moved_before_ids.size(), 2u);
+  // The target stationary while another unit moved is a topology change too.
+  const int still = unitIdNear(p.before, 0.72, 0.0);
+  const UnitMatchResult s = matchUnits(p.before_frame, p.before, p.after_frame, p.after, still, UnitMatchingConfig{});
+  EXPECT_EQ(s.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(s.reason.find("did not move"), std::string::npos) << s.reason;
+}
+
+TEST(UnitMatching, VanishedTargetIsATopologyChange) {
+  SyntheticScene after = threeBoxes();
+  after.boxes.erase(after.boxes.begin());
+  const Pair p = render(threeBoxes(), after);
+  const int target = unitIdNear(p.before, 0.70, -0.15);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(r.reason.find("vanished"), std::string::npos) << r.reason;
+}
+
+TEST(UnitMatching, UnknownTargetThrowsNamingValidIds) {
+  const Pair p = render(threeBoxes(), threeBoxes());
+  try {
+    matchUnits(p.before_frame, p.before, p.after_frame, p.after, 42, UnitMatchingConfig{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no unit with id 42"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[1, 2, 3]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace singulate::perception
