@@ -44,6 +44,9 @@ struct KinectNoiseConfig {
   // Axial noise (Nguyen et al. 2012), Gaussian along the optical axis:
   // sigma_z = axial_base_m + axial_quadratic_per_m (z - axial_offset_m)^2
   //           + axial_angle_m_sqrt_m / sqrt(z) * theta^2 / (pi/2 - theta)^2.
+  // sigma_z is the total spread of measured depth: the Gaussian added before
+  // quantisation has the variance sigma_z^2 - step^2 / 12 (the fit is of real,
+  // quantised data). theta comes from the ideal depth's local surface normal.
   double axial_base_m = 0.0012;          ///< metres
   double axial_quadratic_per_m = 0.0019; ///< metres per square metre
   double axial_offset_m = 0.4;           ///< metres

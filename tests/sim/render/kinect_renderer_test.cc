@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "common/yaml_fields.h"
 #include "frame/point_cloud.h"
 #include "sim/render/kinect_noise.h"
 #include "sim/render/render_test_scene.h"
@@ -101,6 +102,25 @@ TEST(KinectRenderer, RejectsBadConfigMeshesAndIds) {
   EXPECT_THROW(r.render(nan_pose), InputError);
   EXPECT_EQ(r.meshCount(), 1);
   EXPECT_EQ(r.instanceCount(), 1);
+}
+
+TEST(KinectRendererConfig, LoadsYamlAndRejectsUnknownKeys) {
+  const YAML::Node node = parseYaml("ambient: 0.5\nlight_direction_B: [0, 0, 1]\nshininess: 3\n", "render.yaml");
+  Problems p;
+  YamlFields fields(node, "render.yaml", "renderer", &p);
+  KinectRendererConfig c;
+  c.load(fields);
+  fields.finish();
+  EXPECT_EQ(c.ambient, 0.5);
+  EXPECT_EQ(c.light_direction_B, Eigen::Vector3d(0, 0, 1));
+  ASSERT_EQ(p.list().size(), 1u);
+  EXPECT_EQ(p.list()[0].field, "renderer.shininess");
+  KinectRendererConfig bad;
+  bad.light_direction_B.setZero();
+  bad.diffuse = 2;
+  Problems q;
+  bad.validate(&q, "render.yaml", "renderer");
+  EXPECT_EQ(q.list().size(), 2u);
 }
 
 TEST(KinectRenderer, ProjectionMapsPixelCentresToPinholeRays) {
