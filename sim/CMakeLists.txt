@@ -10,9 +10,13 @@ add_library(singulate_sim
   geometry/mesh.cc
   objects/item_type.cc
   robot/robot_model.cc
+  robot/arm_kinematics.cc
+  robot/manipulation_config.cc
   robot/robot_multibody.cc
+  robot/simulated_pr2.cc
   scenario/scenario.cc
   world/physics_config.cc
+  world/oracle.cc
   world/scene.cc
   world/scene_camera.cc
   world/world.cc

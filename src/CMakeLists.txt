@@ -18,3 +18,6 @@ target_include_directories(singulate_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 singulate_warnings(singulate_core)
 # Perception (issue 4) keeps its source list beside its code.
 include(${CMAKE_CURRENT_SOURCE_DIR}/perception/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/planning/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/decision/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/metrics/sources.cmake OPTIONAL)

@@ -22,4 +22,7 @@ singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/render/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/perception/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/planning/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/decision/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/metrics/tests.cmake OPTIONAL)

@@ -34,7 +34,7 @@ TriMesh visualMesh(const Geometry& g, const Eigen::Vector4d& rgba) {
 
 }  // namespace
 
-SceneCamera::SceneCamera(Scene& scene) : scene_(scene) {
+SceneCamera::SceneCamera(Scene& scene, std::uint16_t robot_label) : scene_(scene) {
   const ScenarioSpec& spec = scene.spec();
   renderer_ = std::make_unique<KinectRenderer>(spec.camera);
 
@@ -58,7 +58,7 @@ SceneCamera::SceneCamera(Scene& scene) : scene_(scene) {
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     for (const VisualGeometry& v : model.links()[l].visuals) {
       const int mesh = renderer_->addMesh(visualMesh(v.geometry, v.rgba));
-      robot_visuals_.push_back({renderer_->addInstance(mesh, 0), static_cast<int>(l), v.geometry.X_LG});
+      robot_visuals_.push_back({renderer_->addInstance(mesh, robot_label), static_cast<int>(l), v.geometry.X_LG});
     }
   }
   // Items: label = item id. Meshes are uploaded once per item type.

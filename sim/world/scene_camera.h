@@ -21,7 +21,9 @@ class SceneCamera {
   static constexpr const char* kOpticalFrame = "head_mount_kinect_rgb_optical_frame";
 
   /// Uploads the table, the floor, the robot's visual geometry and every item.
-  explicit SceneCamera(Scene& scene);
+  /// `robot_label` is the label of robot pixels: 0 (background) for frames the
+  /// core sees; tests use another value to find the robot in the image.
+  explicit SceneCamera(Scene& scene, std::uint16_t robot_label = 0);
 
   /// Renders the current world state with the scenario's noise model; all noise
   /// is drawn from `rng`.

@@ -26,7 +26,7 @@ enum class ClusteringMethod {
 
 /// Parameters of segmentScene(). Lengths in metres, base frame.
 struct SegmentationConfig {
-  Eigen::Vector3d workspace_min_B{0.35, -0.7, 0.65};  ///< crop box corner (must include the table top); x from the table edge keeps the tucked arm out
+  Eigen::Vector3d workspace_min_B{0.35, -0.38, 0.65};  ///< crop box corner (must include the table top); x from the table edge keeps the tucked arm out, y above -0.38 the arrangement area
   Eigen::Vector3d workspace_max_B{1.15, 0.5, 1.25};   ///< crop box corner (the default scenarios' table)
   double plane_distance_threshold = 0.008;  ///< RANSAC inlier distance to the table plane, m
   int plane_iterations = 100;               ///< RANSAC hypotheses for the table plane

@@ -1,0 +1,139 @@
+#include "sim/robot/arm_kinematics.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
+#include "common/error.h"
+
+namespace singulate::sim {
+namespace {
+
+KDL::Frame toKdl(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                    KDL::Vector(X.translation().x(), X.translation().y(), X.translation().z()));
+}
+
+Eigen::Isometry3d toEigen(const KDL::Frame& F) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = F.M(r, c);
+  X.translation() << F.p.x(), F.p.y(), F.p.z();
+  return X;
+}
+
+// Continuous joints get a finite range so the limited solver can handle them.
+constexpr double kContinuousRange = 2.0 * M_PI;
+
+}  // namespace
+
+struct ArmKinematics::Impl {
+  KDL::Chain chain;
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
+  std::unique_ptr<KDL::ChainIkSolverVel_pinv> ik_vel;
+  std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> ik;
+};
+
+ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link)
+    : impl_(std::make_unique<Impl>()) {
+  if (!model.hasLink(base_link) || !model.hasLink(tip_link)) {
+    throw InputError(model.name(), "chain", fmt::format("no link '{}' or '{}'", base_link, tip_link));
+  }
+  // Walk up from the tip to the base, then build the KDL segments base to tip.
+  std::vector<int> joints;
+  for (int link = model.linkIndex(tip_link); link != model.linkIndex(base_link);) {
+    const int j = model.links()[static_cast<std::size_t>(link)].parent_joint;
+    if (j < 0) throw InputError(model.name(), "chain", "'" + tip_link + "' is not below '" + base_link + "'");
+    joints.push_back(j);
+    link = model.joints()[static_cast<std::size_t>(j)].parent_link;
+  }
+  std::reverse(joints.begin(), joints.end());
+  std::vector<double> lower, upper;
+  for (int j : joints) {
+    const JointSpec& spec = model.joints()[static_cast<std::size_t>(j)];
+    const KDL::Frame X_PJ = toKdl(spec.X_PJ);
+    // KDL joints rotate about an axis through the joint origin, both in the parent frame.
+    const KDL::Vector axis_P = X_PJ.M * KDL::Vector(spec.axis_J.x(), spec.axis_J.y(), spec.axis_J.z());
+    KDL::Joint joint(spec.name, KDL::Joint::None);
+    if (spec.type == JointSpec::Type::kRevolute || spec.type == JointSpec::Type::kContinuous) {
+      joint = KDL::Joint(spec.name, X_PJ.p, axis_P, KDL::Joint::RotAxis);
+    } else if (spec.type == JointSpec::Type::kPrismatic) {
+      joint = KDL::Joint(spec.name, X_PJ.p, axis_P, KDL::Joint::TransAxis);
+    }
+    impl_->chain.addSegment(KDL::Segment(model.links()[static_cast<std::size_t>(spec.child_link)].name, joint, X_PJ));
+    if (spec.movable()) {
+      joint_names_.push_back(spec.name);
+      lower.push_back(spec.hasLimits() ? spec.lower : -kContinuousRange);
+      upper.push_back(spec.hasLimits() ? spec.upper : kContinuousRange);
+    }
+  }
+  lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
+  upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
+  KDL::JntArray q_min(lower.size()), q_max(upper.size());
+  for (std::size_t i = 0; i < lower.size(); ++i) {
+    q_min(i) = lower[i];
+    q_max(i) = upper[i];
+  }
+  impl_->fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(impl_->chain);
+  impl_->ik_vel = std::make_unique<KDL::ChainIkSolverVel_pinv>(impl_->chain);
+  impl_->ik = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(impl_->chain, q_min, q_max, *impl_->fk, *impl_->ik_vel,
+                                                            500, 1e-6);
+}
+
+ArmKinematics::~ArmKinematics() = default;
+
+Eigen::Isometry3d ArmKinematics::forward(const Eigen::VectorXd& q) const {
+  KDL::JntArray jq(static_cast<unsigned>(q.size()));
+  for (Eigen::Index i = 0; i < q.size(); ++i) jq(static_cast<unsigned>(i)) = q[i];
+  KDL::Frame F;
+  impl_->fk->JntToCart(jq, F);
+  return toEigen(F);
+}
+
+IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen::VectorXd& q_seed) const {
+  IkResult result;
+  if (q_seed.size() != dof()) {
+    result.reason = fmt::format("seed has {} joints, chain has {}", q_seed.size(), dof());
+    return result;
+  }
+  const KDL::Frame target = toKdl(X_base_tip);
+  // Seeds: the caller's, then mid-range and two fixed offsets, so results stay deterministic.
+  std::vector<Eigen::VectorXd> seeds = {q_seed.cwiseMax(lower_).cwiseMin(upper_), 0.5 * (lower_ + upper_)};
+  seeds.push_back(lower_ + 0.25 * (upper_ - lower_));
+  seeds.push_back(lower_ + 0.75 * (upper_ - lower_));
+  double best_error = std::numeric_limits<double>::infinity();
+  for (const Eigen::VectorXd& seed : seeds) {
+    KDL::JntArray q_in(static_cast<unsigned>(dof())), q_out(static_cast<unsigned>(dof()));
+    for (int i = 0; i < dof(); ++i) q_in(static_cast<unsigned>(i)) = seed[i];
+    impl_->ik->CartToJnt(q_in, target, q_out);
+    Eigen::VectorXd q(dof());
+    for (int i = 0; i < dof(); ++i) q[i] = q_out(static_cast<unsigned>(i));
+    const Eigen::Isometry3d X = forward(q);
+    const double dp = (X.translation() - X_base_tip.translation()).norm();
+    const double dr = Eigen::AngleAxisd(X.linear().transpose() * X_base_tip.linear()).angle();
+    const bool within = ((q.array() >= lower_.array() - 1e-9) && (q.array() <= upper_.array() + 1e-9)).all();
+    if (within && dp < 1e-3 && dr < 1e-2) {
+      result.ok = true;
+      result.q = q;
+      result.position_error_m = dp;
+      result.rotation_error_rad = dr;
+      return result;
+    }
+    if (dp + dr < best_error) {
+      best_error = dp + dr;
+      result.position_error_m = dp;
+      result.rotation_error_rad = dr;
+    }
+  }
+  result.reason = fmt::format("unreachable: best solution misses by {:.1f} mm and {:.2f} rad",
+                              1000 * result.position_error_m, result.rotation_error_rad);
+  return result;
+}
+
+}  // namespace singulate::sim

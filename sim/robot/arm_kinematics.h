@@ -1,0 +1,52 @@
+#pragma once
+// Kinematics of one serial chain of a RobotModel (e.g. torso_lift_link to
+// r_gripper_tool_frame), through Orocos KDL: forward kinematics and
+// joint-limited inverse kinematics. The chain is built from our urdfdom-backed
+// RobotModel, so no ROS kdl_parser is needed.
+//
+// Frames: poses are of the tip link in the chain's base link frame, metres.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/robot/robot_model.h"
+
+namespace singulate::sim {
+
+struct IkResult {
+  bool ok = false;
+  std::string reason;            ///< why it failed (unreachable, joint limits, no convergence)
+  Eigen::VectorXd q;             ///< joint positions (chain order), valid when ok
+  double position_error_m = 0.0;
+  double rotation_error_rad = 0.0;
+};
+
+class ArmKinematics {
+ public:
+  /// Throws InputError when the links are not connected by a chain in the model.
+  ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link);
+  ~ArmKinematics();
+
+  /// Movable joints of the chain, base to tip.
+  const std::vector<std::string>& jointNames() const { return joint_names_; }
+  const Eigen::VectorXd& lowerLimits() const { return lower_; }
+  const Eigen::VectorXd& upperLimits() const { return upper_; }
+  int dof() const { return static_cast<int>(joint_names_.size()); }
+
+  /// Tip pose in the base link frame.
+  Eigen::Isometry3d forward(const Eigen::VectorXd& q) const;
+  /// Joint positions within limits that put the tip at X_base_tip (1 mm, 0.01 rad),
+  /// starting from q_seed, then from a few fixed alternative seeds. Never throws
+  /// for an unreachable pose: the result says so.
+  IkResult inverse(const Eigen::Isometry3d& X_base_tip, const Eigen::VectorXd& q_seed) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> joint_names_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+}  // namespace singulate::sim

@@ -1,0 +1,68 @@
+#pragma once
+// The simulated PR2 behind the core's RobotInterface: its right arm executes
+// push and grasp plans in the Bullet world through KDL inverse kinematics and
+// the joint motors, its head Kinect observes, and every motion's duration
+// accrues on the robot clock (simulated seconds). Nothing here reports ground
+// truth; the oracle (sim/world/oracle.h) does that for metrics and tests.
+
+#include <memory>
+#include <vector>
+
+#include "common/random.h"
+#include "robot/robot_interface.h"
+#include "sim/robot/arm_kinematics.h"
+#include "sim/robot/manipulation_config.h"
+#include "sim/world/scene.h"
+#include "sim/world/scene_camera.h"
+
+namespace singulate::sim {
+
+class SimulatedPr2 : public RobotInterface {
+ public:
+  /// `noise_seed` seeds the Kinect noise of every observation.
+  SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::uint64_t noise_seed);
+  ~SimulatedPr2() override;
+
+  Frame observe() override;
+  ActionReport push(const PushPlan& plan) override;
+  GraspReport grasp(const GraspPlan& plan) override;
+  ActionReport place() override;
+  double clockSeconds() const override { return clock_s_; }
+  double maxGripperOpening() const override { return 0.09; }
+
+  /// The tool frame's pose in the base frame, from the simulated arm.
+  Eigen::Isometry3d toolPose() const;
+  /// Fingertip gap now (sum of the two finger joints), metres.
+  double fingertipGap() const;
+  /// Moves the arm to the retract pose, out of the camera's view of the table.
+  ActionReport retract();
+  /// Top-down tool orientation whose fingers close along `closing_yaw_rad`.
+  static Eigen::Matrix3d topDownRotation(double closing_yaw_rad);
+  /// Arrangement slots (x, y) in the order they are filled.
+  std::vector<Eigen::Vector2d> arrangementSlots() const;
+  int nextSlot() const { return next_slot_; }
+  SceneCamera& camera() { return *camera_; }
+  const ArmKinematics& kinematics() const { return *arm_; }
+
+ private:
+  // Motion primitives; each returns an empty string on success, else the reason.
+  std::string moveJoints(const Eigen::VectorXd& q_target);
+  std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed);
+  std::string moveAbove(const Eigen::Vector3d& p_B, double yaw, double height);
+  void setGripper(double gap, double effort);
+  void run(double seconds);
+  Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B
+
+  Scene& scene_;
+  ManipulationConfig config_;
+  std::unique_ptr<SceneCamera> camera_;
+  std::unique_ptr<ArmKinematics> arm_;
+  RandomGenerator noise_rng_;
+  Eigen::VectorXd q_cmd_;      ///< commanded arm joint positions (chain order)
+  Eigen::VectorXd q_retract_;  ///< the scenario's arm pose, out of view
+  Eigen::VectorXd velocity_limits_;
+  double clock_s_ = 0.0;
+  int next_slot_ = 0;
+};
+
+}  // namespace singulate::sim

@@ -1,0 +1,275 @@
+#include "decision/episode_config.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "common/paths.h"
+#include "common/yaml_fields.h"
+
+namespace singulate::decision {
+namespace {
+
+// Loads one nested config section and reports its unknown keys.
+template <typename Config>
+void loadSection(YamlFields& parent, const char* key, Config* config) {
+  YamlFields child = parent.child(key);
+  config->load(child);
+  child.finish();
+}
+
+// Loads a whole document (file or overrides) on top of *config; type problems go to *problems.
+void loadDocument(const YAML::Node& root, const std::string& source, InteractionConfig* config, Problems* problems) {
+  YamlFields y(root, source, "", problems);
+  config->load(y);
+  y.finish();
+}
+
+// Sets map[parts[i]][parts[i+1]]... = value, creating maps on the way. False when a
+// key on the way already holds a value or the leaf already holds a map. Nodes are passed by copy, which shares them
+// (yaml-cpp assignment of a Node variable would write through instead).
+bool insertOverride(YAML::Node map, const std::vector<std::string>& parts, std::size_t i, const YAML::Node& value) {
+  const YAML::Node& read_only = map;
+  const bool present = static_cast<bool>(read_only[parts[i]]);
+  if (i + 1 == parts.size()) {
+    if (present && read_only[parts[i]].IsMap()) return false;
+    map[parts[i]] = value;  // a repeated key: the last one wins, as usual on command lines
+    return true;
+  }
+  if (!present) {
+    map[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  } else if (!read_only[parts[i]].IsMap()) {
+    return false;
+  }
+  return insertOverride(map[parts[i]], parts, i + 1, value);
+}
+
+// {x, y, z} of a vector, for the dump.
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+const std::vector<std::string>& strategyNames() {
+  static const std::vector<std::string> names = {"grasp-only", "fixed", "adaptive"};
+  return names;
+}
+
+void InteractionConfig::load(YamlFields& y) {
+  y.read("strategy", &strategy);
+  y.read("pushes_before_grasp", &pushes_before_grasp);
+  y.read("ratio_threshold", &ratio_threshold);
+  y.read("min_pushes_adaptive", &min_pushes_adaptive);
+  y.read("max_pushes_per_target", &max_pushes_per_target);
+  y.read("max_actions", &max_actions);
+  y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
+  y.read("likelihood_model", &likelihood_model);
+  loadSection(y, "push_planner", &push);
+  loadSection(y, "grasp_planner", &grasp);
+  YamlFields p = y.child("perception");
+  loadSection(p, "segmentation", &perception.segmentation);
+  loadSection(p, "push_evaluation", &perception.push_evaluation);
+  p.finish();
+}
+
+void InteractionConfig::validate(Problems* p, const std::string& file) const {
+  const auto& names = strategyNames();
+  p->check(std::find(names.begin(), names.end(), strategy) != names.end(), file, "strategy",
+           fmt::format("expected 'grasp-only', 'fixed' or 'adaptive', got '{}'", strategy));
+  p->check(pushes_before_grasp >= 0, file, "pushes_before_grasp",
+           fmt::format("must not be negative, got {}", pushes_before_grasp));
+  p->check(std::isfinite(ratio_threshold) && ratio_threshold > 0, file, "ratio_threshold",
+           fmt::format("must be positive and finite, got {}", ratio_threshold));
+  p->check(min_pushes_adaptive >= 0, file, "min_pushes_adaptive",
+           fmt::format("must not be negative, got {}", min_pushes_adaptive));
+  if (p->check(max_pushes_per_target >= 1, file, "max_pushes_per_target",
+               fmt::format("must be at least 1, got {}", max_pushes_per_target))) {
+    // A target is reset after max_pushes_per_target + 1 pushes, before any later grasp:
+    // a strategy that needs more pushes than that would never grasp.
+    p->check(pushes_before_grasp <= max_pushes_per_target + 1, file, "pushes_before_grasp",
+             fmt::format("must be at most max_pushes_per_target + 1 = {} or the fixed strategy never grasps, got {}",
+                         max_pushes_per_target + 1, pushes_before_grasp));
+    p->check(min_pushes_adaptive <= max_pushes_per_target + 1, file, "min_pushes_adaptive",
+             fmt::format("must be at most max_pushes_per_target + 1 = {} or the adaptive strategy never grasps, got {}",
+                         max_pushes_per_target + 1, min_pushes_adaptive));
+  }
+  p->check(max_actions >= 1, file, "max_actions", fmt::format("must be at least 1, got {}", max_actions));
+  p->check(std::isfinite(perception_time_per_observation_s) && perception_time_per_observation_s >= 0, file,
+           "perception_time_per_observation_s",
+           fmt::format("must be finite and not negative, got {}", perception_time_per_observation_s));
+  p->check(!likelihood_model.empty(), file, "likelihood_model", "must name a likelihood model file, got ''");
+  push.validate(p, file, "push_planner");
+  grasp.validate(p, file, "grasp_planner");
+  perception.segmentation.validate(p, file, "perception.segmentation");
+  perception.push_evaluation.validate(p, file, "perception.push_evaluation");
+}
+
+void applyOverrides(InteractionConfig* config, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return;
+  const std::string cli = "<cli>";
+  Problems problems;
+  // Build one YAML map {a: {b: value}} from "a.b=value" strings.
+  YAML::Node root(YAML::NodeType::Map);
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      problems.add(cli, o, "expected an override of the form dotted.key=value");
+      continue;
+    }
+    const std::string key = o.substr(0, eq);
+    const std::string value = o.substr(eq + 1);
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = key.find('.', start);
+      parts.push_back(key.substr(start, dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    if (std::any_of(parts.begin(), parts.end(), [](const std::string& s) { return s.empty(); })) {
+      problems.add(cli, key, "empty component in the dotted key");
+      continue;
+    }
+    if (value.empty()) {
+      problems.add(cli, key, "empty value");
+      continue;
+    }
+    YAML::Node value_node;
+    try {
+      value_node = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      problems.add(cli, key, fmt::format("malformed value '{}': {}", value, e.msg));
+      continue;
+    }
+    if (!insertOverride(root, parts, 0, value_node)) {
+      problems.add(cli, key, "conflicts with another override of the same or a parent key");
+    }
+  }
+  problems.throwIfAny();
+  // Load on top of the current values, then validate the whole result; *config
+  // changes only when everything is fine.
+  InteractionConfig result = *config;
+  loadDocument(root, cli, &result, &problems);
+  problems.throwIfAny();
+  result.validate(&problems, cli);
+  problems.throwIfAny();
+  *config = std::move(result);
+}
+
+InteractionConfig parseInteractionConfig(const std::string& text, const std::string& source,
+                                         const std::vector<std::string>& overrides) {
+  const YAML::Node root = parseYaml(text, source);
+  Problems problems;
+  InteractionConfig config;
+  loadDocument(root, source, &config, &problems);
+  problems.throwIfAny();  // type problems first: validating half-read values would only add noise
+  config.validate(&problems, source);
+  problems.throwIfAny();
+  applyOverrides(&config, overrides);
+  return config;
+}
+
+InteractionConfig loadInteractionConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) {
+    InteractionConfig config;
+    Problems problems;
+    config.validate(&problems, "<defaults>");
+    problems.throwIfAny();
+    applyOverrides(&config, overrides);
+    return config;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open interaction config file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parseInteractionConfig(text, path, overrides);
+}
+
+std::filesystem::path likelihoodModelPath(const InteractionConfig& config) { return dataPath(config.likelihood_model); }
+
+nlohmann::ordered_json toJson(const InteractionConfig& c) {
+  nlohmann::ordered_json j;
+  j["strategy"] = c.strategy;
+  j["pushes_before_grasp"] = c.pushes_before_grasp;
+  j["ratio_threshold"] = c.ratio_threshold;
+  j["min_pushes_adaptive"] = c.min_pushes_adaptive;
+  j["max_pushes_per_target"] = c.max_pushes_per_target;
+  j["max_actions"] = c.max_actions;
+  j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
+  j["likelihood_model"] = c.likelihood_model;
+
+  const planning::PushPlannerConfig& pp = c.push;
+  j["push_planner"] = {
+      {"boundary_samples", pp.boundary_samples},   {"max_push_length_m", pp.max_push_length_m},
+      {"min_push_length_m", pp.min_push_length_m}, {"push_height_fraction", pp.push_height_fraction},
+      {"min_push_height_m", pp.min_push_height_m}, {"gripper_clearance_m", pp.gripper_clearance_m},
+      {"start_offset_m", pp.start_offset_m},       {"clearance_horizon_m", pp.clearance_horizon_m},
+      {"backward_weight", pp.backward_weight},     {"repeat_penalty_angle_deg", pp.repeat_penalty_angle_deg},
+      {"repeat_penalty_m", pp.repeat_penalty_m}};
+  const planning::GraspPlannerConfig& gp = c.grasp;
+  j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
+                        {"grasp_depth_fraction", gp.grasp_depth_fraction},
+                        {"min_grasp_height_m", gp.min_grasp_height_m},
+                        {"max_grasp_height_m", gp.max_grasp_height_m}};
+
+  const perception::SegmentationConfig& s = c.perception.segmentation;
+  nlohmann::ordered_json seg = {{"workspace_min_B", vec(s.workspace_min_B)},
+                                {"workspace_max_B", vec(s.workspace_max_B)},
+                                {"plane_distance_threshold", s.plane_distance_threshold},
+                                {"plane_iterations", s.plane_iterations},
+                                {"plane_sample_points", s.plane_sample_points},
+                                {"plane_max_tilt_deg", s.plane_max_tilt_deg},
+                                {"plane_min_inlier_fraction", s.plane_min_inlier_fraction},
+                                {"min_height_above_plane", s.min_height_above_plane},
+                                {"cluster_tolerance", s.cluster_tolerance},
+                                {"min_cluster_points", s.min_cluster_points},
+                                {"max_cluster_points", s.max_cluster_points},
+                                {"clustering", perception::toString(s.clustering)}};
+  const perception::PushEvaluationConfig& e = c.perception.push_evaluation;
+  nlohmann::ordered_json ev;
+  ev["matching"] = {{"stationary_distance", e.matching.stationary_distance},
+                    {"stationary_color_distance", e.matching.stationary_color_distance},
+                    {"stationary_window_px", e.matching.stationary_window_px},
+                    {"stationary_min_fraction", e.matching.stationary_min_fraction},
+                    {"max_match_distance", e.matching.max_match_distance}};
+  ev["sparse"] = {{"max_corners", e.sparse.max_corners},
+                  {"quality_level", e.sparse.quality_level},
+                  {"min_corner_distance_px", e.sparse.min_corner_distance_px},
+                  {"harris_block_size", e.sparse.harris_block_size},
+                  {"harris_k", e.sparse.harris_k},
+                  {"mask_erosion_px", e.sparse.mask_erosion_px},
+                  {"lk_window_px", e.sparse.lk_window_px},
+                  {"lk_pyramid_levels", e.sparse.lk_pyramid_levels},
+                  {"lk_max_iterations", e.sparse.lk_max_iterations},
+                  {"lk_epsilon", e.sparse.lk_epsilon},
+                  {"forward_backward_max_px", e.sparse.forward_backward_max_px}};
+  ev["ransac"] = {{"max_candidates", e.ransac.max_candidates},
+                  {"iterations", e.ransac.iterations},
+                  {"inlier_threshold", e.ransac.inlier_threshold},
+                  {"min_inliers", e.ransac.min_inliers},
+                  {"min_sample_spread", e.ransac.min_sample_spread}};
+  ev["dense"] = {{"match_radius", e.dense.match_radius}, {"color_threshold", e.dense.color_threshold}};
+  ev["shape"] = {{"num_perturbations", e.shape.num_perturbations},
+                 {"max_perturbation_deg", e.shape.max_perturbation_deg},
+                 {"refine_iterations", e.shape.refine_iterations},
+                 {"max_candidates", e.shape.max_candidates}};
+  ev["registration"] = perception::toString(e.registration);
+  ev["min_sparse_pairs"] = e.min_sparse_pairs;
+  ev["refine_iterations"] = e.refine_iterations;
+  j["perception"] = {{"segmentation", seg}, {"push_evaluation", ev}};
+  return j;
+}
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string configHash(const InteractionConfig& config) {
+  return fmt::format("{:016x}", fnv1a64(toJson(config).dump()));
+}
+
+}  // namespace singulate::decision

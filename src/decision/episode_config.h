@@ -1,0 +1,100 @@
+#pragma once
+// Parameters of one pile-interaction episode (paper Sec. IV, VI-A), all in one
+// YAML file. Missing keys keep the defaults below; unknown keys are errors.
+//
+//   strategy: adaptive              # grasp-only | fixed | adaptive
+//   pushes_before_grasp: 2          # fixed: K
+//   ratio_threshold: 6.0            # adaptive: r
+//   min_pushes_adaptive: 2
+//   max_pushes_per_target: 10
+//   max_actions: 400
+//   perception_time_per_observation_s: 2.0
+//   likelihood_model: assets/models/likelihood_default.yaml
+//   push_planner: {...}             # planning::PushPlannerConfig
+//   grasp_planner: {...}            # planning::GraspPlannerConfig
+//   perception:
+//     segmentation: {...}           # perception::SegmentationConfig
+//     push_evaluation: {...}        # perception::PushEvaluationConfig
+//
+// Command-line overrides are "dotted.key=value" strings (e.g. "strategy=fixed",
+// "perception.segmentation.cluster_tolerance=0.012") loaded on top of the file.
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "perception/perception_config.h"
+#include "planning/grasp_planner.h"
+#include "planning/push_planner.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::decision {
+
+struct InteractionConfig {
+  /// "grasp-only", "fixed" or "adaptive" (paper Sec. VI-A strategies 1-3).
+  std::string strategy = "adaptive";
+  /// Fixed strategy: pushes on a new target before its first grasp (K; the paper's
+  /// main runs use 2, its Sec. VI-C follow-up 5).
+  int pushes_before_grasp = 2;
+  /// Adaptive strategy: grasp when the accumulated likelihood ratio is at least this (r).
+  double ratio_threshold = 6.0;
+  /// Adaptive strategy: pushes on a target before a grasp is considered at all.
+  int min_pushes_adaptive = 2;
+  /// All strategies: ContinueTestingLastTarget is false once the target has had more
+  /// than this many pushes (the target is reset; paper: "more than 10 pushes").
+  int max_pushes_per_target = 10;
+  /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
+  int max_actions = 400;
+  /// Perception time charged per observation for the Table II time column, seconds.
+  /// The simulator's perception runs in wall time unrelated to a robot, so it is not
+  /// measured; 2 s is an assumption of the order of the paper's 2013 pipeline (Kinect
+  /// capture, PCL segmentation, optical flow, dense check on the PR2's computer).
+  double perception_time_per_observation_s = 2.0;
+  /// Likelihood model file. A relative path resolves against the data directory
+  /// (singulate::dataPath), like the shipped default. Wins over perception.likelihood_model,
+  /// which this file does not accept.
+  std::string likelihood_model = "assets/models/likelihood_default.yaml";
+  planning::PushPlannerConfig push;    ///< YAML key push_planner
+  planning::GraspPlannerConfig grasp;  ///< YAML key grasp_planner
+  /// YAML key perception: segmentation and push_evaluation (likelihood_model is ignored here).
+  perception::PerceptionConfig perception;
+
+  /// Reads the fields present (unknown keys are reported by fields.finish()).
+  void load(YamlFields& fields);
+  /// Appends a problem for each invalid field, naming it.
+  void validate(Problems* problems, const std::string& file) const;
+};
+
+/// The strategy names makeStrategy accepts, in the paper's order.
+const std::vector<std::string>& strategyNames();
+
+/// Parses and validates a config from YAML text (`source` names it in errors), then
+/// applies `overrides` ("dotted.key=value", errors name "<cli>"). Throws InputError.
+InteractionConfig parseInteractionConfig(const std::string& text, const std::string& source,
+                                         const std::vector<std::string>& overrides = {});
+/// Loads a config file; an empty path means all defaults. Overrides as above.
+InteractionConfig loadInteractionConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Applies "dotted.key=value" overrides to a config and validates the result.
+/// Throws InputError naming "<cli>" and the key for a malformed override, an unknown
+/// key or a bad value; *config is unchanged then.
+void applyOverrides(InteractionConfig* config, const std::vector<std::string>& overrides);
+
+/// The likelihood model path to load: dataPath(config.likelihood_model).
+std::filesystem::path likelihoodModelPath(const InteractionConfig& config);
+
+/// Every effective field, nested like the YAML, keys in declaration order (a canonical dump).
+nlohmann::ordered_json toJson(const InteractionConfig& config);
+/// FNV-1a 64 of toJson(config).dump(), as 16 lowercase hex digits. Equal configs give
+/// equal hashes on every platform; a field added to a nested config later changes
+/// the hash only once it is added to toJson().
+std::string configHash(const InteractionConfig& config);
+/// FNV-1a 64 of a byte string.
+std::uint64_t fnv1a64(const std::string& bytes);
+
+}  // namespace singulate::decision

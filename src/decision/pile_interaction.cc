@@ -1,0 +1,346 @@
+#include "decision/pile_interaction.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include "perception/push_evaluation.h"
+#include "perception/unit_matching.h"
+#include "planning/grasp_planner.h"
+#include "planning/push_planner.h"
+
+namespace singulate::decision {
+namespace {
+
+// The unit of `after` sharing the most pixels with `target` (both scenes from the same
+// camera); 0 when none shares any. Used when nothing moved, where ids may be renumbered.
+int largestOverlap(const perception::SpatialUnit& target, const perception::SceneState& after) {
+  int best = 0;
+  std::size_t best_overlap = 0;
+  for (const perception::SpatialUnit& u : after.units) {
+    std::vector<int> common;
+    std::set_intersection(target.pixel_indices.begin(), target.pixel_indices.end(), u.pixel_indices.begin(),
+                          u.pixel_indices.end(), std::back_inserter(common));
+    if (common.size() > best_overlap) {
+      best_overlap = common.size();
+      best = u.id;
+    }
+  }
+  return best;
+}
+
+// Fills fate fields for "nothing moved": the target is the unit at its old pixels.
+void keepByOverlap(const perception::SpatialUnit& target, const perception::SceneState& after, ActionRecord* rec,
+                   const std::string& why) {
+  const int id = largestOverlap(target, after);
+  if (id == 0) {
+    rec->target_fate = TargetFate::kVanished;
+    rec->fate_reason = why + "; no unit covers the target's pixels any more";
+  } else {
+    rec->target_fate = TargetFate::kKept;
+    rec->target_after_id = id;
+    rec->fate_reason = why + "; the target is the unit at its old pixels";
+  }
+}
+
+}  // namespace
+
+PileInteraction::PileInteraction(const InteractionConfig& config, const Strategy& strategy,
+                                 const perception::LikelihoodModel& model, RobotInterface& robot, RandomGenerator& rng,
+                                 EpisodeObserver* observer)
+    : config_(config), strategy_(strategy), model_(model), robot_(robot), rng_(rng), observer_(observer) {
+  Problems problems;
+  config_.validate(&problems, "<interaction config>");
+  problems.throwIfAny();
+}
+
+bool PileInteraction::observe(Frame* frame, perception::SegmentationResult* segmentation) {
+  *frame = robot_.observe();
+  *segmentation = perception::segmentScene(*frame, config_.perception.segmentation, rng_);
+  const int index = observations_++;
+  if (observer_) observer_->onObservation(index, *frame, *segmentation);
+  if (segmentation->status != perception::SegmentationStatus::kOk) {
+    failed_ = true;
+    failure_reason_ =
+        fmt::format("observation {}: {}: {}", index, perception::toString(segmentation->status), segmentation->reason);
+    return false;
+  }
+  return true;
+}
+
+bool PileInteraction::getCurrentState() {
+  perception::SegmentationResult segmentation;
+  if (!observe(&frame_, &segmentation)) return false;
+  scene_ = std::move(segmentation.scene);
+  return true;
+}
+
+bool PileInteraction::taskIncomplete() const {
+  // The arrangement task ends when no spatial unit remains on the table (Sec. IV);
+  // the action cap and a perception failure end it early.
+  return !failed_ && !scene_.units.empty() && history_.numActions() < config_.max_actions;
+}
+
+bool PileInteraction::continueTestingLastTarget() const {
+  const TargetState& t = history_.target;
+  return strategy_.continuesTesting() && t.unit_id != 0 && t.pushes_on_target <= config_.max_pushes_per_target &&
+         scene_.find(t.unit_id) != nullptr;
+}
+
+int PileInteraction::highestUtilityTarget() const {
+  // The smallest unit by footprint area is the likeliest single item.
+  const perception::SpatialUnit* best = nullptr;
+  for (const perception::SpatialUnit& u : scene_.units) {
+    if (!best || u.footprint_area_m2 < best->footprint_area_m2 ||
+        (u.footprint_area_m2 == best->footprint_area_m2 &&
+         (u.size() < best->size() || (u.size() == best->size() && u.id < best->id)))) {
+      best = &u;
+    }
+  }
+  return best ? best->id : 0;
+}
+
+int PileInteraction::selectTarget() {
+  if (continueTestingLastTarget()) {
+    selection_ = "continue";
+    return history_.target.unit_id;
+  }
+  // Say why the last target, if any, is dropped.
+  if (history_.target.unit_id != 0) {
+    if (!strategy_.continuesTesting()) {
+      history_.reset_reason = "the strategy always selects the smallest unit";
+    } else if (history_.target.pushes_on_target > config_.max_pushes_per_target) {
+      history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
+    } else {
+      history_.reset_reason = "the target is not in the scene";
+    }
+  }
+  // A new target: fresh counters and evidence.
+  history_.target = TargetState{};
+  history_.target.unit_id = highestUtilityTarget();
+  accumulator_.reset();
+  avoid_directions_B_.clear();
+  selection_ = "highest_utility";
+  return history_.target.unit_id;
+}
+
+ActionKind PileInteraction::selectAction() const {
+  return strategy_.confidentOfSingulation(history_.target) ? ActionKind::kGrasp : ActionKind::kPush;
+}
+
+bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
+  const perception::SpatialUnit& target = perception::requireUnit(scene_, target_id);
+  ActionRecord rec;
+  rec.step = history_.numActions();
+  rec.kind = action;
+  rec.selection = selection_;
+  rec.reason = action == ActionKind::kGrasp ? "confident" : "testing";
+  rec.target_unit_id = target_id;
+  rec.target_points = target.size();
+  rec.target_footprint_area_m2 = target.footprint_area_m2;
+  rec.target_centroid_B = target.centroid_B;
+  rec.observation_before = observations_ - 1;
+
+  // Plan the push; with no feasible push there is nothing left to test with, so the
+  // complete action is tried instead (it perturbs the unit too, as in grasp-only).
+  if (action == ActionKind::kPush) {
+    planning::PushPlanResult plan = planning::planPush(scene_, target_id, config_.push, avoid_directions_B_);
+    if (plan.status == planning::PlanStatus::kOk) {
+      rec.push_plan = plan.plan;
+    } else {
+      rec.kind = ActionKind::kGrasp;
+      rec.reason = "no feasible push (" + plan.reason + "), grasping instead";
+    }
+  }
+
+  Frame frame_after;
+  perception::SegmentationResult after;
+  if (rec.kind == ActionKind::kPush) {
+    // Push, look again, and evaluate the push on the two frames.
+    if (observer_) observer_->onActionPlanned(rec);
+    rec.robot_report = robot_.push(*rec.push_plan);
+    const bool ok = observe(&frame_after, &after);
+    rec.observation_after = observations_ - 1;
+    if (!ok) {
+      rec.target_fate = TargetFate::kVanished;
+      rec.fate_reason = failure_reason_;
+      updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
+      return false;
+    }
+    rec.push_evaluation = perception::evaluatePush(frame_, scene_, frame_after, after.scene, target_id,
+                                                   config_.perception.push_evaluation, model_, rng_);
+    const perception::PushEvaluation& e = *rec.push_evaluation;
+    rec.push_ratio = e.likelihood_ratio;
+    switch (e.outcome) {
+      case perception::PushOutcome::kTopologyChange:
+        rec.target_fate = TargetFate::kTopologyChange;
+        rec.fate_reason = e.topology_reason.empty() ? e.reason : e.topology_reason;
+        break;
+      case perception::PushOutcome::kEvaluated:
+      case perception::PushOutcome::kNoTransform:
+        rec.target_fate = TargetFate::kKept;
+        rec.target_after_id = e.target_after_id;
+        rec.fate_reason = e.reason;
+        break;
+      case perception::PushOutcome::kNoMotion:
+        keepByOverlap(target, after.scene, &rec, "the push moved nothing");
+        break;
+    }
+  } else {
+    // Grasp; whatever the hand holds is counted and placed in the arrangement area.
+    rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
+    if (observer_) observer_->onActionPlanned(rec);
+    const GraspReport report = robot_.grasp(*rec.grasp_plan);
+    rec.grasp_report = report;
+    rec.robot_report = report;
+    rec.counted = report.holding;
+    if (report.holding) rec.place_report = robot_.place();
+    const bool ok = observe(&frame_after, &after);
+    rec.observation_after = observations_ - 1;
+    if (!ok) {
+      rec.target_fate = rec.counted ? TargetFate::kRemoved : TargetFate::kVanished;
+      rec.fate_reason = failure_reason_;
+      updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
+      return false;
+    }
+    if (rec.counted) {
+      rec.target_fate = TargetFate::kRemoved;
+      rec.fate_reason = "grasped and counted";
+    } else {
+      // An empty grasp may still have disturbed the pile: match the target as after a push.
+      const perception::UnitMatchResult m = perception::matchUnits(frame_, scene_, frame_after, after.scene, target_id,
+                                                                   config_.perception.push_evaluation.matching);
+      switch (m.outcome) {
+        case perception::MatchOutcome::kTopologyChange:
+          rec.target_fate = TargetFate::kTopologyChange;
+          rec.fate_reason = "empty grasp; " + m.reason;
+          break;
+        case perception::MatchOutcome::kSingleMoved:
+          rec.target_fate = TargetFate::kKept;
+          rec.target_after_id = m.target_after_id;
+          rec.fate_reason = "empty grasp; " + m.reason;
+          break;
+        case perception::MatchOutcome::kNoMotion:
+          keepByOverlap(target, after.scene, &rec, "empty grasp moved nothing");
+          break;
+      }
+    }
+  }
+  updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
+  return true;
+}
+
+void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perception::SceneState scene_after) {
+  TargetState& t = history_.target;
+  // Counters and evidence of the target.
+  if (rec.kind == ActionKind::kPush) {
+    ++t.pushes_on_target;
+    ++t.pushes_since_last_grasp;
+    if (rec.push_evaluation) {
+      perception::accumulate(*rec.push_evaluation, &accumulator_);
+      if (rec.push_evaluation->likelihood_ratio) ++t.evaluated_pushes;
+    }
+    // Steer the next push on this target away from a direction that did nothing.
+    const bool moved_nothing =
+        rec.robot_report.status == ActionStatus::kFailed ||
+        (rec.push_evaluation && rec.push_evaluation->outcome == perception::PushOutcome::kNoMotion);
+    if (moved_nothing) avoid_directions_B_.push_back(rec.push_plan->direction_B);
+  } else {
+    ++t.grasps_on_target;
+    t.pushes_since_last_grasp = 0;
+  }
+  t.last_action = rec.kind;
+  t.log_ratio = accumulator_.logRatio();
+  t.ratio = std::exp(t.log_ratio);
+
+  // The target is followed into the new scene, or reset.
+  if (rec.target_fate == TargetFate::kKept) {
+    t.unit_id = rec.target_after_id;
+    history_.reset_reason.clear();
+  } else {
+    history_.reset_reason = toString(rec.target_fate) + ": " + rec.fate_reason;
+    t = TargetState{};
+    accumulator_.reset();
+    avoid_directions_B_.clear();
+  }
+  rec.target_after = t;
+  rec.robot_clock_s = robot_.clockSeconds() - clock_start_s_;
+
+  // The new scene state replaces the old one.
+  frame_ = std::move(frame_after);
+  scene_ = std::move(scene_after);
+  history_.records.push_back(std::move(rec));
+  if (observer_) observer_->onAction(history_.records.back());
+}
+
+EpisodeResult PileInteraction::run() {
+  clock_start_s_ = robot_.clockSeconds();
+  // Fig. 3: initial state, then target, action, evaluation, update until done.
+  if (getCurrentState()) {
+    while (taskIncomplete()) {
+      const int target = selectTarget();
+      const ActionKind action = selectAction();
+      if (!evaluateAction(target, action)) break;
+    }
+  }
+
+  EpisodeResult r;
+  r.actions = history_.records;
+  for (const ActionRecord& a : r.actions) {
+    const bool done = a.robot_report.status == ActionStatus::kDone;
+    if (!done) ++r.failed_actions;
+    if (a.kind == ActionKind::kPush && done) ++r.pushes;
+    if (a.kind == ActionKind::kGrasp && done) ++r.grasp_attempts;
+    if (a.counted) ++r.items_counted;
+  }
+  r.observations = observations_;
+  r.units_remaining = static_cast<int>(scene_.units.size());
+  r.robot_clock_s = robot_.clockSeconds() - clock_start_s_;
+  r.perception_time_s = observations_ * config_.perception_time_per_observation_s;
+  r.robot_time_s = r.robot_clock_s + r.perception_time_s;
+  if (failed_) {
+    r.status = EpisodeStatus::kFailed;
+    r.reason = failure_reason_;
+  } else if (scene_.units.empty()) {
+    r.status = EpisodeStatus::kComplete;
+    r.reason = fmt::format("no spatial units remain after {} actions", r.actions.size());
+  } else {
+    r.status = EpisodeStatus::kIncomplete;
+    r.reason =
+        fmt::format("action cap of {} reached with {} units on the table", config_.max_actions, r.units_remaining);
+  }
+  return r;
+}
+
+std::string toString(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::kComplete:
+      return "complete";
+    case EpisodeStatus::kIncomplete:
+      return "incomplete";
+    case EpisodeStatus::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+nlohmann::ordered_json toJson(const EpisodeResult& r) {
+  nlohmann::ordered_json j;
+  j["status"] = toString(r.status);
+  j["reason"] = r.reason;
+  j["actions"] = r.actions.size();
+  j["items_counted"] = r.items_counted;
+  j["pushes"] = r.pushes;
+  j["grasp_attempts"] = r.grasp_attempts;
+  j["failed_actions"] = r.failed_actions;
+  j["observations"] = r.observations;
+  j["units_remaining"] = r.units_remaining;
+  j["robot_clock_s"] = r.robot_clock_s;
+  j["perception_time_s"] = r.perception_time_s;
+  j["robot_time_s"] = r.robot_time_s;
+  return j;
+}
+
+}  // namespace singulate::decision

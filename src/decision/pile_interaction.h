@@ -1,0 +1,125 @@
+#pragma once
+// The pile interaction loop of the paper's Fig. 3 for the arrangement task (Sec. IV):
+//
+//   SceneState = GetCurrentState()
+//   while TaskIncomplete(SceneState, ActionHistory):
+//     Target = SelectTarget(SceneState, ActionHistory)   // ContinueTestingLastTarget ? LastTarget
+//                                                         //   : HighestUtilityTarget (smallest footprint)
+//     Action = SelectAction(Target, ...)                  // ConfidentOfSingulation ? grasp : push
+//     Result = EvaluateAction(Target, Action)             // executes it, observes, segments, matches
+//     SceneState, ActionHistory = UpdateState(...)
+//
+// The core sees only the robot interface (frames, plans, reports); ground truth
+// reaches the simulator's runner through the EpisodeObserver, never the decisions.
+// Frames: base frame B, metres.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/random.h"
+#include "decision/action_history.h"
+#include "decision/episode_config.h"
+#include "decision/strategy.h"
+#include "perception/likelihood_model.h"
+#include "perception/segmentation.h"
+#include "robot/robot_interface.h"
+
+namespace singulate::decision {
+
+enum class EpisodeStatus {
+  kComplete,    ///< no spatial unit is left on the table
+  kIncomplete,  ///< the action cap was reached with units left
+  kFailed,      ///< perception could not go on (no table plane); reason says why
+};
+
+/// Summary and full history of one episode.
+struct EpisodeResult {
+  EpisodeStatus status = EpisodeStatus::kComplete;
+  std::string reason;                 ///< a sentence for every status
+  std::vector<ActionRecord> actions;  ///< every action, in order
+  int items_counted = 0;              ///< grasps after which the robot was holding something
+  int pushes = 0;                     ///< push actions the robot executed (report kDone)
+  int grasp_attempts = 0;             ///< grasp actions the robot executed (report kDone)
+  int failed_actions = 0;             ///< actions the robot reported as not executed (kFailed)
+  int observations = 0;               ///< frames observed, the initial one included
+  int units_remaining = 0;            ///< spatial units in the last scene
+  double robot_clock_s = 0.0;         ///< robot motion time of the episode, s
+  double perception_time_s = 0.0;     ///< observations * perception_time_per_observation_s
+  double robot_time_s = 0.0;          ///< robot_clock_s + perception_time_s (Table II's time)
+};
+
+/// Hooks for the runner (episode log, ground-truth labelling). Every callback has an
+/// empty default; none may change the episode.
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  /// After each observation is segmented; index 0 is the initial one, action i's is i + 1.
+  virtual void onObservation(int /*index*/, const Frame& /*frame*/,
+                             const perception::SegmentationResult& /*segmentation*/) {}
+  /// Just before the robot executes an action: target and plan are filled in.
+  virtual void onActionPlanned(const ActionRecord& /*record*/) {}
+  /// After the action, its observation and UpdateState: the record is final.
+  virtual void onAction(const ActionRecord& /*record*/) {}
+};
+
+class PileInteraction {
+ public:
+  /// All references must outlive the object. Throws InputError for an invalid config.
+  PileInteraction(const InteractionConfig& config, const Strategy& strategy, const perception::LikelihoodModel& model,
+                  RobotInterface& robot, RandomGenerator& rng, EpisodeObserver* observer = nullptr);
+
+  /// Runs one episode from the robot's current state to the end. Call once.
+  /// Robot and perception input errors (InputError, SimulationError) propagate.
+  EpisodeResult run();
+
+  // The named steps of Fig. 3, public so that tests can check them one by one.
+  /// Observes and segments the scene (GetCurrentState). False when segmentation failed.
+  bool getCurrentState();
+  /// Units remain, the action cap is not reached and perception has not failed.
+  bool taskIncomplete() const;
+  /// The id of the unit to act on; a new target resets the target state.
+  int selectTarget();
+  /// The last target is still there, was not reset or removed, the strategy keeps
+  /// targets, and it has had at most max_pushes_per_target pushes.
+  bool continueTestingLastTarget() const;
+  /// The unit with the smallest footprint area (ties: fewer points, then lower id).
+  int highestUtilityTarget() const;
+  /// ConfidentOfSingulation ? kGrasp (CompleteAction) : kPush (TestAction).
+  ActionKind selectAction() const;
+  /// Executes the action via the robot, observes, segments and finds the target again.
+  /// Returns false when the new observation could not be segmented (episode failed).
+  bool evaluateAction(int target_id, ActionKind action);
+
+  const ActionHistory& history() const { return history_; }
+  const perception::SceneState& scene() const { return scene_; }
+  int observations() const { return observations_; }
+
+ private:
+  bool observe(Frame* frame, perception::SegmentationResult* segmentation);
+  void updateState(ActionRecord record, Frame frame_after, perception::SceneState scene_after);
+
+  const InteractionConfig& config_;
+  const Strategy& strategy_;
+  const perception::LikelihoodModel& model_;
+  RobotInterface& robot_;
+  RandomGenerator& rng_;
+  EpisodeObserver* observer_;
+
+  Frame frame_;                                      // the observation the scene came from
+  perception::SceneState scene_;                     // SceneState
+  ActionHistory history_;                            // ActionHistory
+  perception::LikelihoodAccumulator accumulator_;    // evidence of the current target
+  std::vector<Eigen::Vector3d> avoid_directions_B_;  // pushes on the current target that moved nothing
+  std::string selection_;                            // how the last selectTarget chose
+  int observations_ = 0;
+  bool failed_ = false;
+  std::string failure_reason_;
+  double clock_start_s_ = 0.0;
+};
+
+std::string toString(EpisodeStatus status);
+/// The summary fields of a result (not the actions), in declaration order.
+nlohmann::ordered_json toJson(const EpisodeResult& result);
+
+}  // namespace singulate::decision

@@ -1,0 +1,5 @@
+# Metrics (issue 6): Table I grasp labels and Table II rows from ground truth.
+target_sources(singulate_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/grasp_outcome.cc
+  ${CMAKE_CURRENT_LIST_DIR}/table2.cc
+)

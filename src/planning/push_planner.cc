@@ -1,0 +1,317 @@
+#include "planning/push_planner.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/yaml_fields.h"
+
+namespace singulate::planning {
+namespace {
+
+using Polygon = std::vector<Eigen::Vector2d>;
+using perception::SceneState;
+using perception::SpatialUnit;
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Geometric tolerance for "on the boundary" and parallel-edge tests, metres.
+constexpr double kEps = 1e-9;
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// +1 for a counter-clockwise polygon, -1 for clockwise (hand-made footprints may be either).
+double orientation(const Polygon& poly) {
+  double area2 = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) area2 += cross2(poly[i], poly[(i + 1) % poly.size()]);
+  return area2 < 0 ? -1.0 : 1.0;
+}
+
+// Height of the table surface under (x, y): solves n·p + d = 0 for z.
+double tableZ(const perception::TablePlane& table, const Eigen::Vector2d& p_xy) {
+  const Eigen::Vector3d& n = table.normal_B;
+  return -(table.offset + n.x() * p_xy.x() + n.y() * p_xy.y()) / n.z();
+}
+
+// True when p is inside the convex polygon or on its boundary (within tol).
+bool insideConvex(const Polygon& poly, const Eigen::Vector2d& p, double tol) {
+  if (poly.size() < 3) return false;
+  const double s = orientation(poly);
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+    const Eigen::Vector2d e = b - a;
+    const double len = e.norm();
+    if (len < kEps) continue;
+    // Signed distance to the left of the edge (inside for a CCW polygon).
+    if (s * cross2(e, p - a) / len < -tol) return false;
+  }
+  return true;
+}
+
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d e = b - a;
+  const double len2 = e.squaredNorm();
+  const double u = len2 < kEps * kEps ? 0.0 : std::clamp((p - a).dot(e) / len2, 0.0, 1.0);
+  return (a + u * e - p).norm();
+}
+
+// Distance from p to the polygon (0 inside); a 1- or 2-vertex footprint is a point or segment.
+double pointPolygonDistance(const Eigen::Vector2d& p, const Polygon& poly) {
+  if (poly.empty()) return std::numeric_limits<double>::infinity();
+  if (insideConvex(poly, p, 0.0)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    best = std::min(best, pointSegmentDistance(p, poly[i], poly[(i + 1) % poly.size()]));
+  }
+  return best;
+}
+
+// Separating-axis test: do two convex polygons overlap (touching counts)?
+bool convexOverlap(const Polygon& a, const Polygon& b) {
+  auto separated = [](const Polygon& p, const Polygon& q) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector2d e = p[(i + 1) % p.size()] - p[i];
+      if (e.norm() < kEps) continue;
+      const Eigen::Vector2d axis(-e.y(), e.x());
+      double pmin = std::numeric_limits<double>::infinity(), pmax = -pmin, qmin = pmin, qmax = -pmin;
+      for (const auto& v : p) pmin = std::min(pmin, axis.dot(v)), pmax = std::max(pmax, axis.dot(v));
+      for (const auto& v : q) qmin = std::min(qmin, axis.dot(v)), qmax = std::max(qmax, axis.dot(v));
+      if (pmax < qmin || qmax < pmin) return true;
+    }
+    return false;
+  };
+  if (a.empty() || b.empty()) return false;
+  return !separated(a, b) && !separated(b, a);
+}
+
+// Smallest t >= 0 at which the ray p + t*d enters `poly` across one of its edges; infinity if none.
+// Only entering crossings count, so a ray leaving a polygon it starts in is not a hit. A
+// 2-vertex footprint (a segment) is hit from either side.
+double rayEnter(const Eigen::Vector2d& p, const Eigen::Vector2d& d, const Polygon& poly) {
+  double best = std::numeric_limits<double>::infinity();
+  if (poly.size() < 2) return best;
+  const double s = orientation(poly);
+  const std::size_t edges = poly.size() == 2 ? 1 : poly.size();
+  for (std::size_t i = 0; i < edges; ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - a;
+    const Eigen::Vector2d outward = s * Eigen::Vector2d(e.y(), -e.x());
+    if (poly.size() > 2 && d.dot(outward) >= 0) continue;  // leaving or grazing
+    const double denom = cross2(d, e);
+    if (std::abs(denom) < kEps * kEps) continue;  // parallel
+    const Eigen::Vector2d ap = a - p;
+    const double t = cross2(ap, e) / denom;
+    const double u = cross2(ap, d) / denom;
+    if (t >= -kEps && u >= -kEps && u <= 1.0 + kEps) best = std::min(best, std::max(t, 0.0));
+  }
+  return best;
+}
+
+// Free distance the target footprint can translate along unit direction d before it
+// touches `other`: the exact first vertex-edge contact of two convex polygons, i.e. the
+// target's vertices cast along d against the other's edges and the other's vertices cast
+// along -d against the target's edges. Footprints that already overlap give 0 when d points
+// toward the other unit (the contact is already there) and the cast distance otherwise.
+double translationClearance(const Polygon& target, const Eigen::Vector2d& target_c, const SpatialUnit& other,
+                            const Eigen::Vector2d& d) {
+  const Polygon& o = other.footprint_B;
+  if (o.empty()) return std::numeric_limits<double>::infinity();
+  if (convexOverlap(target, o) && d.dot(other.centroid_B.head<2>() - target_c) > 0) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& v : target) best = std::min(best, rayEnter(v, d, o));
+  for (const auto& w : o) best = std::min(best, rayEnter(w, -d, target));
+  return best;
+}
+
+double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon) {
+  double best = horizon;
+  const Eigen::Vector2d c = target.centroid_B.head<2>();
+  for (const SpatialUnit& u : scene.units) {
+    if (u.id == target.id) continue;
+    best = std::min(best, translationClearance(target.footprint_B, c, u, d));
+  }
+  return std::max(best, 0.0);
+}
+
+// `n` points evenly spaced by arc length along the closed polygon, the first at vertex 0.
+std::vector<Eigen::Vector2d> samplePerimeter(const Polygon& poly, int n) {
+  std::vector<Eigen::Vector2d> out;
+  double perimeter = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) perimeter += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+  if (perimeter < kEps || n <= 0) return out;
+  std::size_t edge = 0;
+  double edge_start = 0.0;  // arc length at the start of `edge`
+  for (int k = 0; k < n; ++k) {
+    const double s = perimeter * k / n;
+    double len = (poly[(edge + 1) % poly.size()] - poly[edge]).norm();
+    while (edge + 1 < poly.size() && edge_start + len < s) {
+      edge_start += len;
+      ++edge;
+      len = (poly[(edge + 1) % poly.size()] - poly[edge]).norm();
+    }
+    const double u = len < kEps ? 0.0 : std::clamp((s - edge_start) / len, 0.0, 1.0);
+    out.push_back(poly[edge] + u * (poly[(edge + 1) % poly.size()] - poly[edge]));
+  }
+  return out;
+}
+
+std::string validIds(const SceneState& scene) {
+  std::string ids;
+  for (const SpatialUnit& u : scene.units) ids += (ids.empty() ? "" : ", ") + std::to_string(u.id);
+  return ids.empty() ? "none (the scene has no units)" : ids;
+}
+
+}  // namespace
+
+void PushPlannerConfig::load(YamlFields& y) {
+  y.read("boundary_samples", &boundary_samples);
+  y.read("max_push_length_m", &max_push_length_m);
+  y.read("min_push_length_m", &min_push_length_m);
+  y.read("push_height_fraction", &push_height_fraction);
+  y.read("min_push_height_m", &min_push_height_m);
+  y.read("gripper_clearance_m", &gripper_clearance_m);
+  y.read("start_offset_m", &start_offset_m);
+  y.read("clearance_horizon_m", &clearance_horizon_m);
+  y.read("backward_weight", &backward_weight);
+  y.read("repeat_penalty_angle_deg", &repeat_penalty_angle_deg);
+  y.read("repeat_penalty_m", &repeat_penalty_m);
+}
+
+void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(boundary_samples >= 3, file, f("boundary_samples"),
+           fmt::format("must be at least 3, got {}", boundary_samples));
+  p->check(min_push_length_m > 0, file, f("min_push_length_m"),
+           fmt::format("must be positive, got {}", min_push_length_m));
+  p->check(max_push_length_m >= min_push_length_m, file, f("max_push_length_m"),
+           fmt::format("must be at least min_push_length_m ({}), got {}", min_push_length_m, max_push_length_m));
+  p->check(push_height_fraction > 0 && push_height_fraction <= 1, file, f("push_height_fraction"),
+           fmt::format("must be in (0, 1], got {}", push_height_fraction));
+  p->check(min_push_height_m >= 0, file, f("min_push_height_m"),
+           fmt::format("must not be negative, got {}", min_push_height_m));
+  p->check(gripper_clearance_m >= 0, file, f("gripper_clearance_m"),
+           fmt::format("must not be negative, got {}", gripper_clearance_m));
+  p->check(start_offset_m > 0, file, f("start_offset_m"), fmt::format("must be positive, got {}", start_offset_m));
+  p->check(clearance_horizon_m > 0, file, f("clearance_horizon_m"),
+           fmt::format("must be positive, got {}", clearance_horizon_m));
+  p->check(backward_weight >= 0, file, f("backward_weight"),
+           fmt::format("must not be negative, got {}", backward_weight));
+  p->check(repeat_penalty_angle_deg >= 0 && repeat_penalty_angle_deg <= 180, file, f("repeat_penalty_angle_deg"),
+           fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
+  p->check(repeat_penalty_m >= 0, file, f("repeat_penalty_m"),
+           fmt::format("must not be negative, got {}", repeat_penalty_m));
+}
+
+PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
+                        const std::vector<Eigen::Vector3d>& avoid_directions_B) {
+  // Input contracts: a valid config, a known target, a usable table plane and avoid directions.
+  Problems problems;
+  config.validate(&problems, "<config>", "push_planner");
+  const SpatialUnit* target = scene.find(target_id);
+  if (target == nullptr) {
+    problems.add("<scene>", "target",
+                 fmt::format("no unit with id {}; valid ids: {}", target_id, validIds(scene)));
+  }
+  if (!(scene.table.normal_B.z() > 1e-6)) {
+    problems.add("<scene>", "table.normal_B",
+                 fmt::format("must point up (z > 0), got z = {}", scene.table.normal_B.z()));
+  }
+  std::vector<Eigen::Vector2d> avoid;
+  for (std::size_t i = 0; i < avoid_directions_B.size(); ++i) {
+    const Eigen::Vector2d a = avoid_directions_B[i].head<2>();
+    if (!a.allFinite() || a.norm() < 1e-9) {
+      problems.add("<call>", fmt::format("avoid_directions_B[{}]", i),
+                   fmt::format("needs a finite, non-zero horizontal part, got ({}, {}, {})", avoid_directions_B[i].x(),
+                               avoid_directions_B[i].y(), avoid_directions_B[i].z()));
+    } else {
+      avoid.push_back(a.normalized());
+    }
+  }
+  problems.throwIfAny();
+
+  PushPlanResult result;
+  result.plan.target_unit = target_id;
+  const Polygon& footprint = target->footprint_B;
+  const Eigen::Vector2d centroid = target->centroid_B.head<2>();
+  const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
+
+  // Candidates: pushes from evenly spaced boundary points through the centroid.
+  const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
+  int inside_target = 0, near_other = 0;
+  std::vector<int> blocking_ids;
+  double best_score = -std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (const Eigen::Vector2d& boundary : samples) {
+    const Eigen::Vector2d to_centroid = centroid - boundary;
+    const double reach = to_centroid.norm();
+    if (reach < 1e-6) continue;  // a sample at the centroid gives no direction
+    ++result.candidates_considered;
+    const Eigen::Vector2d d = to_centroid / reach;
+
+    // The gripper starts behind the boundary point; it must be outside the target and clear of the others.
+    const Eigen::Vector2d start = boundary - config.start_offset_m * d;
+    if (insideConvex(footprint, start, -1e-6)) {
+      ++inside_target;
+      continue;
+    }
+    bool clear = true;
+    for (const SpatialUnit& u : scene.units) {
+      if (u.id == target_id) continue;
+      if (pointPolygonDistance(start, u.footprint_B) < config.gripper_clearance_m) {
+        clear = false;
+        if (std::find(blocking_ids.begin(), blocking_ids.end(), u.id) == blocking_ids.end()) blocking_ids.push_back(u.id);
+      }
+    }
+    if (!clear) {
+      ++near_other;
+      continue;
+    }
+    ++result.candidates_feasible;
+
+    // Score: room ahead, little room behind (the target moves away from its neighbours),
+    // minus a penalty for repeating an earlier direction.
+    const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m);
+    const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m);
+    double score = forward - config.backward_weight * backward;
+    for (const Eigen::Vector2d& a : avoid) {
+      if (d.dot(a) >= cos_repeat - 1e-12) {
+        score -= config.repeat_penalty_m;
+        break;
+      }
+    }
+    // Strictly greater: ties go to the earlier sample, so the plan is deterministic.
+    if (score > best_score) {
+      best_score = score;
+      found = true;
+      PushPlan& plan = result.plan;
+      plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
+      plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
+      plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
+      const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
+      plan.start_B = Eigen::Vector3d(start.x(), start.y(), tableZ(scene.table, start) + above);
+      plan.forward_clearance_m = forward;
+      plan.backward_clearance_m = backward;
+    }
+  }
+
+  if (!found) {
+    result.status = PlanStatus::kNoFeasiblePlan;
+    if (result.candidates_considered == 0) {
+      result.reason = fmt::format("unit {} has a degenerate footprint ({} vertices): no boundary point to push from",
+                                  target_id, footprint.size());
+    } else {
+      std::string ids;
+      for (int id : blocking_ids) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      result.reason = fmt::format(
+          "all {} candidate starts are blocked: {} within gripper_clearance_m ({} m) of unit(s) {}, {} inside the "
+          "target's footprint",
+          result.candidates_considered, near_other, config.gripper_clearance_m, ids.empty() ? "-" : ids,
+          inside_target);
+    }
+  }
+  return result;
+}
+
+}  // namespace singulate::planning

@@ -1,0 +1,64 @@
+#pragma once
+// Push planning (paper Sec. IV): a straight push of the gripper through the
+// target's centroid, in the direction that moves the target away from the other
+// units. Candidate directions come from points sampled on the target's footprint
+// boundary, each pushing from that point through the centroid; a direction scores
+// well when the footprint has a large forward clearance (free distance to other
+// units ahead) and a small backward clearance. The gripper's start position,
+// behind the boundary point, must be collision-free. The length is the distance
+// from the boundary point to the centroid, capped. The plan does not model
+// rotations or surface properties, as in the paper.
+//
+// Frames: base frame B, metres; the table plane comes from the scene.
+
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "perception/segmentation.h"
+#include "robot/robot_interface.h"
+
+namespace singulate {
+class YamlFields;
+}
+
+namespace singulate::planning {
+
+struct PushPlannerConfig {
+  int boundary_samples = 24;            ///< candidate boundary points on the footprint
+  double max_push_length_m = 0.04;      ///< cap on the push length (the paper's pushes moved items 1-4 cm)
+  double min_push_length_m = 0.01;      ///< shorter pushes are lengthened to this
+  double push_height_fraction = 0.5;    ///< tool height above the table as a fraction of the unit's height
+  double min_push_height_m = 0.012;     ///< never lower than this above the table (fingers clear the table)
+  double gripper_clearance_m = 0.03;    ///< free radius the gripper needs around its start position
+  double start_offset_m = 0.02;         ///< start this far behind the boundary point
+  double clearance_horizon_m = 0.3;     ///< clearances are measured up to this distance
+  double backward_weight = 0.5;         ///< score = forward - backward_weight * backward
+  /// Directions within this angle of a previous failed push on the same target are penalised.
+  double repeat_penalty_angle_deg = 20.0;
+  double repeat_penalty_m = 0.05;       ///< score penalty for such a direction
+
+  void load(YamlFields& fields);
+  void validate(Problems* problems, const std::string& file, const std::string& path) const;
+};
+
+enum class PlanStatus {
+  kOk,
+  kNoFeasiblePlan,  ///< every candidate start collides with another unit (reason says why)
+};
+
+struct PushPlanResult {
+  PlanStatus status = PlanStatus::kOk;
+  std::string reason;
+  PushPlan plan;
+  int candidates_considered = 0;
+  int candidates_feasible = 0;
+};
+
+/// Plans a push of unit `target_id` of `scene`. `avoid_directions_B` are unit
+/// directions of earlier pushes on this target to steer away from (the action
+/// history). Throws InputError for an unknown target id or an invalid config.
+PushPlanResult planPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
+                        const std::vector<Eigen::Vector3d>& avoid_directions_B = {});
+
+}  // namespace singulate::planning

@@ -1,0 +1,68 @@
+#pragma once
+// What the core sees of a robot: it observes frames, executes push and grasp
+// plans, places what it holds, and keeps a clock. The simulated PR2 (sim/) and a
+// real robot implement the same interface; nothing in it exposes ground truth.
+//
+// Frames: every pose and vector is in the robot base frame B (x forward, z up), metres.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "frame/frame.h"
+
+namespace singulate {
+
+/// A straight-line push of the gripper in the plane of the table (paper Sec. IV).
+struct PushPlan {
+  int target_unit = 0;                                       ///< spatial unit id in the observed scene
+  Eigen::Vector3d start_B = Eigen::Vector3d::Zero();         ///< tool-frame position where the push starts, m
+  Eigen::Vector3d direction_B = Eigen::Vector3d::UnitX();    ///< unit push direction, horizontal
+  double approach_m = 0.0;   ///< free travel from start_B until the gripper reaches the unit's footprint
+  double length_m = 0.0;     ///< how far the unit should move once touched (the robot travels approach_m + length_m)
+  double forward_clearance_m = 0.0;   ///< free distance ahead of the target along the push (planner's score)
+  double backward_clearance_m = 0.0;  ///< free distance behind the target (planner's score)
+};
+
+/// A top-down grasp (paper Sec. IV: the completion action).
+struct GraspPlan {
+  int target_unit = 0;
+  Eigen::Vector3d grasp_B = Eigen::Vector3d::Zero();  ///< tool-frame position at the bottom of the descent, m
+  double closing_yaw_rad = 0.0;  ///< direction the fingers close along, angle about +z from +x of B
+  double pregrasp_height_m = 0.10;  ///< height of the pre-grasp pose above grasp_B
+  double unit_width_m = 0.0;     ///< the footprint's extent along the closing direction
+  bool wider_than_gripper = false;  ///< planned anyway (the grasp-only strategy attempts it), flagged
+};
+
+enum class ActionStatus {
+  kDone,    ///< executed as planned
+  kFailed,  ///< not executed or aborted (reason says why: unreachable, collision, ...)
+};
+
+struct ActionReport {
+  ActionStatus status = ActionStatus::kDone;
+  std::string reason;      ///< empty when done
+  double duration_s = 0.0;  ///< robot time the action took
+};
+
+struct GraspReport : ActionReport {
+  double fingertip_gap_m = 0.0;  ///< gap between the fingertips after closing and lifting
+  bool holding = false;          ///< the fingers stopped short of closed: something is in the hand
+};
+
+class RobotInterface {
+ public:
+  virtual ~RobotInterface() = default;
+  /// Moves the arm out of the camera's view of the table and returns one frame.
+  virtual Frame observe() = 0;
+  virtual ActionReport push(const PushPlan& plan) = 0;
+  /// Open, descend, close (force-limited), lift. Reports the fingertip gap.
+  virtual GraspReport grasp(const GraspPlan& plan) = 0;
+  /// Carries what the gripper holds to the next free slot of the arrangement area and releases it.
+  virtual ActionReport place() = 0;
+  /// Robot time since the start, seconds (motion time; perception time is the caller's).
+  virtual double clockSeconds() const = 0;
+  /// Widest fingertip gap, metres.
+  virtual double maxGripperOpening() const = 0;
+};
+
+}  // namespace singulate

@@ -1,0 +1,352 @@
+// Tests for decision/pile_interaction: the Fig. 3 control flow of each strategy
+// against a scripted fake robot (synthetic frames, real perception and planning).
+#include "decision/pile_interaction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/decision/scripted_robot.h"
+
+namespace singulate::decision {
+namespace {
+
+using testing::boxOnTable;
+using testing::ScriptedRobot;
+using testing::SyntheticScene;
+
+// A model whose ratio is the same for every well-matched push (dense score >= 0.5,
+// which a rigid textured box always reaches): 1.98 when `favours_single`, else 0.505.
+perception::LikelihoodModel constantModel(bool favours_single) {
+  perception::LikelihoodModel m(2);
+  const std::vector<double> peaked = {0.0, 98.0}, flat = {48.0, 48.0};
+  for (perception::MotionClass motion : {perception::MotionClass::kSmall, perception::MotionClass::kLarge}) {
+    m.setCounts(motion, perception::PileLabel::kSingle, favours_single ? peaked : flat);
+    m.setCounts(motion, perception::PileLabel::kMultiple, favours_single ? flat : peaked);
+  }
+  return m;
+}
+
+SyntheticScene scene(const std::vector<testing::SyntheticBox>& boxes) {
+  SyntheticScene s;
+  s.boxes = boxes;
+  return s;
+}
+
+// One textured box in the middle of the view.
+SyntheticScene oneBox() { return scene({boxOnTable(0.75, 0.0, 0.0, {0.06, 0.05, 0.04}, 1)}); }
+
+InteractionConfig config(const std::string& strategy) {
+  InteractionConfig c;
+  c.strategy = strategy;
+  return c;
+}
+
+struct Outcome {
+  EpisodeResult result;
+  std::string kinds;  // "P" per push, "G" per grasp
+};
+
+Outcome runEpisode(const InteractionConfig& c, ScriptedRobot& robot, const perception::LikelihoodModel& model,
+                   EpisodeObserver* observer = nullptr, std::uint64_t seed = 7) {
+  RandomGenerator rng(seed);
+  const auto strategy = makeStrategy(c);
+  PileInteraction loop(c, *strategy, model, robot, rng, observer);
+  Outcome r{loop.run(), ""};
+  for (const ActionRecord& a : r.result.actions) r.kinds += a.kind == ActionKind::kPush ? "P" : "G";
+  return r;
+}
+
+TEST(PileInteraction, GraspOnlyGraspsEveryTimeSmallestFirst) {
+  ScriptedRobot robot(
+      scene({boxOnTable(0.70, -0.15, 0.0, {0.08, 0.07, 0.04}, 1), boxOnTable(0.75, 0.0, 0.0, {0.04, 0.04, 0.04}, 2),
+             boxOnTable(0.80, 0.15, 0.0, {0.06, 0.05, 0.04}, 3)}));
+  robot.grasp_succeeds = {true, false, true, true};
+  const Outcome r = runEpisode(config("grasp-only"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "GGGG");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete) << r.result.reason;
+  EXPECT_EQ(r.result.items_counted, 3);
+  EXPECT_EQ(r.result.grasp_attempts, 4);
+  EXPECT_EQ(r.result.pushes, 0);
+  EXPECT_EQ(robot.boxesOnTable(), 0);
+  // Always a fresh selection of the smallest unit: 16, then 30 (twice, one empty grasp), then 56 cm^2.
+  const std::vector<double> areas_cm2 = {16, 30, 30, 56};
+  for (std::size_t i = 0; i < r.result.actions.size(); ++i) {
+    const ActionRecord& a = r.result.actions[i];
+    EXPECT_EQ(a.selection, "highest_utility") << i;
+    EXPECT_NEAR(a.target_footprint_area_m2 * 1e4, areas_cm2[i], 0.2 * areas_cm2[i]) << i;  // seen from above, ~10 %
+  }
+  EXPECT_FALSE(r.result.actions[1].counted);
+  EXPECT_EQ(r.result.actions[1].target_fate, TargetFate::kKept);
+}
+
+TEST(PileInteraction, FixedPushesKTimesBeforeTheFirstGrasp) {
+  for (int k : {2, 5}) {
+    ScriptedRobot robot(oneBox());
+    robot.push_scale = 0.3;
+    InteractionConfig c = config("fixed");
+    c.pushes_before_grasp = k;
+    const Outcome r = runEpisode(c, robot, constantModel(true));
+    EXPECT_EQ(r.kinds, std::string(static_cast<std::size_t>(k), 'P') + "G") << "K = " << k;
+    EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+    EXPECT_EQ(r.result.pushes, k);
+    EXPECT_EQ(r.result.items_counted, 1);
+    for (int i = 1; i <= k; ++i) EXPECT_EQ(r.result.actions[static_cast<std::size_t>(i)].selection, "continue") << i;
+  }
+}
+
+TEST(PileInteraction, FixedPushesOnceBetweenFailedGrasps) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  robot.grasp_succeeds = {false, false, true};
+  const Outcome r = runEpisode(config("fixed"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "PPGPGPG");
+  EXPECT_EQ(r.result.items_counted, 1);
+  EXPECT_EQ(r.result.grasp_attempts, 3);
+  const ActionRecord& failed = r.result.actions[2];
+  EXPECT_FALSE(failed.counted);
+  EXPECT_EQ(failed.target_fate, TargetFate::kKept);
+  EXPECT_EQ(failed.target_after.grasps_on_target, 1);
+  EXPECT_EQ(failed.target_after.pushes_since_last_grasp, 0);
+  EXPECT_EQ(r.result.actions[3].selection, "continue");
+}
+
+TEST(PileInteraction, AdaptiveNeverGraspsBeforeTwoPushes) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  InteractionConfig c = config("adaptive");
+  c.ratio_threshold = 1.0;  // passed after the first push already
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "PPG");
+  ASSERT_TRUE(r.result.actions[0].push_ratio.has_value()) << r.result.actions[0].fate_reason;
+  EXPECT_GT(r.result.actions[0].target_after.ratio, 1.0);
+}
+
+TEST(PileInteraction, AdaptiveGraspsOnceTheRatioPassesAndAgainAfterAFurtherPush) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  robot.grasp_succeeds = {false, true};
+  const perception::LikelihoodModel model = constantModel(true);
+  const Outcome r = runEpisode(config("adaptive"), robot, model);
+  // 1.98^2 = 3.9 < 6 <= 1.98^3 = 7.8: the third push makes it; after the empty grasp
+  // the ratio is still above r, so one push and grasp again.
+  EXPECT_EQ(r.kinds, "PPPGPG");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  const double per_push = model.ratio(0.99, perception::MotionClass::kSmall);
+  for (int i : {0, 1, 2, 4}) {
+    const ActionRecord& a = r.result.actions[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(a.push_ratio.has_value()) << i << ": " << a.fate_reason;
+    EXPECT_NEAR(*a.push_ratio, per_push, 1e-12);
+  }
+  EXPECT_LT(r.result.actions[1].target_after.ratio, 6.0);
+  EXPECT_GE(r.result.actions[2].target_after.ratio, 6.0);
+  EXPECT_NEAR(r.result.actions[4].target_after.ratio, std::pow(per_push, 4), 1e-9);
+}
+
+TEST(PileInteraction, AdaptiveNeverGraspsBelowTheThresholdAndResetsAfterTenPushes) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.2;
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 14;
+  const Outcome r = runEpisode(c, robot, constantModel(false));
+  EXPECT_EQ(r.kinds, std::string(14, 'P'));
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(r.result.reason.find("action cap of 14"), std::string::npos) << r.result.reason;
+  EXPECT_EQ(r.result.units_remaining, 1);
+  // "More than 10 pushes": the target keeps its 11 pushes, then the same (smallest)
+  // unit is selected afresh with new counters and evidence.
+  for (int i = 0; i < 14; ++i) {
+    const ActionRecord& a = r.result.actions[static_cast<std::size_t>(i)];
+    EXPECT_EQ(a.selection, i == 0 || i == 11 ? "highest_utility" : "continue") << i;
+    EXPECT_EQ(a.target_after.pushes_on_target, i < 11 ? i + 1 : i - 10) << i;
+    EXPECT_LT(a.target_after.ratio, 1.0) << i;
+  }
+}
+
+TEST(PileInteraction, TopologyChangeResetsTheTarget) {
+  // Two small touching boxes (one unit, 32 cm^2) and a large single box (80 cm^2).
+  ScriptedRobot robot(
+      scene({boxOnTable(0.75, -0.07, 0.0, {0.04, 0.04, 0.04}, 1), boxOnTable(0.75, -0.03, 0.0, {0.04, 0.04, 0.04}, 2),
+             boxOnTable(0.75, 0.15, 0.0, {0.10, 0.08, 0.04}, 3)}),
+      {0, 0, 1});
+  robot.split_at_push[0] = 1;
+  robot.push_scale = 0.3;
+  InteractionConfig c = config("fixed");
+  c.max_actions = 2;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.result.actions.size(), 2u);
+  const ActionRecord& split = r.result.actions[0];
+  EXPECT_NEAR(split.target_footprint_area_m2 * 1e4, 32, 6);
+  EXPECT_EQ(split.target_fate, TargetFate::kTopologyChange) << split.fate_reason;
+  EXPECT_EQ(split.target_after.unit_id, 0);
+  EXPECT_EQ(split.target_after.pushes_on_target, 0);
+  // A new target: the smallest unit again, now one of the small boxes; counting restarts.
+  const ActionRecord& next = r.result.actions[1];
+  EXPECT_EQ(next.selection, "highest_utility");
+  EXPECT_NEAR(next.target_footprint_area_m2 * 1e4, 16, 4);
+  EXPECT_EQ(next.kind, ActionKind::kPush);
+  EXPECT_EQ(next.target_after.pushes_on_target, 1);
+}
+
+TEST(PileInteraction, GraspRemovesTheTargetAndTheTaskEndsWhenNoUnitsRemain) {
+  ScriptedRobot robot(
+      scene({boxOnTable(0.72, -0.1, 0.0, {0.05, 0.05, 0.04}, 1), boxOnTable(0.78, 0.1, 0.0, {0.06, 0.06, 0.04}, 2)}));
+  robot.push_scale = 0.3;
+  const Outcome r = runEpisode(config("fixed"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "PPGPPG");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  EXPECT_EQ(r.result.items_counted, 2);
+  EXPECT_EQ(r.result.units_remaining, 0);
+  EXPECT_EQ(r.result.actions[2].target_fate, TargetFate::kRemoved);
+  EXPECT_EQ(r.result.actions[3].selection, "highest_utility");
+  EXPECT_EQ(r.result.observations, 7);
+  EXPECT_EQ(robot.calls,
+            (std::vector<std::string>{"observe", "push", "observe", "push", "observe", "grasp", "place", "observe",
+                                      "push", "observe", "push", "observe", "grasp", "place", "observe"}));
+  // Robot clock plus 2 s of perception per observation.
+  EXPECT_DOUBLE_EQ(r.result.robot_clock_s, 7 * 1.0 + 4 * 10.0 + 2 * 12.0 + 2 * 8.0);
+  EXPECT_DOUBLE_EQ(r.result.robot_time_s, r.result.robot_clock_s + 7 * 2.0);
+}
+
+TEST(PileInteraction, EmptyTableIsCompleteWithoutActions) {
+  ScriptedRobot robot(scene({}));
+  const Outcome r = runEpisode(config("adaptive"), robot, constantModel(true));
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  EXPECT_TRUE(r.result.actions.empty());
+  EXPECT_EQ(r.result.observations, 1);
+}
+
+TEST(PileInteraction, NoTablePlaneFailsTheEpisodeWithAReason) {
+  // No table, only a slab tilted by 45 degrees: nothing horizontal to call a table.
+  testing::SyntheticBox slab = boxOnTable(0.75, 0.0, 0.0, {0.3, 0.3, 0.02}, 1);
+  slab.X_BO = Eigen::Translation3d(0.75, 0.0, 0.85) * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX());
+  SyntheticScene s = scene({slab});
+  s.has_table = false;
+  ScriptedRobot robot(s);
+  const Outcome r = runEpisode(config("adaptive"), robot, constantModel(true));
+  EXPECT_EQ(r.result.status, EpisodeStatus::kFailed);
+  EXPECT_NE(r.result.reason.find("observation 0"), std::string::npos) << r.result.reason;
+  EXPECT_TRUE(r.result.actions.empty());
+}
+
+TEST(PileInteraction, ActionCapEndsTheEpisodeAsIncomplete) {
+  ScriptedRobot robot(oneBox());
+  robot.grasp_succeeds = std::deque<bool>(10, false);
+  InteractionConfig c = config("grasp-only");
+  c.max_actions = 3;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "GGG");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_EQ(toJson(r.result)["status"], "incomplete");
+  EXPECT_EQ(r.result.items_counted, 0);
+}
+
+TEST(PileInteraction, NoFeasiblePushFallsBackToAGrasp) {
+  ScriptedRobot robot(
+      scene({boxOnTable(0.72, -0.1, 0.0, {0.05, 0.05, 0.04}, 1), boxOnTable(0.78, 0.1, 0.0, {0.06, 0.06, 0.04}, 2)}));
+  InteractionConfig c = config("fixed");
+  c.push.gripper_clearance_m = 0.5;  // every start is near the other unit
+  c.max_actions = 1;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.kinds, "G");
+  EXPECT_NE(r.result.actions[0].reason.find("no feasible push"), std::string::npos) << r.result.actions[0].reason;
+  EXPECT_FALSE(r.result.actions[0].push_plan.has_value());
+  EXPECT_EQ(r.result.items_counted, 1);
+}
+
+TEST(PileInteraction, FailedPushIsRecordedAndItsDirectionAvoided) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  robot.failing_pushes = 1;
+  const Outcome r = runEpisode(config("fixed"), robot, constantModel(true));
+  // The failed push counts on the target (it is in the action history) but not as an
+  // executed push of Table II.
+  EXPECT_EQ(r.kinds, "PPG");
+  EXPECT_EQ(r.result.failed_actions, 1);
+  EXPECT_EQ(r.result.pushes, 1);
+  EXPECT_EQ(r.result.actions[0].robot_report.status, ActionStatus::kFailed);
+  EXPECT_EQ(r.result.actions[0].target_fate, TargetFate::kKept);
+  // The planner was told to avoid the failed direction.
+  ASSERT_EQ(robot.push_directions_B.size(), 2u);
+  EXPECT_LT(robot.push_directions_B[0].dot(robot.push_directions_B[1]), std::cos(20.0 * M_PI / 180.0));
+}
+
+TEST(PileInteraction, EmptyGraspThatMovesTheTargetKeepsFollowingIt) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  robot.grasp_succeeds = {false};
+  robot.empty_grasp_shift_B = {0.03, 0.0};
+  const Outcome r = runEpisode(config("fixed"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "PPGPG");
+  const ActionRecord& empty = r.result.actions[2];
+  EXPECT_EQ(empty.target_fate, TargetFate::kKept) << empty.fate_reason;
+  EXPECT_NE(empty.fate_reason.find("empty grasp"), std::string::npos);
+  EXPECT_EQ(r.result.actions[3].selection, "continue");
+}
+
+TEST(PileInteraction, PushingTheLastItemOutOfViewEndsTheTask) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 30.0;  // about a metre: off the table
+  const Outcome r = runEpisode(config("adaptive"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "P");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  EXPECT_EQ(r.result.items_counted, 0);  // a lost item, for the ground truth to see
+  EXPECT_NE(r.result.actions[0].target_fate, TargetFate::kKept);
+}
+
+// Counts the callbacks and checks their order.
+class CountingObserver : public EpisodeObserver {
+ public:
+  void onObservation(int index, const Frame& frame, const perception::SegmentationResult&) override {
+    EXPECT_EQ(index, observations++);
+    EXPECT_TRUE(frame.hasLabels());  // the runner gets the frame as observed, ground truth and all
+  }
+  void onActionPlanned(const ActionRecord& record) override {
+    EXPECT_EQ(record.step, planned++);
+    EXPECT_TRUE(record.push_plan.has_value() || record.grasp_plan.has_value());
+  }
+  void onAction(const ActionRecord& record) override {
+    EXPECT_EQ(record.step, actions++);
+    EXPECT_EQ(record.observation_after, observations - 1);
+  }
+  int observations = 0, planned = 0, actions = 0;
+};
+
+TEST(PileInteraction, ObserverSeesEveryObservationAndAction) {
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.3;
+  CountingObserver observer;
+  const Outcome r = runEpisode(config("fixed"), robot, constantModel(true), &observer);
+  EXPECT_EQ(observer.observations, r.result.observations);
+  EXPECT_EQ(observer.planned, 3);
+  EXPECT_EQ(observer.actions, 3);
+}
+
+TEST(PileInteraction, SameSeedGivesIdenticalEpisodes) {
+  auto once = [] {
+    ScriptedRobot robot(
+        scene({boxOnTable(0.72, -0.1, 0.0, {0.05, 0.05, 0.04}, 1), boxOnTable(0.78, 0.1, 0.0, {0.06, 0.06, 0.04}, 2)}));
+    robot.push_scale = 0.3;
+    robot.grasp_succeeds = {false};
+    const Outcome r = runEpisode(config("adaptive"), robot, constantModel(true));
+    std::string text = toJson(r.result).dump() + "\n";
+    for (const ActionRecord& a : r.result.actions) text += toJson(a).dump() + "\n";
+    return text;
+  };
+  const std::string a = once();
+  EXPECT_EQ(a, once());
+  EXPECT_NE(a.find("\"kind\":\"grasp\""), std::string::npos);
+}
+
+TEST(PileInteraction, InvalidConfigThrows) {
+  ScriptedRobot robot(oneBox());
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 0;
+  RandomGenerator rng(1);
+  AdaptiveStrategy s(6.0, 2);
+  const perception::LikelihoodModel m = constantModel(true);
+  EXPECT_THROW(PileInteraction(c, s, m, robot, rng), InputError);
+}
+
+}  // namespace
+}  // namespace singulate::decision

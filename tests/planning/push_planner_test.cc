@@ -1,0 +1,224 @@
+// Tests for planning/push_planner: candidate pushes from the footprint boundary through
+// the centroid, scored by forward/backward clearance, with collision-free starts.
+#include "planning/push_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/yaml_fields.h"
+#include "planning/test_scenes.h"
+
+namespace singulate::planning {
+namespace {
+
+using testing::distanceToAxisAlignedBox;
+using testing::makeBox;
+using testing::makeScene;
+
+// Geometry here is exact up to floating point; 1e-9 m is far above the observed residual (~1e-16).
+constexpr double kTol = 1e-9;
+
+// The boundary point a plan pushes from: start_B moved forward by the start offset.
+Eigen::Vector2d boundaryPoint(const PushPlan& plan, const PushPlannerConfig& config) {
+  return plan.start_B.head<2>() + config.start_offset_m * plan.direction_B.head<2>();
+}
+
+// A 6 cm target at (0.7, 0) and a long neighbour 8 cm to its +x.
+perception::SceneState neighbourOnPlusX(double gap_m) {
+  return makeScene({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05), makeBox(2, 0.7 + 0.03 + gap_m + 0.03, 0.0, 0.06, 0.4, 0.05)});
+}
+
+TEST(PushPlanner, IsolatedUnitLengthIsCappedAtMax) {
+  const PushPlannerConfig config;
+  const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.2, 0.2, 0.05)});
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_EQ(r.plan.target_unit, 1);
+  // Every boundary point of a 20 cm square is at least 10 cm from the centroid.
+  EXPECT_DOUBLE_EQ(r.plan.length_m, config.max_push_length_m);
+  EXPECT_EQ(r.candidates_considered, config.boundary_samples);
+  EXPECT_EQ(r.candidates_feasible, config.boundary_samples);
+  EXPECT_NEAR(r.plan.forward_clearance_m, config.clearance_horizon_m, kTol);
+  EXPECT_NEAR(r.plan.direction_B.norm(), 1.0, kTol);
+  EXPECT_EQ(r.plan.direction_B.z(), 0.0);
+}
+
+TEST(PushPlanner, LengthIsBoundaryToCentroidDistanceWhenShorter) {
+  const PushPlannerConfig config;
+  const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.05)});
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  const double reach = (boundaryPoint(r.plan, config) - scene.units[0].centroid_B.head<2>()).norm();
+  ASSERT_LT(reach, config.max_push_length_m);
+  EXPECT_NEAR(r.plan.length_m, reach, kTol);
+  // The push runs from the boundary point through the centroid.
+  const Eigen::Vector2d to_c = scene.units[0].centroid_B.head<2>() - boundaryPoint(r.plan, config);
+  EXPECT_NEAR(to_c.normalized().dot(r.plan.direction_B.head<2>()), 1.0, kTol);
+}
+
+TEST(PushPlanner, LengthIsRaisedToMin) {
+  const PushPlannerConfig config;
+  const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.01, 0.01, 0.05)});  // boundary 5-7 mm from the centroid
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_DOUBLE_EQ(r.plan.length_m, config.min_push_length_m);
+}
+
+TEST(PushPlanner, PushesAwayFromNeighbour) {
+  const PushPlannerConfig config;
+  const PushPlanResult r = planPush(neighbourOnPlusX(0.08), 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_GT(r.plan.direction_B.dot(-Eigen::Vector3d::UnitX()), 0.7);
+  EXPECT_GT(r.plan.forward_clearance_m, r.plan.backward_clearance_m);
+  // Straight away from the neighbour: the backward clearance is the 8 cm gap.
+  EXPECT_NEAR(r.plan.backward_clearance_m, 0.08, 1e-6);
+}
+
+TEST(PushPlanner, ClearanceIsSweptFootprintNotJustVertices) {
+  // A 1 cm neighbour 9.5 cm above the middle of a 10 cm target: rays from the target's
+  // vertices (x = 0.65, 0.75) miss it; only the swept footprint sees it. Pushing -y then
+  // scores best (backward 9.5 cm instead of the 30 cm horizon of every other direction).
+  const PushPlannerConfig config;
+  const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.1, 0.1, 0.05), makeBox(2, 0.7, 0.15, 0.01, 0.01, 0.05)});
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_GT(r.plan.direction_B.dot(-Eigen::Vector3d::UnitY()), 0.99);
+  EXPECT_NEAR(r.plan.backward_clearance_m, 0.095, 1e-6);
+  EXPECT_NEAR(r.plan.forward_clearance_m, config.clearance_horizon_m, 1e-6);
+}
+
+TEST(PushPlanner, StartIsClearOfOtherUnits) {
+  PushPlannerConfig config;
+  // A 3 cm gap: the straight-away push would start 1 cm from the neighbour.
+  auto scene = neighbourOnPlusX(0.03);
+  scene.units.push_back(makeBox(3, 0.7, -0.1, 0.3, 0.06, 0.05));  // and one below, 7 cm away
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_LT(r.candidates_feasible, r.candidates_considered);
+  EXPECT_GT(r.candidates_feasible, 0);
+  for (const auto& u : scene.units) {
+    if (u.id == 1) continue;
+    EXPECT_GE(distanceToAxisAlignedBox(r.plan.start_B.head<2>(), u), config.gripper_clearance_m - kTol) << "unit " << u.id;
+  }
+  // And the start is outside the target itself.
+  EXPECT_GT(distanceToAxisAlignedBox(r.plan.start_B.head<2>(), scene.units[0]), 0.0);
+}
+
+TEST(PushPlanner, AllStartsBlockedIsNoFeasiblePlan) {
+  const PushPlannerConfig config;
+  // A frame of four walls 1 cm from the 6 cm target on every side.
+  const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05),
+                                makeBox(2, 0.7 + 0.08, 0.0, 0.08, 0.3, 0.05), makeBox(3, 0.7 - 0.08, 0.0, 0.08, 0.3, 0.05),
+                                makeBox(4, 0.7, 0.08, 0.08, 0.08, 0.05), makeBox(5, 0.7, -0.08, 0.08, 0.08, 0.05)});
+  const PushPlanResult r = planPush(scene, 1, config);
+  EXPECT_EQ(r.status, PlanStatus::kNoFeasiblePlan);
+  EXPECT_EQ(r.candidates_feasible, 0);
+  EXPECT_EQ(r.candidates_considered, config.boundary_samples);
+  EXPECT_NE(r.reason.find("gripper_clearance_m"), std::string::npos) << r.reason;
+}
+
+TEST(PushPlanner, AvoidDirectionsMakeADifferentDirectionWin) {
+  const PushPlannerConfig config;
+  const auto scene = neighbourOnPlusX(0.08);
+  const PushPlanResult first = planPush(scene, 1, config);
+  ASSERT_EQ(first.status, PlanStatus::kOk);
+  const PushPlanResult second = planPush(scene, 1, config, {first.plan.direction_B});
+  ASSERT_EQ(second.status, PlanStatus::kOk);
+  const double angle_deg = std::acos(std::clamp(first.plan.direction_B.dot(second.plan.direction_B), -1.0, 1.0)) * 180 / M_PI;
+  EXPECT_GT(angle_deg, config.repeat_penalty_angle_deg);
+
+  // Without a penalty the history changes nothing.
+  PushPlannerConfig no_penalty = config;
+  no_penalty.repeat_penalty_m = 0.0;
+  const PushPlanResult same = planPush(scene, 1, no_penalty, {first.plan.direction_B});
+  EXPECT_NEAR(same.plan.direction_B.dot(first.plan.direction_B), 1.0, kTol);
+}
+
+TEST(PushPlanner, PushHeightIsFractionOfUnitHeightNeverBelowMin) {
+  const PushPlannerConfig config;
+  const PushPlanResult tall = planPush(makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.08)}), 1, config);
+  EXPECT_NEAR(tall.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.08, kTol);
+  const PushPlanResult flat = planPush(makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.01)}), 1, config);
+  EXPECT_NEAR(flat.plan.start_B.z(), 0.75 + config.min_push_height_m, kTol);
+}
+
+TEST(PushPlanner, PushHeightFollowsATiltedTable) {
+  const PushPlannerConfig config;
+  auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.08)});
+  scene.table.normal_B = Eigen::Vector3d(0.05, -0.03, 1.0).normalized();
+  scene.table.offset = -scene.table.normal_B.dot(Eigen::Vector3d(0.7, 0.0, 0.75));
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  // The start is 4 cm vertically above the table: perpendicular height 4 cm * n_z.
+  EXPECT_NEAR(scene.table.height(r.plan.start_B), 0.04 * scene.table.normal_B.z(), kTol);
+}
+
+TEST(PushPlanner, IsDeterministic) {
+  const PushPlannerConfig config;
+  auto scene = neighbourOnPlusX(0.05);
+  scene.units.push_back(makeBox(3, 0.6, 0.12, 0.05, 0.07, 0.03));
+  const PushPlanResult a = planPush(scene, 1, config, {Eigen::Vector3d(-1, 0, 0)});
+  const PushPlanResult b = planPush(scene, 1, config, {Eigen::Vector3d(-1, 0, 0)});
+  EXPECT_EQ(a.plan.start_B, b.plan.start_B);
+  EXPECT_EQ(a.plan.direction_B, b.plan.direction_B);
+  EXPECT_EQ(a.plan.length_m, b.plan.length_m);
+  EXPECT_EQ(a.candidates_feasible, b.candidates_feasible);
+}
+
+TEST(PushPlanner, UnknownTargetThrowsInputErrorListingIds) {
+  const auto scene = neighbourOnPlusX(0.08);
+  try {
+    planPush(scene, 7, PushPlannerConfig{});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].field, "target");
+    EXPECT_NE(e.problems()[0].message.find("7"), std::string::npos);
+    EXPECT_NE(e.problems()[0].message.find("1, 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PushPlanner, InvalidConfigThrowsInputError) {
+  PushPlannerConfig config;
+  config.start_offset_m = 0.0;
+  EXPECT_THROW(planPush(neighbourOnPlusX(0.08), 1, config), InputError);
+}
+
+TEST(PushPlannerConfig, DefaultsValidate) {
+  Problems p;
+  PushPlannerConfig{}.validate(&p, "f", "push_planner");
+  EXPECT_TRUE(p.empty());
+}
+
+TEST(PushPlannerConfig, ValidationNamesBadFields) {
+  PushPlannerConfig c;
+  c.boundary_samples = 0;
+  c.push_height_fraction = 1.5;
+  c.max_push_length_m = 0.005;  // below min_push_length_m
+  Problems p;
+  c.validate(&p, "planner.yaml", "push_planner");
+  ASSERT_EQ(p.list().size(), 3u);
+  EXPECT_EQ(p.list()[0].file, "planner.yaml");
+  EXPECT_EQ(p.list()[0].field, "push_planner.boundary_samples");
+  EXPECT_EQ(p.list()[1].field, "push_planner.max_push_length_m");
+  EXPECT_EQ(p.list()[2].field, "push_planner.push_height_fraction");
+  EXPECT_NE(p.list()[2].message.find("1.5"), std::string::npos);
+}
+
+TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
+  Problems p;
+  const YAML::Node node = parseYaml("boundary_samples: 36\nmax_push_length_m: 0.03\nbackwards_weight: 1\n", "mem");
+  YamlFields fields(node, "planner.yaml", "push_planner", &p);
+  PushPlannerConfig c;
+  c.load(fields);
+  fields.finish();
+  EXPECT_EQ(c.boundary_samples, 36);
+  EXPECT_EQ(c.max_push_length_m, 0.03);
+  EXPECT_EQ(c.backward_weight, PushPlannerConfig{}.backward_weight);
+  ASSERT_EQ(p.list().size(), 1u);
+  EXPECT_EQ(p.list()[0].field, "push_planner.backwards_weight");
+}
+
+}  // namespace
+}  // namespace singulate::planning
