@@ -8,19 +8,20 @@
 namespace singulate::sim {
 namespace {
 
-// Arg: solver iterations. The pile is settled and has been left 2.5 s more, so
+// Args: solver iterations, pile seed. The pile is settled and has been left 2.5 s more, so
 // its items are asleep, as between actions in an episode.
 void BM_PhysicsStepSettledPaperA(benchmark::State& state) {
   ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));
   spec.physics.solver_iterations = static_cast<int>(state.range(0));
-  auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
+  auto scene = Scene::build(spec, static_cast<std::uint64_t>(state.range(1)), ItemLibrary::shipped());
   scene->world().step(600);
   int sleeping = 0;
   for (const auto& s : scene->world().items()) sleeping += s.sleeping;
   for (auto _ : state) scene->world().step();
-  state.SetLabel(std::to_string(sleeping) + " of 12 items asleep");
+  state.SetLabel(std::to_string(sleeping) + " of 12 items asleep" +
+                 (scene->world().robotInContact() ? ", robot touching something" : ""));
 }
-BENCHMARK(BM_PhysicsStepSettledPaperA)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PhysicsStepSettledPaperA)->ArgsProduct({{10}, {1, 2, 3, 4}})->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_PhysicsStepWokenPaperA(benchmark::State& state) {
   // Every item awake: the cost while the arm is pushing into the pile.

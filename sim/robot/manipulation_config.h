@@ -21,7 +21,10 @@ struct ManipulationConfig {
   double joint_speed_fraction = 0.5;     ///< of each joint's URDF velocity limit for joint-space moves
   double waypoint_spacing_m = 0.004;     ///< Cartesian path resolution
   double settle_time_s = 0.15;           ///< wait after each motion for the motors to converge
-  double gripper_effort_n = 20.0;        ///< closing force limit of each finger while grasping, N
+  /// Closing force limit of each finger while grasping, N. At 20 N the 1.1-1.2 cm flat
+  /// toiletry items were squeezed into the table (0-8 of 20 seeds held); at 8 N all
+  /// 12 test seeds held. 8 N x 2 fingers x friction 0.64 still holds 1 kg.
+  double gripper_effort_n = 8.0;
   double gripper_speed = 0.05;           ///< m/s per finger
   double empty_gap_m = 0.004;            ///< fingertip gap below which the hand is empty (items are >= 1 cm)
   double lift_height_m = 0.12;           ///< lift above the table after closing
@@ -31,6 +34,14 @@ struct ManipulationConfig {
   double arrangement_spacing_m = 0.08;
   int arrangement_columns = 4;  ///< along +x
   int arrangement_rows = 3;     ///< along -y
+
+  /// Right-arm pose between actions: raised to the robot's right side, out of the
+  /// camera's view and away from the table, so joint-space moves from it to a pose
+  /// above the pile stay high. (The scenario's tuck is only the starting pose.)
+  std::map<std::string, double> retract_joints = {
+      {"r_shoulder_pan_joint", -1.6}, {"r_shoulder_lift_joint", -0.2}, {"r_upper_arm_roll_joint", -1.5},
+      {"r_elbow_flex_joint", -1.6},   {"r_forearm_roll_joint", 0.0},   {"r_wrist_flex_joint", -1.0},
+      {"r_wrist_roll_joint", 0.0}};
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;

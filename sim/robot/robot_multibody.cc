@@ -93,7 +93,8 @@ RobotMultibody::RobotMultibody(const RobotModel& model, btMultiBodyDynamicsWorld
     const JointSpec& joint = joints[j];
     const auto parent = static_cast<std::size_t>(joint.parent_link);
     const auto child = static_cast<std::size_t>(joint.child_link);
-    if (joint.movable()) {
+    const auto locked = options_.locked_joints.find(joint.name);
+    if (joint.movable() && locked == options_.locked_joints.end()) {
       Body body;
       body.root_link = joint.child_link;
       body.parent_body = link_body_[parent];
@@ -102,7 +103,10 @@ RobotMultibody::RobotMultibody(const RobotModel& model, btMultiBodyDynamicsWorld
       bodies_.push_back(body);
     } else {
       link_body_[child] = link_body_[parent];
-      X_Lb_L[child] = X_Lb_L[parent] * joint.X_PJ;
+      // A locked joint is a fixed joint at its locked position.
+      const double q = locked == options_.locked_joints.end() ? 0.0 : locked->second;
+      if (locked != options_.locked_joints.end()) locked_[joint.name] = q;
+      X_Lb_L[child] = X_Lb_L[parent] * jointTransform(joint, q);
     }
     bodies_[static_cast<std::size_t>(link_body_[child])].links.push_back(joint.child_link);
   }
@@ -251,6 +255,7 @@ int RobotMultibody::movableIndex(const std::string& joint) const {
 
 void RobotMultibody::resetJoints(const std::map<std::string, double>& q) {
   for (const auto& [name, value] : q) {
+    if (locked_.count(name)) continue;  // fixed at build time
     const int k = movableIndex(name);
     multibody_->setJointPos(k, value);
     multibody_->setJointVel(k, 0.0);
@@ -264,15 +269,18 @@ void RobotMultibody::resetJoints(const std::map<std::string, double>& q) {
 
 void RobotMultibody::setJointTargets(const std::map<std::string, double>& q) {
   for (const auto& [name, value] : q) {
+    if (locked_.count(name)) throw std::invalid_argument("joint '" + name + "' is locked");
     motors_[static_cast<std::size_t>(movableIndex(name))]->setPositionTarget(value, options_.motor_kp);
   }
 }
 
 double RobotMultibody::jointPosition(const std::string& joint) const {
+  if (auto it = locked_.find(joint); it != locked_.end()) return it->second;
   return multibody_->getJointPos(movableIndex(joint));
 }
 
 double RobotMultibody::jointVelocity(const std::string& joint) const {
+  if (locked_.count(joint)) return 0.0;
   return multibody_->getJointVel(movableIndex(joint));
 }
 

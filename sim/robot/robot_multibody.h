@@ -31,6 +31,9 @@ struct RobotBuildOptions {
   double time_step = 1.0 / 240.0;  ///< converts effort limits into per-step impulses
   int collision_group = 2;         ///< Bullet broadphase group of the robot's colliders
   int collision_mask = -1;
+  /// Joints held rigidly at these positions: built as fixed joints, so they cost
+  /// nothing per step (the PR2's left arm and head never move in an episode).
+  std::map<std::string, double> locked_joints;
 };
 
 class RobotMultibody {
@@ -50,7 +53,7 @@ class RobotMultibody {
   void resetJoints(const std::map<std::string, double>& q);
   /// Sets motor position targets (the motors track them from the next step on).
   void setJointTargets(const std::map<std::string, double>& q);
-  /// Current position of a movable joint, rad or m.
+  /// Current position of a movable joint (or a locked joint's fixed value), rad or m.
   double jointPosition(const std::string& joint) const;
   double jointVelocity(const std::string& joint) const;
   /// Limits the force or torque of one joint's motor (N or N m), e.g. a gripper's closing force.
@@ -78,6 +81,7 @@ class RobotMultibody {
   std::vector<int> link_body_;                  ///< URDF link -> body index
   std::vector<Eigen::Isometry3d> X_BodyI_L_;    ///< URDF link frame in its body's inertial frame
   std::map<std::string, int> joint_to_mb_link_; ///< movable joint name -> multibody link index
+  std::map<std::string, double> locked_;         ///< locked joint name -> its fixed position
   std::vector<btMultiBodyJointMotor*> motors_;  ///< per multibody link
   std::vector<double> joint_effort_;            ///< per multibody link, N or N m
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;

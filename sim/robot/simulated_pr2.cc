@@ -14,6 +14,8 @@ constexpr const char* kRightFinger = "r_gripper_r_finger_joint";
 constexpr double kFingerEffortMax = 1000.0;  // URDF effort of the finger joints, N
 // The closed fingers' pushing face leads the tool frame by half the pad depth (URDF finger box z / 2).
 constexpr double kPadHalfDepth = 0.01;
+// Height above the table of the via poses between the retract pose and the pile.
+constexpr double kViaHeight = 0.30;
 
 ActionReport failed(std::string reason, double duration) {
   ActionReport r;
@@ -39,6 +41,10 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
         scene_.robotModel().joints()[static_cast<std::size_t>(scene_.robotModel().jointIndex(name))].velocity;
   }
   q_retract_ = q_cmd_;
+  for (int i = 0; i < n; ++i) {
+    const auto it = config_.retract_joints.find(arm_->jointNames()[static_cast<std::size_t>(i)]);
+    if (it != config_.retract_joints.end()) q_retract_[i] = it->second;
+  }
 }
 
 SimulatedPr2::~SimulatedPr2() = default;
@@ -100,7 +106,15 @@ std::string SimulatedPr2::moveJoints(const Eigen::VectorXd& q_target) {
   return {};
 }
 
-std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double speed) {
+Eigen::VectorXd SimulatedPr2::measuredArmJoints() const {
+  Eigen::VectorXd q(arm_->dof());
+  for (int i = 0; i < arm_->dof(); ++i) {
+    q[i] = scene_.world().robot()->jointPosition(arm_->jointNames()[static_cast<std::size_t>(i)]);
+  }
+  return q;
+}
+
+std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double speed, bool guarded) {
   const Eigen::Isometry3d X_TB = X_BT().inverse();
   const Eigen::Isometry3d X_T_start = arm_->forward(q_cmd_);
   const Eigen::Isometry3d X_T_goal = X_TB * X_B_goal;
@@ -117,6 +131,7 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
     X.linear() = q0.slerp(a, q1).toRotationMatrix();
     const IkResult ik = arm_->inverse(X, seed);
     if (!ik.ok) return fmt::format("waypoint {} of {}: {}", k, n, ik.reason);
+
     path.push_back(ik.q);
     seed = ik.q;
   }
@@ -135,6 +150,14 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
       for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
       robot.setJointTargets(targets);
       run(dt);
+      if (guarded && scene_.world().robotInContact()) {
+        // Hold where the arm is instead of driving on into the obstacle.
+        q_cmd_ = measuredArmJoints();
+        for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
+        robot.setJointTargets(targets);
+        run(config_.settle_time_s);
+        return kContact;
+      }
     }
   }
   run(config_.settle_time_s);
@@ -142,18 +165,22 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
 }
 
 std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, double height) {
-  // From the retract pose a joint-space move can sweep the hand through the pile:
-  // go to a pose high above the goal first.
-  constexpr double kViaHeight = 0.30;
-  if ((q_cmd_ - q_retract_).norm() < 1e-6 && height < kViaHeight) {
-    if (std::string why = moveAbove(p_B, yaw, kViaHeight); !why.empty()) return why;
-  }
   Eigen::Isometry3d X_B_goal = Eigen::Isometry3d::Identity();
   X_B_goal.linear() = topDownRotation(yaw);
   X_B_goal.translation() = p_B + Eigen::Vector3d(0, 0, height);
-  const IkResult ik = arm_->inverse(X_BT().inverse() * X_B_goal, q_cmd_);
+  // From the retract pose a joint-space move could sweep the hand through the pile:
+  // go in joint space only to a pose high above the goal, then straight down.
+  // "From the retract side": the hand is not above the table (the tuck, the retract pose).
+  const Eigen::Vector3d p_tool = (X_BT() * arm_->forward(q_cmd_)).translation();
+  const TableSpec& table = scene_.world().table();
+  const bool from_retract = ((p_tool.head<2>() - table.centre).cwiseAbs().array() > 0.5 * table.size.array()).any();
+  const double via_z = scene_.world().tableTop() + kViaHeight;
+  Eigen::Isometry3d X_B_via = X_B_goal;
+  X_B_via.translation().z() = std::max(via_z, X_B_goal.translation().z());
+  const IkResult ik = arm_->inverse(X_BT().inverse() * (from_retract ? X_B_via : X_B_goal), q_cmd_);
   if (!ik.ok) return "approach pose " + ik.reason;
-  return moveJoints(ik.q);
+  if (std::string why = moveJoints(ik.q); !why.empty()) return why;
+  return from_retract ? moveLinear(X_B_goal, config_.cartesian_speed) : std::string();
 }
 
 void SimulatedPr2::setGripper(double gap, double effort) {
@@ -168,6 +195,14 @@ void SimulatedPr2::setGripper(double gap, double effort) {
 
 ActionReport SimulatedPr2::retract() {
   const double start = clock_s_;
+  if ((q_cmd_ - q_retract_).norm() < 1e-6) return ActionReport{};
+  // Rise straight up first, so the joint-space move to the retract pose starts above the pile.
+  Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
+  const double via_z = scene_.world().tableTop() + kViaHeight;
+  if (X.translation().z() < via_z) {
+    X.translation().z() = via_z;
+    moveLinear(X, config_.cartesian_speed);  // best effort: an unreachable rise still retracts
+  }
   moveJoints(q_retract_);
   ActionReport r;
   r.duration_s = clock_s_ - start;
@@ -190,15 +225,20 @@ ActionReport SimulatedPr2::push(const PushPlan& plan) {
   X.linear() = topDownRotation(yaw);
   if (why.empty()) {
     X.translation() = plan.start_B;
-    why = moveLinear(X, config_.cartesian_speed);
+    why = moveLinear(X, config_.cartesian_speed, /*guarded=*/true);
+    if (why == kContact) why = "the gripper touched something while descending to the push start";
   }
   if (why.empty()) {
     X.translation() = plan.start_B + std::max(0.0, plan.approach_m + plan.length_m - kPadHalfDepth) * d;
     why = moveLinear(X, config_.push_speed);
   }
-  if (why.empty()) {
+  {
+    // Lift clear from wherever the arm is, even after a failure.
+    X = arm_->forward(q_cmd_);
+    X = X_BT() * X;
     X.translation() += Eigen::Vector3d(0, 0, config_.approach_height_m);
-    why = moveLinear(X, config_.cartesian_speed);
+    const std::string lift = moveLinear(X, config_.cartesian_speed);
+    if (why.empty()) why = lift;
   }
   retract();
   if (!why.empty()) return failed("push: " + why, clock_s_ - start);
@@ -216,6 +256,8 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   X.linear() = topDownRotation(plan.closing_yaw_rad);
   if (why.empty()) {
     X.translation() = plan.grasp_B;
+    // Not guarded: open fingers brushing the target's sides are normal on the way down
+    // (a guarded descent stopped early and closed on nothing in 5-8 of 20 seeds).
     why = moveLinear(X, config_.cartesian_speed);
   }
   if (why.empty()) {

@@ -47,7 +47,12 @@ class SimulatedPr2 : public RobotInterface {
  private:
   // Motion primitives; each returns an empty string on success, else the reason.
   std::string moveJoints(const Eigen::VectorXd& q_target);
-  std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed);
+  /// Guarded moves stop at the first contact of the robot with the table or an
+  /// item (the arm's force sensing) and return kContact, so a descent never
+  /// presses an item into the table.
+  std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, bool guarded = false);
+  static constexpr const char* kContact = "contact";
+  Eigen::VectorXd measuredArmJoints() const;
   std::string moveAbove(const Eigen::Vector3d& p_B, double yaw, double height);
   void setGripper(double gap, double effort);
   void run(double seconds);

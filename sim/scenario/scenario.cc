@@ -39,6 +39,7 @@ void loadRobot(YamlFields y, RobotPoseSpec* r) {
   y.read("torso_lift", &r->torso_lift);
   y.read("head_pan", &r->head_pan);
   y.read("head_tilt", &r->head_tilt);
+  y.read("lock_unused_joints", &r->lock_unused_joints);
   if (y.has("joints")) {
     const YAML::Node joints = y.raw("joints");
     if (!joints.IsMap()) {
@@ -125,6 +126,15 @@ std::map<std::string, double> ScenarioSpec::robotJoints() const {
   q["head_pan_joint"] = robot.head_pan;
   q["head_tilt_joint"] = robot.head_tilt;
   return q;
+}
+
+std::map<std::string, double> ScenarioSpec::lockedRobotJoints() const {
+  std::map<std::string, double> locked;
+  if (!robot.lock_unused_joints) return locked;
+  for (const auto& [name, value] : robotJoints()) {
+    if (name.rfind("r_", 0) != 0) locked[name] = value;  // everything but the right arm and gripper
+  }
+  return locked;
 }
 
 ScenarioSpec parseScenario(const YAML::Node& root, const std::string& file, Problems* problems) {

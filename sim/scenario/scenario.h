@@ -60,6 +60,11 @@ struct RobotPoseSpec {
   double torso_lift = 0.2;  ///< metres
   double head_pan = 0.0;    ///< rad
   double head_tilt = 1.0;   ///< rad, positive looks down
+  /// Build every joint but the right arm's and its fingers rigid at its scenario
+  /// position. Off by default: it halves an awake physics step (389 -> 211 us) but,
+  /// for a reason not yet found, the pile's items then never fall asleep, so a
+  /// settled step costs ~190 us instead of 63 us.
+  bool lock_unused_joints = false;
   /// Further joint positions by name; a scenario's `joints` override these. The
   /// defaults are the PR2's usual tuck, which keeps both arms out of the camera's view.
   std::map<std::string, double> joints = {
@@ -86,6 +91,8 @@ struct ScenarioSpec {
   int itemCount() const;
   /// Every robot joint position the scenario sets (torso, head and `joints`).
   std::map<std::string, double> robotJoints() const;
+  /// The joints built rigid (see RobotPoseSpec::lock_unused_joints) with their positions.
+  std::map<std::string, double> lockedRobotJoints() const;
 };
 
 /// Parses and validates a scenario. `problems` collects everything wrong (field,

@@ -117,7 +117,8 @@ std::unique_ptr<Scene> Scene::build(const ScenarioSpec& spec, std::uint64_t seed
       std::swap(order[i - 1], order[static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(i) - 1))]);
     }
     auto world = std::make_unique<World>(spec.physics, spec.table);
-    world->addRobot(*scene->robot_model_, dataPath(spec.robot.urdf).string(), spec.robotJoints());
+    world->addRobot(*scene->robot_model_, dataPath(spec.robot.urdf).string(), spec.robotJoints(),
+                    spec.lockedRobotJoints());
     // Drop the items, then step until every item has been at rest for rest_duration.
     int at_rest_for = 0, steps = 0;
     std::string rejection;

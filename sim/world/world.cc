@@ -112,8 +112,9 @@ World::~World() {
 btMultiBodyDynamicsWorld* World::bullet() { return &impl_->world; }
 
 RobotMultibody& World::addRobot(const RobotModel& model, const std::string& source,
-                                const std::map<std::string, double>& q0) {
+                                const std::map<std::string, double>& q0, const std::map<std::string, double>& locked) {
   RobotBuildOptions options;
+  options.locked_joints = locked;
   options.motor_kp = physics_.motor_kp;
   options.motor_kd = physics_.motor_kd;
   options.time_step = physics_.time_step;
@@ -191,6 +192,20 @@ void World::setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vec
   body.setLinearVelocity(toBt(v_B));
   body.setAngularVelocity(toBt(w_B));
   body.activate(true);
+}
+
+bool World::robotInContact() const {
+  if (!robot_) return false;
+  btDispatcher* dispatcher = impl_->world.getDispatcher();
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    const bool a = robot_->owns(m->getBody0()), b = robot_->owns(m->getBody1());
+    if (a == b) continue;  // robot-robot or neither
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      if (m->getContactPoint(c).getDistance() <= 0.0) return true;
+    }
+  }
+  return false;
 }
 
 void World::checkForBlowUp() const {

@@ -37,8 +37,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds the robot with its base frame at the world origin and its joints at `q0`.
-  RobotMultibody& addRobot(const RobotModel& model, const std::string& source, const std::map<std::string, double>& q0);
+  /// Adds the robot with its base frame at the world origin and its joints at `q0`;
+  /// joints in `locked` are built rigid at their given positions.
+  RobotMultibody& addRobot(const RobotModel& model, const std::string& source, const std::map<std::string, double>& q0,
+                           const std::map<std::string, double>& locked = {});
   /// Adds an item at pose X_BM at rest; returns its id (1, 2, ...).
   int addItem(const ItemType& type, const Eigen::Isometry3d& X_BM);
 
@@ -57,6 +59,11 @@ class World {
   /// Teleports or kicks an item (tests, fault injection). Wakes it up.
   void setItemPose(int id, const Eigen::Isometry3d& X_BM);
   void setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vector3d& w_B);
+
+  /// True when any robot link touches a body that is not the robot (the table or
+  /// an item): the simulated counterpart of the arm's force sensing, used for
+  /// guarded moves. It says nothing about which item is touched.
+  bool robotInContact() const;
 
   RobotMultibody* robot() { return robot_.get(); }
   const RobotMultibody* robot() const { return robot_.get(); }

@@ -154,6 +154,28 @@ TEST(Cli, SegmentAndEvaluatePushOnARenderedFrame) {
   fs::remove_all(base);
 }
 
+TEST(Cli, PushAndGraspWriteFramesAndAReproducibleResult) {
+  const fs::path base = fs::temp_directory_path() / ("singulate_cli_prim_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const std::string scenario = " --scenario " SINGULATE_SOURCE_DATA_DIR "/scenarios/single_item.yaml --seed 2";
+  for (const char* primitive : {"push", "grasp"}) {
+    const Result a = run(std::string(primitive) + scenario + " --out " + (base / primitive / "a").string());
+    const Result b = run(std::string(primitive) + scenario + " --out " + (base / primitive / "b").string());
+    ASSERT_EQ(a.exit_code, 0) << a.output;
+    EXPECT_NE(a.output.find("\"ground_truth\""), std::string::npos) << a.output;
+    EXPECT_TRUE(fs::exists(base / primitive / "a" / "before" / "depth.png"));
+    EXPECT_TRUE(fs::exists(base / primitive / "a" / "after" / "rgb.png"));
+    EXPECT_EQ(readBytes(base / primitive / "a" / "result.json"), readBytes(base / primitive / "b" / "result.json"));
+  }
+  // A single isolated box: the grasp lifts exactly that item and places it.
+  const std::string grasp = readBytes(base / "grasp" / "a" / "result.json");
+  EXPECT_NE(grasp.find("\"holding\": true"), std::string::npos) << grasp;
+  const Result bad = run("push" + scenario + " --target 7 --out " + (base / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--target"), std::string::npos) << bad.output;
+  fs::remove_all(base);
+}
+
 TEST(Cli, BadFlagsAreRejected) {
   EXPECT_NE(run("scene --seed minus-one").exit_code, 0);
   EXPECT_NE(run("scene --scenario /nonexistent.yaml").exit_code, 0);

@@ -13,6 +13,7 @@ using Run = std::function<int()>;
 
 void addSceneCommands(CLI::App& app, Run* run);      // scene, scenario check    (cmd_scene.cc)
 void addRenderCommand(CLI::App& app, Run* run);      // render                  (cmd_render.cc)
+void addPrimitiveCommands(CLI::App& app, Run* run);  // push, grasp             (cmd_primitives.cc)
 void addPerceptionCommands(CLI::App& app, Run* run); // segment, evaluate-push   (cmd_perception.cc)
 
 }  // namespace singulate::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   singulate::cli::Run run;
   singulate::cli::addSceneCommands(app, &run);
   singulate::cli::addRenderCommand(app, &run);
+  singulate::cli::addPrimitiveCommands(app, &run);
   singulate::cli::addPerceptionCommands(app, &run);
 
   try {

@@ -108,9 +108,6 @@ GraspPlan truthGrasp(const Scene& scene, int id) {
 TEST(SimulatedPr2, GraspLiftsAndCountsEveryItemTypeNarrowerThanTheGripper) {
   const int seeds = 20;
   for (const std::string& type : ItemLibrary::shipped().names()) {
-    // Known failures, kept open in issue 5: the flat toiletry items (1.1-1.2 cm tall) are
-    // pressed into the table while the fingers close (a blow-up), floss 0 and tube 8 of 20 seeds.
-    if (type == "toiletry_floss" || type == "toiletry_tube") continue;
     int counted = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       auto scene = Scene::build(singleItem(type), static_cast<std::uint64_t>(seed), ItemLibrary::shipped());
