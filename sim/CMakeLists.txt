@@ -7,6 +7,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 configure_file(scenario/default_scenario_text.h.in ${CMAKE_BINARY_DIR}/generated/sim/scenario/default_scenario_text.h @ONLY)
 
 add_library(singulate_sim
+  episode/episode_runner.cc
+  episode/ground_truth_observer.cc
   geometry/mesh.cc
   objects/item_type.cc
   robot/robot_model.cc
@@ -25,6 +27,7 @@ target_include_directories(singulate_sim PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINA
 target_link_libraries(singulate_sim PUBLIC singulate_core PkgConfig::BULLET PkgConfig::OSMESA PkgConfig::URDFDOM
                                           assimp::assimp orocos-kdl)
 target_compile_definitions(singulate_sim PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")
+set_property(SOURCE episode/episode_runner.cc APPEND PROPERTY COMPILE_DEFINITIONS SINGULATE_VERSION="${PROJECT_VERSION}")
 singulate_warnings(singulate_sim)
 # The renderer (issue 3) lives in sim/render and adds its sources here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/render/sources.cmake OPTIONAL)

@@ -15,5 +15,6 @@ void addSceneCommands(CLI::App& app, Run* run);      // scene, scenario check   
 void addRenderCommand(CLI::App& app, Run* run);      // render                  (cmd_render.cc)
 void addPrimitiveCommands(CLI::App& app, Run* run);  // push, grasp             (cmd_primitives.cc)
 void addPerceptionCommands(CLI::App& app, Run* run); // segment, evaluate-push   (cmd_perception.cc)
+void addRunCommand(CLI::App& app, Run* run);         // run                     (cmd_run.cc)
 
 }  // namespace singulate::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   singulate::cli::addRenderCommand(app, &run);
   singulate::cli::addPrimitiveCommands(app, &run);
   singulate::cli::addPerceptionCommands(app, &run);
+  singulate::cli::addRunCommand(app, &run);
 
   try {
     app.parse(argc, argv);

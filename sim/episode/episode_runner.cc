@@ -1,0 +1,243 @@
+#include "sim/episode/episode_runner.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "common/error.h"
+#include "common/paths.h"
+#include "common/random.h"
+#include "decision/strategy.h"
+#include "frame/frame_io.h"
+#include "perception/likelihood_model.h"
+#include "sim/geometry/mesh.h"
+#include "sim/render/kinect_renderer.h"
+#include "sim/robot/simulated_pr2.h"
+#include "sim/world/oracle.h"
+#include "sim/world/scene.h"
+
+#ifndef SINGULATE_VERSION
+#define SINGULATE_VERSION "unknown"
+#endif
+
+namespace singulate::sim {
+namespace {
+
+std::string readText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "", "cannot read the file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw InputError(path.string(), "--out", "cannot write the file");
+}
+
+// Camera optical frame C straight above the table, looking down: z_C = -z_B, image
+// up = +x_B (away from the robot), image right = -y_B (the robot's right).
+Eigen::Isometry3d topDownCamera(const TableSpec& table, double height_above_table_m) {
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R_BC;
+  R_BC.col(0) = -Eigen::Vector3d::UnitY();
+  R_BC.col(1) = -Eigen::Vector3d::UnitX();
+  R_BC.col(2) = -Eigen::Vector3d::UnitZ();
+  X_BC.linear() = R_BC;
+  X_BC.translation() << table.centre, table.height + height_above_table_m;
+  return X_BC;
+}
+
+// The final arrangement from above (Fig. 8 analogue): table, floor and items, no
+// robot, ideal colour. A renderer of its own so the head camera stays untouched.
+void writeArrangementPicture(const Scene& scene, const std::filesystem::path& path) {
+  const ScenarioSpec& spec = scene.spec();
+  KinectRenderer renderer(spec.camera);
+  const TableSpec& t = spec.table;
+  TriMesh table = makeBoxMesh(Eigen::Vector3d(t.size.x(), t.size.y(), t.thickness));
+  table.colour = {0.72f, 0.6f, 0.45f};
+  table.uvs.clear();
+  Eigen::Isometry3d X_B_table = Eigen::Isometry3d::Identity();
+  X_B_table.translation() << t.centre, t.height - 0.5 * t.thickness;
+  renderer.setPose(renderer.addInstance(renderer.addMesh(table), 0), X_B_table);
+  TriMesh floor = makeBoxMesh(Eigen::Vector3d(8.0, 8.0, 0.01));
+  floor.colour = {0.45f, 0.45f, 0.47f};
+  floor.uvs.clear();
+  Eigen::Isometry3d X_B_floor = Eigen::Isometry3d::Identity();
+  X_B_floor.translation() << 0, 0, -0.005;
+  renderer.setPose(renderer.addInstance(renderer.addMesh(floor), 0), X_B_floor);
+  const World& world = scene.world();
+  for (int id = 1; id <= world.itemCount(); ++id) {
+    const Eigen::Isometry3d X_BM = world.item(id).X_BM;
+    for (const TriMesh& part : world.itemType(id).parts) {
+      renderer.setPose(renderer.addInstance(renderer.addMesh(part), static_cast<std::uint16_t>(id)), X_BM);
+    }
+  }
+  const KinectRenderer::Images images = renderer.render(topDownCamera(t, 1.6));
+  if (!cv::imwrite(path.string(), images.rgb)) throw InputError(path.string(), "--out", "cannot write the picture");
+}
+
+std::string fileHash(const std::filesystem::path& path) {
+  return fmt::format("{:016x}", decision::fnv1a64(readText(path)));
+}
+
+// The EpisodeResult of an episode cut short, counted like PileInteraction::run().
+decision::EpisodeResult partialResult(const std::vector<decision::ActionRecord>& records, int observations,
+                                      double clock_s, double perception_time_per_observation_s,
+                                      const std::string& error) {
+  decision::EpisodeResult r;
+  r.status = decision::EpisodeStatus::kFailed;
+  r.reason = "simulation error: " + error;
+  r.actions = records;
+  for (const decision::ActionRecord& a : records) {
+    const bool done = a.robot_report.status == ActionStatus::kDone;
+    if (!done) ++r.failed_actions;
+    if (a.kind == decision::ActionKind::kPush && done) ++r.pushes;
+    if (a.kind == decision::ActionKind::kGrasp && done) ++r.grasp_attempts;
+    if (a.counted) ++r.items_counted;
+  }
+  r.observations = observations;
+  r.units_remaining = -1;  // unknown: the last action's observation never came
+  r.robot_clock_s = clock_s;
+  r.perception_time_s = observations * perception_time_per_observation_s;
+  r.robot_time_s = r.robot_clock_s + r.perception_time_s;
+  return r;
+}
+
+}  // namespace
+
+std::string softwareVersion() { return SINGULATE_VERSION; }
+
+std::string portableScenarioFile(const ScenarioSpec& spec) {
+  const std::filesystem::path file(spec.file);
+  if (!file.is_absolute()) return spec.file;
+  std::error_code ec;
+  const auto data = std::filesystem::weakly_canonical(dataDir(), ec);
+  const auto canonical = std::filesystem::weakly_canonical(file, ec);
+  const auto rel = canonical.lexically_relative(data);
+  if (!ec && !rel.empty() && *rel.begin() != "..") return rel.generic_string();
+  return spec.file;
+}
+
+std::string progressLine(const decision::ActionRecord& r, const ActionTruth& truth) {
+  std::string line = fmt::format("[{}] {} unit {} ({} pts, {} true item{})", r.step, decision::toString(r.kind),
+                                 r.target_unit_id, r.target_points, truth.target_item_ids.size(),
+                                 truth.target_item_ids.size() == 1 ? "" : "s");
+  if (r.robot_report.status != ActionStatus::kDone) line += " FAILED: " + r.robot_report.reason;
+  if (r.push_evaluation) {
+    const perception::PushEvaluation& e = *r.push_evaluation;
+    line += fmt::format(" moved {:.1f} cm {:.0f} deg score {:.2f}", 100.0 * e.translation_m, e.rotation_deg,
+                        e.best_score);
+  }
+  if (r.push_ratio) line += fmt::format(" ratio {:.2f}", *r.push_ratio);
+  if (r.kind == decision::ActionKind::kPush) line += fmt::format(" acc {:.2f}", r.target_after.ratio);
+  if (truth.outcome) line += fmt::format(" -> {}", metrics::toString(*truth.outcome));
+  line += fmt::format(" (truly moved {} item{})", truth.moved_item_ids.size(), truth.moved_item_ids.size() == 1 ? "" : "s");
+  line += fmt::format(" [{}] | clock {:.1f} s", decision::toString(r.target_fate), r.robot_clock_s);
+  return line;
+}
+
+EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decision::InteractionConfig& config,
+                      const EpisodeOptions& options) {
+  EpisodeRun run;
+  const std::unique_ptr<decision::Strategy> strategy = decision::makeStrategy(config);
+  const std::filesystem::path model_path = decision::likelihoodModelPath(config);
+  const perception::LikelihoodModel model = perception::LikelihoodModel::load(model_path.string());
+
+  // The pile, the robot and the three seed streams.
+  const auto build_start = std::chrono::steady_clock::now();
+  auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
+  run.build_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
+  SimulatedPr2 pr2(*scene, options.manipulation, deriveSeed(seed, kEpisodeNoiseStream));
+  RandomGenerator rng(deriveSeed(seed, kEpisodeDecisionStream));
+
+  // Ground truth around the loop: the decorated robot and the observer.
+  WallTimer timer;
+  GroundTruthRobot robot(pr2, scene->world(), timer);
+  const std::filesystem::path& out = options.out_dir;
+  auto on_action = [&](const decision::ActionRecord& record, const ActionTruth& truth) {
+    nlohmann::ordered_json line = decision::toJson(record);
+    line["truth"] = toJson(truth);
+    run.jsonl.push_back(line.dump());
+    if (options.progress) spdlog::info("{}", progressLine(record, truth));
+  };
+  auto on_observation = [&](int index, const Frame& frame) {
+    if (options.save_frames && !out.empty()) writeFrame(frame, out / "frames" / fmt::format("{:04d}", index));
+  };
+  GroundTruthObserver observer(scene->world(), robot, timer, config.perception.push_evaluation.matching, on_action,
+                               on_observation);
+
+  // The episode.
+  decision::PileInteraction loop(config, *strategy, model, robot, rng, &observer);
+  const double clock_start_s = pr2.clockSeconds();
+  try {
+    run.result = loop.run();
+  } catch (const SimulationError& e) {
+    // A blow-up ends the episode; what was done so far is still an episode to report.
+    run.simulation_error = e.what();
+    run.result = partialResult(observer.records(), observer.observations(), pr2.clockSeconds() - clock_start_s,
+                               config.perception_time_per_observation_s, run.simulation_error);
+    spdlog::warn("simulation error after {} actions: {}", run.result.actions.size(), run.simulation_error);
+  }
+  timer.mark(&EpisodeWallTimes::other_s);
+
+  // Lost items (vii): off the table or out of the workspace, and not delivered.
+  const std::vector<int> placed = itemsInArea(scene->world(), pr2.arrangementSlots());
+  for (int id : lostItems(scene->world(), spec)) {
+    if (std::find(placed.begin(), placed.end(), id) == placed.end()) run.lost_item_ids.push_back(id);
+  }
+
+  // Table II.
+  run.truth.actual_items = scene->world().itemCount();
+  run.truth.items_lost = static_cast<int>(run.lost_item_ids.size());
+  run.truth.grasps = observer.grasps();
+  run.truth.counted = run.result.items_counted;
+  run.truth.pushes = run.result.pushes;
+  run.truth.robot_clock_s = run.result.robot_clock_s;
+  run.truth.observations = run.result.observations;
+  run.row = metrics::computeTable2Row(run.truth, config.perception_time_per_observation_s);
+
+  // summary.json: deterministic, no wall-clock times.
+  nlohmann::ordered_json& s = run.summary;
+  s["software_version"] = softwareVersion();
+  s["scenario"] = {{"name", spec.name}, {"file", portableScenarioFile(spec)}};
+  s["seed"] = seed;
+  s["strategy"] = config.strategy;
+  s["config_hash"] = decision::configHash(config);
+  s["likelihood_model_hash"] = fileHash(model_path);
+  s["status"] = decision::toString(run.result.status);
+  s["status_reason"] = run.result.reason;
+  s["simulation_error"] = !run.simulation_error.empty();
+  s["table2"] = metrics::toJson(run.row);
+  s["in_arrangement_area"] = placed;
+  s["lost_item_ids"] = run.lost_item_ids;
+  s["episode"] = decision::toJson(run.result);
+  s["pile"] = {{"attempts", scene->pileReport().attempts}, {"accepted_sub_seed", scene->pileReport().accepted_sub_seed}};
+  s["config"] = decision::toJson(config);
+  timer.mark(&EpisodeWallTimes::runner_s);
+
+  // The output folder.
+  if (!out.empty()) {
+    std::string jsonl;
+    for (const std::string& line : run.jsonl) jsonl += line + "\n";
+    writeText(out / "episode.jsonl", jsonl);
+    writeText(out / "summary.json", run.summary.dump(2) + "\n");
+    if (options.arrangement_picture) writeArrangementPicture(*scene, out / "arrangement.png");
+    timer.mark(&EpisodeWallTimes::runner_s);
+    nlohmann::ordered_json timing = toJson(timer.times());
+    timing["build_s"] = run.build_wall_s;
+    writeText(out / "timing.json", timing.dump(2) + "\n");
+  }
+  run.wall = timer.times();
+  return run;
+}
+
+}  // namespace singulate::sim
