@@ -6,27 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
+#include "support/run_singulate.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string command = std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = singulate::testing::CommandResult;
+Result run(const std::string& args) { return singulate::testing::runSingulate(args); }
 
 fs::path tempFile(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("singulate_cli_" + std::to_string(::getpid()) + "_" + name);

@@ -7,6 +7,8 @@
 // into the commit message.
 #include <gtest/gtest.h>
 
+#include "support/run_singulate.h"
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -141,22 +143,8 @@ INSTANTIATE_TEST_SUITE_P(Shipped, EpisodeGolden,
                          });
 
 // The command line: runs the real binary.
-struct CliResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliResult runCli(const std::string& args) {
-  const std::string command = std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
-  CliResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliResult = singulate::testing::CommandResult;
+CliResult runCli(const std::string& args) { return singulate::testing::runSingulate(args); }
 
 TEST(CliRun, WritesTheOutputFolderAndPrintsTheTable2Row) {
   const fs::path out = tempDir("cli");

@@ -1,0 +1,30 @@
+#pragma once
+// Test support: runs the real `singulate` binary (SINGULATE_BINARY, set by
+// tests/CMakeLists.txt) and captures its exit code and output.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace singulate::testing {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+inline CommandResult runSingulate(const std::string& args) {
+  const std::string command = std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
+  CommandResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace singulate::testing
