@@ -92,18 +92,33 @@ std::string SimulatedPr2::moveJoints(const Eigen::VectorXd& q_target) {
     duration = std::max(duration, std::abs(dq[i]) / (config_.joint_speed_fraction * velocity_limits_[i]));
   }
   const double dt = scene_.world().physics().time_step;
-  const int steps = static_cast<int>(std::ceil(duration / dt));
-  const Eigen::VectorXd q_start = q_cmd_;
-  RobotMultibody& robot = *scene_.world().robot();
-  for (int s = 1; s <= steps; ++s) {
-    q_cmd_ = q_start + dq * (static_cast<double>(s) / steps);
-    std::map<std::string, double> targets;
-    for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
-    robot.setJointTargets(targets);
-    run(dt);
-  }
+  interpolateTo(q_target, static_cast<int>(std::ceil(duration / dt)), /*guarded=*/false);
   run(config_.settle_time_s);
   return {};
+}
+
+void SimulatedPr2::commandArm(const Eigen::VectorXd& q) {
+  q_cmd_ = q;
+  std::map<std::string, double> targets;
+  for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
+  scene_.world().robot()->setJointTargets(targets);
+}
+
+bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, bool guarded) {
+  const double dt = scene_.world().physics().time_step;
+  const Eigen::VectorXd q_start = q_cmd_;
+  const Eigen::VectorXd dq = q_target - q_start;
+  for (int s = 1; s <= steps; ++s) {
+    commandArm(q_start + dq * (static_cast<double>(s) / steps));
+    run(dt);
+    if (guarded && scene_.world().robotInContact()) {
+      // Hold where the arm is instead of driving on into the obstacle.
+      commandArm(measuredArmJoints());
+      run(config_.settle_time_s);
+      return false;
+    }
+  }
+  return true;
 }
 
 Eigen::VectorXd SimulatedPr2::measuredArmJoints() const {
@@ -136,29 +151,12 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
     seed = ik.q;
   }
   const double dt = scene_.world().physics().time_step;
-  RobotMultibody& robot = *scene_.world().robot();
   for (const Eigen::VectorXd& q_next : path) {
     // Each segment lasts long enough for the Cartesian speed and every joint's velocity limit.
     const Eigen::VectorXd dq = q_next - q_cmd_;
     double duration = (distance / n) / speed;
     for (Eigen::Index i = 0; i < dq.size(); ++i) duration = std::max(duration, std::abs(dq[i]) / velocity_limits_[i]);
-    const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
-    const Eigen::VectorXd q_start = q_cmd_;
-    for (int s = 1; s <= steps; ++s) {
-      q_cmd_ = q_start + dq * (static_cast<double>(s) / steps);
-      std::map<std::string, double> targets;
-      for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
-      robot.setJointTargets(targets);
-      run(dt);
-      if (guarded && scene_.world().robotInContact()) {
-        // Hold where the arm is instead of driving on into the obstacle.
-        q_cmd_ = measuredArmJoints();
-        for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
-        robot.setJointTargets(targets);
-        run(config_.settle_time_s);
-        return kContact;
-      }
-    }
+    if (!interpolateTo(q_next, std::max(1, static_cast<int>(std::ceil(duration / dt))), guarded)) return kContact;
   }
   run(config_.settle_time_s);
   return {};

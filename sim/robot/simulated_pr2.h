@@ -53,6 +53,11 @@ class SimulatedPr2 : public RobotInterface {
   std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, bool guarded = false);
   static constexpr const char* kContact = "contact";
   Eigen::VectorXd measuredArmJoints() const;
+  /// Sets the commanded arm joints and the motor targets.
+  void commandArm(const Eigen::VectorXd& q);
+  /// Steps `steps` physics steps moving the command linearly to q_target; a guarded
+  /// move stops at the first contact, holds there and returns false.
+  bool interpolateTo(const Eigen::VectorXd& q_target, int steps, bool guarded);
   std::string moveAbove(const Eigen::Vector3d& p_B, double yaw, double height);
   void setGripper(double gap, double effort);
   void run(double seconds);
