@@ -31,3 +31,4 @@ set_property(SOURCE episode/episode_runner.cc APPEND PROPERTY COMPILE_DEFINITION
 singulate_warnings(singulate_sim)
 # The renderer (issue 3) lives in sim/render and adds its sources here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/render/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/training/sources.cmake OPTIONAL)

@@ -21,6 +21,7 @@ singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS 
 # Each component keeps its own list so parallel work does not collide.
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/episode/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/training/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/render/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/perception/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/planning/tests.cmake OPTIONAL)

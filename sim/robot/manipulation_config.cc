@@ -17,6 +17,14 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("empty_gap_m", &empty_gap_m);
   y.read("lift_height_m", &lift_height_m);
   y.read("approach_height_m", &approach_height_m);
+  y.read("push_descent_retries", &push_descent_retries);
+  y.read("staging_B", &staging_B);
+  y.read("grasp_descent_retries", &grasp_descent_retries);
+  y.read("grasp_retry_shift_m", &grasp_retry_shift_m);
+  y.read("grasp_retry_rise_m", &grasp_retry_rise_m);
+  y.read("transfer_height_m", &transfer_height_m);
+  y.read("transfer_speed", &transfer_speed);
+  y.read("push_retry_backoff_m", &push_retry_backoff_m);
   y.read("release_height_m", &release_height_m);
   y.read("arrangement_origin_B", &arrangement_origin_B);
   y.read("arrangement_spacing_m", &arrangement_spacing_m);
@@ -36,6 +44,16 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   positive(empty_gap_m, "empty_gap_m");
   positive(lift_height_m, "lift_height_m");
   positive(approach_height_m, "approach_height_m");
+  positive(push_retry_backoff_m, "push_retry_backoff_m");
+  positive(transfer_height_m, "transfer_height_m");
+  positive(grasp_retry_shift_m, "grasp_retry_shift_m");
+  positive(grasp_retry_rise_m, "grasp_retry_rise_m");
+  p->check(grasp_descent_retries >= 1 && grasp_descent_retries <= 10, file, path + ".grasp_descent_retries",
+           fmt::format("must be in [1, 10], got {}", grasp_descent_retries));
+  positive(transfer_speed, "transfer_speed");
+  p->check(staging_B.allFinite(), file, path + ".staging_B", "must be finite");
+  p->check(push_descent_retries >= 0 && push_descent_retries <= 10, file, path + ".push_descent_retries",
+           fmt::format("must be in [0, 10], got {}", push_descent_retries));
   positive(arrangement_spacing_m, "arrangement_spacing_m");
   p->check(joint_speed_fraction > 0 && joint_speed_fraction <= 1, file, path + ".joint_speed_fraction",
            fmt::format("must be in (0, 1], got {}", joint_speed_fraction));

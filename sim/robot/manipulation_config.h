@@ -29,11 +29,30 @@ struct ManipulationConfig {
   double empty_gap_m = 0.004;            ///< fingertip gap below which the hand is empty (items are >= 1 cm)
   double lift_height_m = 0.12;           ///< lift above the table after closing
   double approach_height_m = 0.10;       ///< move above a push start or a slot before descending
+  /// Transfers between the retract pose and the table go through this staging point
+  /// (x, y) at transfer_height_m above the table, and travel over the table in straight
+  /// lines at that height: joint-space moves straight from the retract pose dipped the
+  /// hand to 4 cm above the table on paper_b and pressed a toy into it.
+  Eigen::Vector2d staging_B{0.40, -0.45};
+  double transfer_height_m = 0.20;       ///< above the table top (items are at most ~10 cm tall)
+  double transfer_speed = 0.25;          ///< m/s along transfers at transfer height
+  /// A push whose descent touches something rises and retries this many times, each
+  /// start further back along the push by push_retry_backoff_m. The footprint seen by
+  /// the camera can be smaller than the item (occluded or overhanging parts): on paper_b
+  /// 12 of 25 descents 2 cm behind the seen boundary touched the target itself.
+  int push_descent_retries = 2;
+  double push_retry_backoff_m = 0.015;
+  /// A grasp descent that lands a finger on top of something rises grasp_retry_rise_m,
+  /// shifts grasp_retry_shift_m towards that finger and descends again, up to this
+  /// many descents in all; then it closes where it is.
+  int grasp_descent_retries = 3;
+  double grasp_retry_shift_m = 0.012;
+  double grasp_retry_rise_m = 0.03;
   double release_height_m = 0.015;       ///< gap above the table when releasing in a slot
   Eigen::Vector2d arrangement_origin_B{0.42, -0.44};  ///< first slot (x, y), metres
   double arrangement_spacing_m = 0.08;
   int arrangement_columns = 4;  ///< along +x
-  int arrangement_rows = 3;     ///< along -y
+  int arrangement_rows = 4;     ///< along -y (16 slots: more than any shipped pile holds)
 
   /// Right-arm pose between actions: raised to the robot's right side, out of the
   /// camera's view and away from the table, so joint-space moves from it to a pose

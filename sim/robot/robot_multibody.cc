@@ -317,4 +317,11 @@ bool RobotMultibody::owns(const btCollisionObject* object) const {
   return std::find(colliders_.begin(), colliders_.end(), object) != colliders_.end();
 }
 
+std::string RobotMultibody::linkNameOf(const btCollisionObject* object) const {
+  const auto* collider = btMultiBodyLinkCollider::upcast(object);
+  if (collider == nullptr || !owns(object)) return {};
+  const Body& body = bodies_[static_cast<std::size_t>(collider->m_link + 1)];
+  return model_.links()[static_cast<std::size_t>(body.root_link)].name;
+}
+
 }  // namespace singulate::sim

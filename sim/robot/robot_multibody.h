@@ -69,6 +69,8 @@ class RobotMultibody {
   std::vector<Eigen::Isometry3d> linkPoses() const;
   /// True if the collision object belongs to this robot.
   bool owns(const btCollisionObject* object) const;
+  /// URDF name of the (first) link behind one of this robot's collision objects; "" if not ours.
+  std::string linkNameOf(const btCollisionObject* object) const;
 
  private:
   struct Body;  // one merged rigid body (base or multibody link)

@@ -1,6 +1,7 @@
 #include "sim/robot/simulated_pr2.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 
@@ -14,8 +15,6 @@ constexpr const char* kRightFinger = "r_gripper_r_finger_joint";
 constexpr double kFingerEffortMax = 1000.0;  // URDF effort of the finger joints, N
 // The closed fingers' pushing face leads the tool frame by half the pad depth (URDF finger box z / 2).
 constexpr double kPadHalfDepth = 0.01;
-// Height above the table of the via poses between the retract pose and the pile.
-constexpr double kViaHeight = 0.30;
 
 ActionReport failed(std::string reason, double duration) {
   ActionReport r;
@@ -45,6 +44,15 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
     const auto it = config_.retract_joints.find(arm_->jointNames()[static_cast<std::size_t>(i)]);
     if (it != config_.retract_joints.end()) q_retract_[i] = it->second;
   }
+  // The episode starts with the arm in the retract pose, beside the table. Getting
+  // there from the scenario's tuck once the pile is built swept the folded forearm
+  // through the near edge of the pile (paper_b seed 103), so the arm is put there
+  // directly, as if it had moved before the items were placed.
+  std::map<std::string, double> q_start;
+  for (int i = 0; i < n; ++i) q_start[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_retract_[i];
+  scene_.world().robot()->resetJoints(q_start);
+  q_cmd_ = q_retract_;
+  scene_.world().step(static_cast<int>(std::ceil(config_.settle_time_s / scene_.world().physics().time_step)));
 }
 
 SimulatedPr2::~SimulatedPr2() = default;
@@ -80,7 +88,12 @@ std::vector<Eigen::Vector2d> SimulatedPr2::arrangementSlots() const {
 void SimulatedPr2::run(double seconds) {
   const double dt = scene_.world().physics().time_step;
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
-  scene_.world().step(steps);
+  try {
+    scene_.world().step(steps);
+  } catch (const SimulationError& e) {
+    // Say what the robot was doing: most blow-ups start at the gripper.
+    throw SimulationError(fmt::format("{} (while the robot was {})", e.what(), phase_));
+  }
   clock_s_ += steps * dt;
 }
 
@@ -92,7 +105,7 @@ std::string SimulatedPr2::moveJoints(const Eigen::VectorXd& q_target) {
     duration = std::max(duration, std::abs(dq[i]) / (config_.joint_speed_fraction * velocity_limits_[i]));
   }
   const double dt = scene_.world().physics().time_step;
-  interpolateTo(q_target, static_cast<int>(std::ceil(duration / dt)), /*guarded=*/false);
+  interpolateTo(q_target, static_cast<int>(std::ceil(duration / dt)), Guard::kNone);
   run(config_.settle_time_s);
   return {};
 }
@@ -104,14 +117,25 @@ void SimulatedPr2::commandArm(const Eigen::VectorXd& q) {
   scene_.world().robot()->setJointTargets(targets);
 }
 
-bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, bool guarded) {
+bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Guard guard) {
   const double dt = scene_.world().physics().time_step;
   const Eigen::VectorXd q_start = q_cmd_;
   const Eigen::VectorXd dq = q_target - q_start;
+  bool logged = false;
   for (int s = 1; s <= steps; ++s) {
     commandArm(q_start + dq * (static_cast<double>(s) / steps));
     run(dt);
-    if (guarded && scene_.world().robotInContact()) {
+    if (!logged && spdlog::should_log(spdlog::level::debug)) {
+      if (const std::string c = scene_.world().robotContactDescription(); !c.empty()) {
+        const Eigen::Vector3d p = toolPose().translation();
+        spdlog::debug("while {}: {} (tool at {:.3f} {:.3f} {:.3f}, step {}/{})", phase_, c, p.x(), p.y(), p.z(), s, steps);
+        logged = true;
+      }
+    }
+    // A contact normal within ~35 deg of vertical is pressing down, not brushing a side.
+    const double min_normal_z = guard == Guard::kPressing ? 0.8 : 0.0;
+    if (guard != Guard::kNone && scene_.world().robotInContact(min_normal_z)) {
+      last_contact_ = scene_.world().robotContactDescription(min_normal_z);
       // Hold where the arm is instead of driving on into the obstacle.
       commandArm(measuredArmJoints());
       run(config_.settle_time_s);
@@ -129,7 +153,7 @@ Eigen::VectorXd SimulatedPr2::measuredArmJoints() const {
   return q;
 }
 
-std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double speed, bool guarded) {
+std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double speed, Guard guard) {
   const Eigen::Isometry3d X_TB = X_BT().inverse();
   const Eigen::Isometry3d X_T_start = arm_->forward(q_cmd_);
   const Eigen::Isometry3d X_T_goal = X_TB * X_B_goal;
@@ -156,29 +180,42 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
     const Eigen::VectorXd dq = q_next - q_cmd_;
     double duration = (distance / n) / speed;
     for (Eigen::Index i = 0; i < dq.size(); ++i) duration = std::max(duration, std::abs(dq[i]) / velocity_limits_[i]);
-    if (!interpolateTo(q_next, std::max(1, static_cast<int>(std::ceil(duration / dt))), guarded)) return kContact;
+    if (!interpolateTo(q_next, std::max(1, static_cast<int>(std::ceil(duration / dt))), guard)) return kContact;
   }
   run(config_.settle_time_s);
   return {};
+}
+
+bool SimulatedPr2::handOverTable() const {
+  const Eigen::Vector3d p_tool = (X_BT() * arm_->forward(q_cmd_)).translation();
+  const TableSpec& table = scene_.world().table();
+  return ((p_tool.head<2>() - table.centre).cwiseAbs().array() <= 0.5 * table.size.array()).all();
 }
 
 std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, double height) {
   Eigen::Isometry3d X_B_goal = Eigen::Isometry3d::Identity();
   X_B_goal.linear() = topDownRotation(yaw);
   X_B_goal.translation() = p_B + Eigen::Vector3d(0, 0, height);
-  // From the retract pose a joint-space move could sweep the hand through the pile:
-  // go in joint space only to a pose high above the goal, then straight down.
-  // "From the retract side": the hand is not above the table (the tuck, the retract pose).
-  const Eigen::Vector3d p_tool = (X_BT() * arm_->forward(q_cmd_)).translation();
-  const TableSpec& table = scene_.world().table();
-  const bool from_retract = ((p_tool.head<2>() - table.centre).cwiseAbs().array() > 0.5 * table.size.array()).any();
-  const double via_z = scene_.world().tableTop() + kViaHeight;
-  Eigen::Isometry3d X_B_via = X_B_goal;
-  X_B_via.translation().z() = std::max(via_z, X_B_goal.translation().z());
-  const IkResult ik = arm_->inverse(X_BT().inverse() * (from_retract ? X_B_via : X_B_goal), q_cmd_);
-  if (!ik.ok) return "approach pose " + ik.reason;
-  if (std::string why = moveJoints(ik.q); !why.empty()) return why;
-  return from_retract ? moveLinear(X_B_goal, config_.cartesian_speed) : std::string();
+  const double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
+  if (handOverTable()) {
+    // Already over the table (after a grasp, or a failed move): rise, then travel at transfer height.
+    Eigen::Isometry3d X_B_up = X_BT() * arm_->forward(q_cmd_);
+    if (X_B_up.translation().z() < transfer_z) {
+      X_B_up.translation().z() = transfer_z;
+      if (std::string why = moveLinear(X_B_up, config_.cartesian_speed); !why.empty()) return "rising: " + why;
+    }
+  } else {
+    // From the retract side: joint space only to the staging point beside the pile, high up.
+    Eigen::Isometry3d X_B_staging = X_B_goal;
+    X_B_staging.translation() = Eigen::Vector3d(config_.staging_B.x(), config_.staging_B.y(), transfer_z);
+    const IkResult ik = arm_->inverse(X_BT().inverse() * X_B_staging, q_cmd_);
+    if (!ik.ok) return "staging pose " + ik.reason;
+    if (std::string why = moveJoints(ik.q); !why.empty()) return why;
+  }
+  Eigen::Isometry3d X_B_over = X_B_goal;
+  X_B_over.translation().z() = transfer_z;
+  if (std::string why = moveLinear(X_B_over, config_.transfer_speed); !why.empty()) return "transfer: " + why;
+  return moveLinear(X_B_goal, config_.cartesian_speed);
 }
 
 void SimulatedPr2::setGripper(double gap, double effort) {
@@ -193,13 +230,20 @@ void SimulatedPr2::setGripper(double gap, double effort) {
 
 ActionReport SimulatedPr2::retract() {
   const double start = clock_s_;
+  phase_ = "retracting the arm";
   if ((q_cmd_ - q_retract_).norm() < 1e-6) return ActionReport{};
-  // Rise straight up first, so the joint-space move to the retract pose starts above the pile.
-  Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-  const double via_z = scene_.world().tableTop() + kViaHeight;
-  if (X.translation().z() < via_z) {
-    X.translation().z() = via_z;
-    moveLinear(X, config_.cartesian_speed);  // best effort: an unreachable rise still retracts
+  if (handOverTable()) {
+    // The reverse of moveAbove: rise, travel to the staging point, then joint space.
+    // Best effort: an unreachable leg still ends in the retract pose.
+    Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
+    const double transfer_z = scene_.world().tableTop() + config_.transfer_height_m;
+    if (X.translation().z() < transfer_z) {
+      X.translation().z() = transfer_z;
+      moveLinear(X, config_.cartesian_speed);
+    }
+    X = X_BT() * arm_->forward(q_cmd_);
+    X.translation().head<2>() = config_.staging_B;
+    moveLinear(X, config_.transfer_speed);
   }
   moveJoints(q_retract_);
   ActionReport r;
@@ -217,21 +261,39 @@ ActionReport SimulatedPr2::push(const PushPlan& plan) {
   const Eigen::Vector3d d = Eigen::Vector3d(plan.direction_B.x(), plan.direction_B.y(), 0).normalized();
   // Closed fingers side by side across the push direction make the pushing face.
   const double yaw = std::atan2(d.y(), d.x()) + M_PI_2;
+  phase_ = "closing the gripper for a push";
   setGripper(0.0, kFingerEffortMax);
+  phase_ = "moving above the push start";
   std::string why = moveAbove(plan.start_B, yaw, config_.approach_height_m);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = topDownRotation(yaw);
-  if (why.empty()) {
-    X.translation() = plan.start_B;
-    why = moveLinear(X, config_.cartesian_speed, /*guarded=*/true);
-    if (why == kContact) why = "the gripper touched something while descending to the push start";
+  // Guarded descent; on contact rise, back off along -d and try again.
+  double backoff = 0.0;
+  for (int attempt = 0; why.empty(); ++attempt) {
+    X.translation() = plan.start_B - backoff * d;
+    phase_ = fmt::format("descending to the push start (try {})", attempt + 1);
+    why = moveLinear(X, config_.cartesian_speed, Guard::kAnyContact);
+    if (why != kContact) break;
+    const std::string touched = last_contact_;
+    X.translation().z() += config_.approach_height_m;
+    moveLinear(X, config_.cartesian_speed);  // best effort: the retry's own moves check reachability
+    if (attempt == config_.push_descent_retries) {
+      why = fmt::format("descending to the push start ({} tries, up to {:.1f} cm behind the plan's start), {}",
+                        attempt + 1, 100 * backoff, touched);
+      break;
+    }
+    backoff += config_.push_retry_backoff_m;
+    X.translation() = plan.start_B - backoff * d + Eigen::Vector3d(0, 0, config_.approach_height_m);
+    why = moveLinear(X, config_.cartesian_speed);
   }
   if (why.empty()) {
     X.translation() = plan.start_B + std::max(0.0, plan.approach_m + plan.length_m - kPadHalfDepth) * d;
+    phase_ = "pushing";
     why = moveLinear(X, config_.push_speed);
   }
   {
     // Lift clear from wherever the arm is, even after a failure.
+    phase_ = "lifting after a push";
     X = arm_->forward(q_cmd_);
     X = X_BT() * X;
     X.translation() += Eigen::Vector3d(0, 0, config_.approach_height_m);
@@ -248,24 +310,51 @@ ActionReport SimulatedPr2::push(const PushPlan& plan) {
 GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   const double start = clock_s_;
   GraspReport report;
+  phase_ = "opening the gripper for a grasp";
   setGripper(maxGripperOpening(), kFingerEffortMax);
+  phase_ = "moving above the grasp";
   std::string why = moveAbove(plan.grasp_B, plan.closing_yaw_rad, plan.pregrasp_height_m);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = topDownRotation(plan.closing_yaw_rad);
   if (why.empty()) {
     X.translation() = plan.grasp_B;
-    // Not guarded: open fingers brushing the target's sides are normal on the way down
-    // (a guarded descent stopped early and closed on nothing in 5-8 of 20 seeds).
-    why = moveLinear(X, config_.cartesian_speed);
+    phase_ = "descending to grasp";
+    // Guarded only against pressing down: open fingers brushing the target's sides are
+    // normal on the way down (stopping at any contact closed on nothing in 5-8 of 20
+    // seeds), but a fingertip landing on top of an item drove thin items into the table
+    // (2 of 4 paper_b episodes blew up). Landed on something, the hand closes where it is.
+    // A finger that lands on top of the item means the grasp is centred a little off it
+    // (the camera sees only the near sides): rise and shift towards that finger, so it
+    // comes down beyond the item's edge.
+    const Eigen::Vector3d closing_B = X.linear().col(1);  // from the r towards the l finger
+    for (int attempt = 0; attempt < config_.grasp_descent_retries; ++attempt) {
+      why = moveLinear(X, config_.cartesian_speed, Guard::kPressing);
+      if (why != kContact) break;
+      spdlog::debug("grasp descent stopped: {}", last_contact_);
+      const bool left = last_contact_.find("_l_finger") != std::string::npos;
+      const bool right = last_contact_.find("_r_finger") != std::string::npos;
+      if (left == right) break;  // the palm, or both: shifting will not help
+      Eigen::Isometry3d X_up = X_BT() * arm_->forward(q_cmd_);
+      X_up.translation().z() += config_.grasp_retry_rise_m;
+      moveLinear(X_up, config_.cartesian_speed);
+      X.translation() += (left ? 1.0 : -1.0) * config_.grasp_retry_shift_m * closing_B;
+      X_up.translation().head<2>() = X.translation().head<2>();
+      moveLinear(X_up, config_.cartesian_speed);
+    }
+    // Still landed on something: close where the hand is rather than press on.
+    if (why == kContact) why.clear();
   }
   if (why.empty()) {
+    phase_ = "closing the gripper on the target";
     setGripper(0.0, config_.gripper_effort_n);
+    phase_ = "lifting the grasp";
     X.translation().z() = scene_.world().tableTop() + config_.lift_height_m;
     why = moveLinear(X, config_.cartesian_speed);
   }
   report.fingertip_gap_m = fingertipGap();
   report.holding = why.empty() && report.fingertip_gap_m > config_.empty_gap_m;
   if (!report.holding) {
+    phase_ = "opening the empty gripper";
     setGripper(maxGripperOpening(), kFingerEffortMax);
     retract();
   }
@@ -279,29 +368,47 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
 
 ActionReport SimulatedPr2::place() {
   const double start = clock_s_;
+  phase_ = "placing in the arrangement area";
   const auto slots = arrangementSlots();
-  std::string why = "no free arrangement slot within reach";
-  // Try slots in order; an unreachable slot is skipped for good.
+  std::string why = fmt::format("all {} arrangement slots are used or out of reach", slots.size());
+  // Try the free slots in order; one the arm cannot reach is skipped for good.
   while (next_slot_ < static_cast<int>(slots.size())) {
-    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)];
+    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_++)];
     const double yaw = 0.0;
     const Eigen::Vector3d p(slot.x(), slot.y(), scene_.world().tableTop() + config_.release_height_m + 0.02);
-    why = moveAbove(p, yaw, config_.lift_height_m - 0.02);
-    if (!why.empty()) {
-      ++next_slot_;
-      continue;
-    }
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = topDownRotation(yaw);
     X.translation() = p;
-    why = moveLinear(X, config_.cartesian_speed);
-    ++next_slot_;
-    break;
+    // Check the release pose before moving, so an unreachable slot costs no motion.
+    if (!arm_->inverse(X_BT().inverse() * X, q_retract_).ok) continue;
+    why = moveAbove(p, yaw, config_.lift_height_m - 0.02);
+    if (why.empty()) why = moveLinear(X, config_.cartesian_speed);
+    if (why.empty()) break;
+  }
+  if (!why.empty()) {
+    // Never release over the table: the item would fall back into the pile and be
+    // counted again. Take it out of the workcell beside the table instead.
+    phase_ = "taking an item that could not be placed off the table";
+    const TableSpec& table = scene_.world().table();
+    Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
+    const double transfer_z = scene_.world().tableTop() + config_.transfer_height_m;
+    if (X.translation().z() < transfer_z) {
+      X.translation().z() = transfer_z;
+      moveLinear(X, config_.cartesian_speed);
+    }
+    // 12 cm beyond the table's near edge, level with the staging point.
+    X = X_BT() * arm_->forward(q_cmd_);
+    X.translation().head<2>() =
+        Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
+    if (!moveLinear(X, config_.transfer_speed).empty()) retract();
+    setGripper(maxGripperOpening(), kFingerEffortMax);
+    retract();
+    setGripper(0.0, kFingerEffortMax);
+    return failed("place: " + why + "; the item was released beside the table", clock_s_ - start);
   }
   setGripper(maxGripperOpening(), kFingerEffortMax);
   retract();
   setGripper(0.0, kFingerEffortMax);
-  if (!why.empty()) return failed("place: " + why, clock_s_ - start);
   ActionReport r;
   r.duration_s = clock_s_ - start;
   return r;

@@ -50,15 +50,23 @@ class SimulatedPr2 : public RobotInterface {
   /// Guarded moves stop at the first contact of the robot with the table or an
   /// item (the arm's force sensing) and return kContact, so a descent never
   /// presses an item into the table.
-  std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, bool guarded = false);
+  enum class Guard {
+    kNone,
+    kAnyContact,  ///< stop at any contact
+    kPressing,    ///< stop at a contact with a near-vertical normal (pressing down on something)
+  };
+  std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, Guard guard = Guard::kNone);
   static constexpr const char* kContact = "contact";
   Eigen::VectorXd measuredArmJoints() const;
   /// Sets the commanded arm joints and the motor targets.
   void commandArm(const Eigen::VectorXd& q);
   /// Steps `steps` physics steps moving the command linearly to q_target; a guarded
   /// move stops at the first contact, holds there and returns false.
-  bool interpolateTo(const Eigen::VectorXd& q_target, int steps, bool guarded);
+  bool interpolateTo(const Eigen::VectorXd& q_target, int steps, Guard guard);
+  /// Moves the tool top-down with closing yaw `yaw` to `height` above p_B: from the
+  /// retract side through the staging point, over the table at transfer height.
   std::string moveAbove(const Eigen::Vector3d& p_B, double yaw, double height);
+  bool handOverTable() const;
   void setGripper(double gap, double effort);
   void run(double seconds);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B
@@ -72,6 +80,8 @@ class SimulatedPr2 : public RobotInterface {
   Eigen::VectorXd q_retract_;  ///< the scenario's arm pose, out of view
   Eigen::VectorXd velocity_limits_;
   double clock_s_ = 0.0;
+  std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
+  std::string phase_ = "idle";  ///< what the arm is doing, for simulation error messages
   int next_slot_ = 0;
 };
 

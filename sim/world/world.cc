@@ -194,18 +194,29 @@ void World::setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vec
   body.activate(true);
 }
 
-bool World::robotInContact() const {
-  if (!robot_) return false;
+bool World::robotInContact(double min_normal_z) const { return !robotContactDescription(min_normal_z).empty(); }
+
+std::string World::robotContactDescription(double min_normal_z) const {
+  if (!robot_) return {};
   btDispatcher* dispatcher = impl_->world.getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
     const bool a = robot_->owns(m->getBody0()), b = robot_->owns(m->getBody1());
     if (a == b) continue;  // robot-robot or neither
     for (int c = 0; c < m->getNumContacts(); ++c) {
-      if (m->getContactPoint(c).getDistance() <= 0.0) return true;
+      const btManifoldPoint& point = m->getContactPoint(c);
+      if (point.getDistance() > 0.0) continue;
+      if (min_normal_z > 0.0 && std::abs(point.m_normalWorldOnB.z()) < min_normal_z) continue;
+      const btCollisionObject* link = a ? m->getBody0() : m->getBody1();
+      const btCollisionObject* other = a ? m->getBody1() : m->getBody0();
+      std::string what = "the table or floor";
+      for (std::size_t k = 0; k < impl_->items.size(); ++k) {
+        if (impl_->items[k].body.get() == other) what = fmt::format("item {} ({})", k + 1, impl_->items[k].type->name);
+      }
+      return fmt::format("{} touches {}", robot_->linkNameOf(link), what);
     }
   }
-  return false;
+  return {};
 }
 
 void World::checkForBlowUp() const {

@@ -63,7 +63,12 @@ class World {
   /// True when any robot link touches a body that is not the robot (the table or
   /// an item): the simulated counterpart of the arm's force sensing, used for
   /// guarded moves. It says nothing about which item is touched.
-  bool robotInContact() const;
+  /// With min_normal_z > 0 only contacts whose normal is at least that close to vertical
+  /// count: the robot pressing down on something (or being pressed up), not brushing a side.
+  bool robotInContact(double min_normal_z = 0.0) const;
+  /// The first such contact in words ("r_gripper_l_finger_link touches item 3 (box_stripes)",
+  /// "... touches the table"), or "" when there is none. For failure reasons and logs.
+  std::string robotContactDescription(double min_normal_z = 0.0) const;
 
   RobotMultibody* robot() { return robot_.get(); }
   const RobotMultibody* robot() const { return robot_.get(); }

@@ -227,6 +227,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   const perception::PushEvaluationConfig& e = c.perception.push_evaluation;
   nlohmann::ordered_json ev;
   ev["matching"] = {{"stationary_distance", e.matching.stationary_distance},
+                    {"stationary_quantisation_steps", e.matching.stationary_quantisation_steps},
+                    {"disparity_step_px", e.matching.disparity_step_px},
+                    {"baseline_m", e.matching.baseline_m},
                     {"stationary_color_distance", e.matching.stationary_color_distance},
                     {"stationary_window_px", e.matching.stationary_window_px},
                     {"stationary_min_fraction", e.matching.stationary_min_fraction},

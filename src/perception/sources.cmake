@@ -8,8 +8,10 @@ target_sources(singulate_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/perception_json.cc
   ${CMAKE_CURRENT_LIST_DIR}/push_evaluation.cc
   ${CMAKE_CURRENT_LIST_DIR}/rigid_ransac.cc
+  ${CMAKE_CURRENT_LIST_DIR}/roc.cc
   ${CMAKE_CURRENT_LIST_DIR}/segmentation.cc
   ${CMAKE_CURRENT_LIST_DIR}/shape_registration.cc
   ${CMAKE_CURRENT_LIST_DIR}/sparse_correspondences.cc
+  ${CMAKE_CURRENT_LIST_DIR}/training_data.cc
   ${CMAKE_CURRENT_LIST_DIR}/unit_matching.cc
 )

@@ -14,24 +14,31 @@ namespace singulate::perception {
 namespace {
 
 // Fraction of a unit's points that the other frame still shows, unchanged, at or next
-// to the same pixel.
+// to the same pixel. A point counts as changed only when the other frame sees past it
+// (its window shows only surfaces behind it or beside it): where the other frame shows
+// a surface in front, something else may just have moved over the point, and where it
+// has no depth at all (shadow, edge dropout) it says nothing; such points are left out.
+// A unit with no comparable point is unchanged.
 double unchangedFraction(const SpatialUnit& unit, int width, const Frame& other, const UnitMatchingConfig& config) {
   if (unit.size() == 0) return 1.0;
   const CameraIntrinsics& k = other.intrinsics;
   const Eigen::Isometry3d& X_BC = other.X_BC;
+  const Eigen::Isometry3d X_CB = X_BC.inverse();
   const int w = config.stationary_window_px;
-  const double max_d2 = config.stationary_distance * config.stationary_distance;
   // Window offsets, the pixel itself first: a stationary point is almost always found there.
   std::vector<std::pair<int, int>> offsets{{0, 0}};
   for (int dv = -w; dv <= w; ++dv)
     for (int du = -w; du <= w; ++du)
       if (du != 0 || dv != 0) offsets.emplace_back(du, dv);
-  int unchanged = 0;
+  int unchanged = 0, comparable = 0;
   for (int i = 0; i < unit.size(); ++i) {
     const int pixel = unit.pixel_indices[static_cast<std::size_t>(i)];
     const int u0 = pixel % width, v0 = pixel / width;
     const Eigen::Vector3d p_B = unit.points_B.row(i).transpose();
-    bool lab_ready = false;
+    const double z_point = (X_CB * p_B).z();
+    const double near = config.nearDistance(z_point, k.fx);
+    const double max_d2 = near * near;
+    bool lab_ready = false, seen = false, covered = false, found = false;
     Eigen::Vector3f lab = Eigen::Vector3f::Zero();
     // Cheap depth test first; colour only for points at the right place.
     for (const auto& [du, dv] : offsets) {
@@ -39,6 +46,8 @@ double unchangedFraction(const SpatialUnit& unit, int width, const Frame& other,
       if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
       const double z = other.depthAt(u, v);
       if (z <= 0) continue;
+      seen = true;
+      if (z < z_point - near) covered = true;
       const Eigen::Vector3d q_B = X_BC * backProject(k, u, v, z);
       if ((q_B - p_B).squaredNorm() > max_d2) continue;
       const cv::Vec3b& bgr = other.rgb.at<cv::Vec3b>(v, u);
@@ -50,19 +59,34 @@ double unchangedFraction(const SpatialUnit& unit, int width, const Frame& other,
         }
         if (deltaE(lab, rgbToLab(bgr[2], bgr[1], bgr[0])) > config.stationary_color_distance) continue;
       }
-      ++unchanged;
+      found = true;
       break;
     }
+    if (found) {
+      ++unchanged, ++comparable;
+    } else if (seen && !covered) {
+      ++comparable;
+    }
   }
-  return static_cast<double>(unchanged) / unit.size();
+  return comparable == 0 ? 1.0 : static_cast<double>(unchanged) / comparable;
 }
 
 }  // namespace
+
+double UnitMatchingConfig::nearDistance(double z_m, double fx_px) const {
+  const double step = z_m * z_m * disparity_step_px / (fx_px * baseline_m);
+  return std::max(stationary_distance, stationary_quantisation_steps * step);
+}
 
 void UnitMatchingConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
   p->check(stationary_distance > 0, file, f("stationary_distance"),
            fmt::format("must be positive, got {}", stationary_distance));
+  p->check(stationary_quantisation_steps >= 0, file, f("stationary_quantisation_steps"),
+           fmt::format("must not be negative, got {}", stationary_quantisation_steps));
+  p->check(disparity_step_px > 0, file, f("disparity_step_px"),
+           fmt::format("must be positive, got {}", disparity_step_px));
+  p->check(baseline_m > 0, file, f("baseline_m"), fmt::format("must be positive, got {}", baseline_m));
   p->check(stationary_color_distance >= 0, file, f("stationary_color_distance"),
            fmt::format("must not be negative, got {}", stationary_color_distance));
   p->check(stationary_window_px >= 0 && stationary_window_px <= 10, file, f("stationary_window_px"),
@@ -75,6 +99,9 @@ void UnitMatchingConfig::validate(Problems* p, const std::string& file, const st
 
 void UnitMatchingConfig::load(YamlFields& y) {
   y.read("stationary_distance", &stationary_distance);
+  y.read("stationary_quantisation_steps", &stationary_quantisation_steps);
+  y.read("disparity_step_px", &disparity_step_px);
+  y.read("baseline_m", &baseline_m);
   y.read("stationary_color_distance", &stationary_color_distance);
   y.read("stationary_window_px", &stationary_window_px);
   y.read("stationary_min_fraction", &stationary_min_fraction);

@@ -17,12 +17,26 @@ class YamlFields;
 
 namespace singulate::perception {
 
+// A point is unchanged when the other frame shows a point near it at (or next to) the
+// same pixel, of a similar colour. "Near" grows with range like the Kinect's depth error:
+// two captures of a still surface differ by up to a disparity quantisation step or two
+// plus noise, and a step is z^2 * disparity_step_px / (fx * baseline_m), 3.8 mm at 1.1 m
+// for the Kinect (Khoshelham & Elberink 2012). A fixed 5 mm left still units of a pile at
+// 1.0-1.2 m only 0.87-0.93 unchanged between two noisy captures (measured on paper_b).
+// Points whose window has no depth at all in the other frame (shadow, edge dropout) say
+// nothing and are left out of the fraction.
 struct UnitMatchingConfig {
-  double stationary_distance = 0.005;      ///< a point is unchanged if the other frame has one this close, m
+  double stationary_distance = 0.005;      ///< the smallest "near" distance, m
+  double stationary_quantisation_steps = 2.5;  ///< "near" is at least this many depth quantisation steps
+  double disparity_step_px = 0.125;        ///< the sensor's disparity resolution (Kinect: 1/8 px)
+  double baseline_m = 0.075;               ///< the depth sensor's projector-camera baseline (Kinect: 7.5 cm)
   double stationary_color_distance = 15.0; ///< ... and of a colour within this CIE76 delta-E
-  int stationary_window_px = 1;            ///< ... at a pixel within this many pixels of its own
+  int stationary_window_px = 2;            ///< ... at a pixel within this many pixels of its own (lateral jitter ~0.8 px)
   double stationary_min_fraction = 0.95;   ///< a unit is stationary when this fraction of its points is unchanged
   double max_match_distance = 0.3;         ///< the moved after unit must have its centroid this close to the target's, m
+
+  /// Distance under which a point at camera depth z_m counts as unchanged, m.
+  double nearDistance(double z_m, double fx_px) const;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
   void load(YamlFields& fields);

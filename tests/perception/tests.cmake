@@ -9,8 +9,10 @@ singulate_test(test_perception
   perception/overlay_test.cc
   perception/push_evaluation_test.cc
   perception/rigid_ransac_test.cc
+  perception/roc_test.cc
   perception/segmentation_test.cc
   perception/shape_registration_test.cc
   perception/sparse_correspondences_test.cc
+  perception/training_data_test.cc
   perception/unit_matching_test.cc
   LIBS singulate_core)

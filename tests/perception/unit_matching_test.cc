@@ -46,6 +46,46 @@ TEST(UnitMatchingConfig, DefaultsValidate) {
   EXPECT_EQ(p.list()[0].field, "matching.stationary_min_fraction");
 }
 
+TEST(UnitMatchingConfig, NearDistanceGrowsWithRangeLikeKinectQuantisation) {
+  const UnitMatchingConfig c;
+  // Step at z: z^2 * 0.125 px / (525 px * 0.075 m); "near" = max(5 mm, 2.5 steps).
+  EXPECT_DOUBLE_EQ(c.nearDistance(0.5, 525.0), 0.005);  // 2.5 steps = 1.98 mm
+  EXPECT_NEAR(c.nearDistance(1.1, 525.0), 2.5 * 1.21 * 0.125 / (525.0 * 0.075), 1e-12);  // 9.6 mm
+  EXPECT_GT(c.nearDistance(2.0, 525.0), c.nearDistance(1.5, 525.0));
+}
+
+// Rewrites the after frame's depth at every other pixel of one unit by `dz` metres
+// (0 = no reading), leaving its colour alone.
+Frame withDepthChanged(const Frame& frame, const SpatialUnit& unit, double dz, bool drop) {
+  Frame f = frame;
+  f.depth = frame.depth.clone();
+  const int width = frame.intrinsics.width;
+  for (std::size_t i = 0; i < unit.pixel_indices.size(); i += 2) {
+    const int u = unit.pixel_indices[i] % width, v = unit.pixel_indices[i] / width;
+    auto& d = f.depth.at<std::uint16_t>(v, u);
+    d = drop ? 0 : static_cast<std::uint16_t>(d + dz / frame.depth_scale);
+  }
+  return f;
+}
+
+TEST(UnitMatching, PointsCoveredOrWithoutDepthInTheOtherFrameAreLeftOut) {
+  const Pair p = render(threeBoxes(), threeBoxes());
+  const int still = unitIdNear(p.before, 0.70, -0.15);
+  const SpatialUnit& unit = *p.before.find(still);
+  UnitMatchingConfig config;
+  config.stationary_window_px = 0;  // judge each point by its own pixel only
+  auto fraction = [&](const Frame& after) {
+    return matchUnits(p.before_frame, p.before, after, p.after, still, config)
+        .before_unchanged_fraction[static_cast<std::size_t>(still - 1)];
+  };
+  // Something 5 cm in front of half the points: they may just be hidden, so not changed.
+  EXPECT_DOUBLE_EQ(fraction(withDepthChanged(p.after_frame, unit, -0.05, false)), 1.0);
+  // No depth reading there (shadow, dropout): says nothing either.
+  EXPECT_DOUBLE_EQ(fraction(withDepthChanged(p.after_frame, unit, 0.0, true)), 1.0);
+  // The camera sees 5 cm past half the points: they are gone, so the unit changed.
+  EXPECT_NEAR(fraction(withDepthChanged(p.after_frame, unit, 0.05, false)), 0.5, 0.01);
+}
+
 TEST(UnitMatching, NothingMovedIsNoMotion) {
   const Pair p = render(threeBoxes(), threeBoxes());
   const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, 1, UnitMatchingConfig{});

@@ -3,3 +3,4 @@ singulate_test(test_sim_robot sim/robot/robot_model_test.cc sim/robot/robot_mult
 singulate_test(test_sim_manipulation sim/robot/simulated_pr2_test.cc LIBS singulate_sim)
 singulate_test(test_sim_assets sim/geometry/mesh_test.cc sim/objects/item_type_test.cc sim/scenario/scenario_test.cc LIBS singulate_sim)
 singulate_test(test_sim_world sim/world/world_test.cc sim/world/scene_test.cc sim/world/scene_camera_test.cc LIBS singulate_sim)
+singulate_test(test_sim_perception sim/perception/stationarity_on_render_test.cc LIBS singulate_sim)

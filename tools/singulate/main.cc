@@ -19,11 +19,15 @@ int main(int argc, char** argv) {
   singulate::cli::addPrimitiveCommands(app, &run);
   singulate::cli::addPerceptionCommands(app, &run);
   singulate::cli::addRunCommand(app, &run);
+  singulate::cli::addBatchCommand(app, &run);
+  singulate::cli::addSweepCommand(app, &run);
+  singulate::cli::addTrainingCommands(app, &run);
+  singulate::cli::addReportCommand(app, &run);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;  // --help is 0; a bad command line is bad input, like a bad file
   }
   // Logs go to stderr so that stdout stays machine-readable (--json, tables).
   spdlog::set_default_logger(spdlog::stderr_color_mt("singulate"));

@@ -153,6 +153,57 @@ TEST(SimulatedPr2, PlaceCarriesTheHeldItemToTheArrangementArea) {
   EXPECT_TRUE(lostItems(scene->world(), scene->spec()).empty());
 }
 
+TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
+  // The arrangement area beyond the arm's reach: place must fail, and the item must not
+  // fall back onto the table (where it would be seen and counted again).
+  auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+  ManipulationConfig config;
+  config.arrangement_origin_B = Eigen::Vector2d(1.6, -1.2);
+  SimulatedPr2 robot(*scene, config, 1);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  const ActionReport report = robot.place();
+  EXPECT_EQ(report.status, ActionStatus::kFailed);
+  EXPECT_NE(report.reason.find("released beside the table"), std::string::npos) << report.reason;
+  scene->world().step(480);
+  const Eigen::Vector3d p = scene->world().item(1).X_BM.translation();
+  const TableSpec& table = scene->world().table();
+  const bool over_table = ((p.head<2>() - table.centre).cwiseAbs().array() <= 0.5 * table.size.array()).all();
+  EXPECT_FALSE(over_table && p.z() > table.height) << "item at " << p.transpose();
+}
+
+TEST(SimulatedPr2, PushDescentThatTouchesTheTargetBacksOffAndPushes) {
+  // A start 5 mm behind the box's near face: the 2 cm deep fingers land on the box, so
+  // the first descent touches it; a retry further back must still push the box.
+  auto scene = Scene::build(singleItem("box_checker"), 4, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  const ItemState before = scene->world().item(1);
+  const ItemType& type = scene->world().itemType(1);
+  const Eigen::Vector3d d(1, 0, 0);
+  // Half the box's extent along x in the base frame, from its rotated extents.
+  const Eigen::Vector3d half = 0.5 * type.extents;
+  const Eigen::Matrix3d R = before.X_BM.linear();
+  const double half_x = std::abs(R(0, 0)) * half.x() + std::abs(R(0, 1)) * half.y() + std::abs(R(0, 2)) * half.z();
+  PushPlan plan;
+  plan.direction_B = d;
+  plan.start_B = before.X_BM.translation() - (half_x + 0.005) * d;
+  plan.start_B.z() = 0.75 + 0.02;
+  plan.approach_m = 0.005;
+  plan.length_m = 0.03;
+  const ActionReport report = robot.push(plan);
+  EXPECT_EQ(report.status, ActionStatus::kDone) << report.reason;
+  const Eigen::Vector3d moved = scene->world().item(1).X_BM.translation() - before.X_BM.translation();
+  EXPECT_GT(moved.x(), 0.01) << "moved " << moved.transpose();
+
+  // Without retries the same push stops at the first touch.
+  auto again = Scene::build(singleItem("box_checker"), 4, ItemLibrary::shipped());
+  ManipulationConfig no_retry;
+  no_retry.push_descent_retries = 0;
+  SimulatedPr2 robot_no_retry(*again, no_retry, 1);
+  const ActionReport refused = robot_no_retry.push(plan);
+  EXPECT_EQ(refused.status, ActionStatus::kFailed);
+  EXPECT_NE(refused.reason.find("touches item 1"), std::string::npos) << refused.reason;
+}
+
 TEST(SimulatedPr2, RetractedArmLeavesThePileRegionClear) {
   auto scene = Scene::build(singleItem("box_checker"), 3, ItemLibrary::shipped());
   SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);

@@ -1,0 +1,38 @@
+#pragma once
+// Text forms of a batch report (issue 7): the Markdown report (Table II per
+// scenario, side by side with the paper's figures, then paired differences) and
+// the CSV files that tools/plot_report.py draws from.
+
+#include <string>
+
+#include "metrics/paper_table2.h"
+#include "metrics/report.h"
+
+namespace singulate::metrics {
+
+/// report.md: the batch (folders, build, definition), warnings, then per scenario a
+/// Table II with one column per strategy and the paper's figure beside it (when the
+/// scenario is one of the paper's piles), the failures, the paired differences and
+/// how every figure was computed. Numbers with 2 decimals; "—" where undefined.
+std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper);
+
+/// table2.csv: a header and one row per (scenario, strategy): episode counts; for
+/// every table2MeanColumns() entry <c>_mean,<c>_lo,<c>_hi,<c>_n; the pooled
+/// figures <name>_pooled,<name>_pooled_lo,<name>_pooled_hi with their sums; and the
+/// paper's figures paper_<column> (empty when the paper has none). 6 decimals,
+/// empty cells where undefined.
+std::string table2Csv(const BatchReport& report, const PaperTable2& paper);
+
+/// paired_differences.csv: scenario,minuend,subtrahend,metric,pairs,mean_difference,lo,hi,sd,
+/// mean_minuend,mean_subtrahend.
+std::string pairedDifferencesCsv(const BatchReport& report);
+
+/// arrangements.csv: scenario,strategy,episode,path for every done episode whose
+/// <folder>/episodes/<scenario>/<strategy>/<NNNN>/arrangement.png exists (absolute paths).
+std::string arrangementsCsv(const MergedBatch& batch);
+
+/// The paper's grasp errors / attempts of a cell, (multiple + empty_single +
+/// empty_multiple) / grasp_attempts, derived from its counts (the paper prints no such row).
+std::optional<double> paperGraspErrorsPerAttempt(const PaperCell& cell);
+
+}  // namespace singulate::metrics

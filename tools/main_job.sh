@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The README's main job: a small comparison of the three strategies on the default
+# scenario (scenarios/default.yaml, the scenario embedded in the binary), a few seeded
+# episodes each, then the Table II comparison with 95% intervals.
+#
+#   tools/main_job.sh [OUT]        # default out/main; re-running resumes, never deletes
+#
+# Results: OUT/results.jsonl, OUT/episodes/..., OUT/report/ (report.md, CSVs, PNGs).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/main}
+bin=build/release/tools/singulate
+# 2 episodes x 3 strategies, capped at 60 actions each: about 5 minutes on 2 cores.
+"$bin" batch --scenarios scenarios/default.yaml --strategies grasp-only fixed adaptive --episodes 2 \
+  --set max_actions=60 --out "$out" --resume
+"$bin" report "$out" --out "$out/report" --force

@@ -1,0 +1,63 @@
+// `singulate batch` (issue 7): Monte Carlo batches of episodes in parallel worker
+// processes, resumable, shardable; see tools/singulate/batch_runner.h for the design
+// and notes/results_format.md for the folder it writes.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "common/error.h"
+#include "tools/singulate/batch_runner.h"
+#include "tools/singulate/commands.h"
+
+namespace singulate::cli {
+namespace {
+
+struct BatchCommandOptions {
+  BatchDefinition def;
+  std::string out;
+  std::optional<int> jobs;  ///< default: defaultJobs()
+  bool resume = false;
+  std::string shard = "0/1";
+};
+
+int runBatchCommand(const BatchCommandOptions& o) {
+  BatchRunOptions run;
+  run.out = o.out;
+  run.jobs = o.jobs.value_or(defaultJobs());
+  run.resume = o.resume;
+  parseShard(o.shard, "--shard", &run.shard_index, &run.shard_count);
+  const BatchOutcome r = runBatch(o.def, run);
+  fmt::print("batch {}: {} episodes in shard {}/{}: {} recorded before, {} done and {} failed now{}\n", o.out,
+             r.planned, run.shard_index, run.shard_count, r.skipped, r.done, r.failed,
+             r.interrupted ? " (interrupted: run again with --resume)" : "");
+  std::fflush(stdout);
+  // Failed episodes are results (recorded with their reason), not a failure of the batch.
+  return r.interrupted ? 130 : 0;
+}
+
+}  // namespace
+
+void addBatchCommand(CLI::App& app, Run* run) {
+  auto o = std::make_shared<BatchCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Run every (scenario, strategy, episode) in parallel worker processes into a resumable batch folder");
+  cmd->add_option("--scenarios", o->def.scenario_files, "scenario YAML files")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--strategies", o->def.strategies, "grasp-only | fixed | adaptive (one or more)")->required();
+  cmd->add_option("--episodes", o->def.episodes, "episodes per (scenario, strategy); seeds from (scenario seed, index)")
+      ->required();
+  cmd->add_option("--jobs,-j", o->jobs, "worker processes (default: number of cores)");
+  cmd->add_option("--out", o->out, "batch folder: manifest.json, results.jsonl, episodes/")->required();
+  cmd->add_flag("--resume", o->resume,
+                "continue the batch in --out: skip recorded episodes, run the rest (refused if the batch "
+                "definition or build differ)");
+  cmd->add_option("--shard", o->shard, "K/N: run only episode indices equal to K modulo N (default 0/1)");
+  cmd->add_option("--config", o->def.config_file, "interaction config YAML (default: all defaults)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", o->def.overrides, "config override dotted.key=value (repeatable), e.g. max_actions=30");
+  cmd->add_option("--time-limit", o->def.time_limit_s, "per-episode limit on CPU seconds (wall-clock backstop 10x), 0: none (default 1800)");
+  cmd->callback([run, o] { *run = [o] { return runBatchCommand(*o); }; });
+}
+
+}  // namespace singulate::cli

@@ -1,0 +1,124 @@
+// `singulate report DIR...`: Table II of a batch (issue 7). Merges the result
+// folders of one batch (its shards), aggregates their results lines per (scenario,
+// strategy) with 95 % intervals, puts the paper's Table II beside them, adds paired
+// differences between strategies, prints the Markdown and writes report.md,
+// table2.csv, paired_differences.csv, arrangements.csv and the figures (drawn by
+// tools/plot_report.py with matplotlib, when a python3 with matplotlib is found).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "common/error.h"
+#include "common/paths.h"
+#include "frame/frame_io.h"
+#include "metrics/paper_table2.h"
+#include "metrics/report.h"
+#include "metrics/report_output.h"
+#include "tools/singulate/commands.h"
+
+namespace singulate::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReportOptions {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool force = false;
+  std::string python;  ///< empty: python3, then /usr/bin/python3 (Debian's, where python3-matplotlib lives)
+  bool no_figures = false;
+};
+
+void writeText(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+// A single-quoted shell word.
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Exit status of a shell command, or -1 when it did not exit normally.
+int runShell(const std::string& command) {
+  const int status = std::system(command.c_str());
+  if (status == -1 || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+// The first interpreter that imports matplotlib, or nullopt.
+std::optional<std::string> findPython(const std::string& requested) {
+  const std::vector<std::string> candidates =
+      requested.empty() ? std::vector<std::string>{"python3", "/usr/bin/python3"} : std::vector<std::string>{requested};
+  for (const std::string& py : candidates)
+    if (runShell(shellQuote(py) + " -c 'import matplotlib' >/dev/null 2>&1") == 0) return py;
+  return std::nullopt;
+}
+
+int reportCommand(const ReportOptions& o) {
+  // Merge and aggregate before touching the output folder: bad input writes nothing.
+  std::vector<fs::path> dirs(o.dirs.begin(), o.dirs.end());
+  const metrics::MergedBatch batch = metrics::loadBatch(dirs);
+  for (const std::string& w : batch.warnings) spdlog::warn("{}", w);
+  const metrics::BatchReport report = metrics::aggregate(batch.lines, batch.scenarios, batch.strategies);
+  const metrics::PaperTable2 paper = metrics::PaperTable2::loadShipped();
+
+  // The files.
+  const fs::path out = o.out.empty() ? dirs.front() / "report" : fs::path(o.out);
+  prepareOutputDir(out, o.force);
+  const std::string md = metrics::markdownReport(batch, report, paper);
+  writeText(out / "report.md", md);
+  writeText(out / "table2.csv", metrics::table2Csv(report, paper));
+  writeText(out / "paired_differences.csv", metrics::pairedDifferencesCsv(report));
+  writeText(out / "arrangements.csv", metrics::arrangementsCsv(batch));
+  fmt::print("{}", md);
+  std::fflush(stdout);  // before any log line on stderr, so a 2>&1 capture keeps the report whole
+  spdlog::info("{} episode line(s) from {} folder(s) -> {}", batch.lines.size(), dirs.size(), out.string());
+
+  // The figures, by matplotlib; without it the CSVs stand and the command is printed.
+  if (o.no_figures) return 0;
+  const fs::path script = dataPath("tools/plot_report.py");
+  const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());
+  const std::optional<std::string> python = findPython(o.python);
+  if (!python) {
+    spdlog::warn("figures not drawn: no {} with matplotlib found (Debian: apt-get install python3-matplotlib); "
+                 "CSVs are written. Draw them later with:\n  python3 {}",
+                 o.python.empty() ? "python3" : o.python, plot_args);
+    return 0;
+  }
+  // The script's own output goes to stderr so that stdout stays the Markdown report.
+  const int status = runShell(shellQuote(*python) + " " + plot_args + " 1>&2");
+  if (status != 0) {
+    spdlog::error("tools/plot_report.py failed (exit {}); report.md and the CSVs are written. Command: {} {}", status,
+                  *python, plot_args);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addReportCommand(CLI::App& app, Run* run) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Table II of a batch with 95% intervals, paired differences and the paper's figures");
+  cmd->add_option("DIR", o->dirs, "batch result folder(s); several folders are shards of one batch")
+      ->required();
+  cmd->add_option("--out", o->out, "report folder (default: DIR/report, the first DIR)");
+  cmd->add_flag("--force", o->force, "write into an existing non-empty report folder");
+  cmd->add_option("--python", o->python, "python interpreter for the figures (default: python3, /usr/bin/python3)");
+  cmd->add_flag("--no-figures", o->no_figures, "write report.md and the CSVs only");
+  cmd->callback([run, o] { *run = [o] { return reportCommand(*o); }; });
+}
+
+}  // namespace singulate::cli
