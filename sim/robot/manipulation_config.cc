@@ -20,6 +20,7 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("push_descent_retries", &push_descent_retries);
   y.read("staging_B", &staging_B);
   y.read("grasp_descent_retries", &grasp_descent_retries);
+  y.read("grasp_opening_margin_m", &grasp_opening_margin_m);
   y.read("grasp_retry_shift_m", &grasp_retry_shift_m);
   y.read("grasp_retry_rise_m", &grasp_retry_rise_m);
   y.read("transfer_height_m", &transfer_height_m);
@@ -47,6 +48,7 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   positive(push_retry_backoff_m, "push_retry_backoff_m");
   positive(transfer_height_m, "transfer_height_m");
   positive(grasp_retry_shift_m, "grasp_retry_shift_m");
+  positive(grasp_opening_margin_m, "grasp_opening_margin_m");
   positive(grasp_retry_rise_m, "grasp_retry_rise_m");
   p->check(grasp_descent_retries >= 1 && grasp_descent_retries <= 10, file, path + ".grasp_descent_retries",
            fmt::format("must be in [1, 10], got {}", grasp_descent_retries));

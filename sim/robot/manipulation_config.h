@@ -46,6 +46,8 @@ struct ManipulationConfig {
   /// shifts grasp_retry_shift_m towards that finger and descends again, up to this
   /// many descents in all; then it closes where it is.
   int grasp_descent_retries = 3;
+  /// The gripper opens to the unit's width plus this (at most fully), metres.
+  double grasp_opening_margin_m = 0.03;
   double grasp_retry_shift_m = 0.012;
   double grasp_retry_rise_m = 0.03;
   double release_height_m = 0.015;       ///< gap above the table when releasing in a slot

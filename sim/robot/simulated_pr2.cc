@@ -196,7 +196,18 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   Eigen::Isometry3d X_B_goal = Eigen::Isometry3d::Identity();
   X_B_goal.linear() = topDownRotation(yaw);
   X_B_goal.translation() = p_B + Eigen::Vector3d(0, 0, height);
-  const double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
+  // Transfer height: the configured one, or lower where the top-down pose over a far goal
+  // is out of reach up there (about 1 in 5 pushes on paper_b at 20 cm).
+  double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
+  for (double fraction : {1.0, 0.75, 0.5}) {
+    const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
+    Eigen::Isometry3d X_B_over = X_B_goal;
+    X_B_over.translation().z() = z;
+    if (arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_).ok) {
+      transfer_z = z;
+      break;
+    }
+  }
   if (handOverTable()) {
     // Already over the table (after a grasp, or a failed move): rise, then travel at transfer height.
     Eigen::Isometry3d X_B_up = X_BT() * arm_->forward(q_cmd_);
@@ -214,7 +225,13 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   }
   Eigen::Isometry3d X_B_over = X_B_goal;
   X_B_over.translation().z() = transfer_z;
-  if (std::string why = moveLinear(X_B_over, config_.transfer_speed); !why.empty()) return "transfer: " + why;
+  if (std::string why = moveLinear(X_B_over, config_.transfer_speed); !why.empty()) {
+    // The straight line leaves the arm's reach (an IK branch change near the goal): both
+    // ends are high above the pile, so a joint-space move between them stays clear.
+    const IkResult ik = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
+    if (!ik.ok) return "transfer: " + why;
+    if (why = moveJoints(ik.q); !why.empty()) return "transfer: " + why;
+  }
   return moveLinear(X_B_goal, config_.cartesian_speed);
 }
 
@@ -311,7 +328,12 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   const double start = clock_s_;
   GraspReport report;
   phase_ = "opening the gripper for a grasp";
-  setGripper(maxGripperOpening(), kFingerEffortMax);
+  // Open only as wide as the unit needs: fully open, the fingers landed on the
+  // neighbours of a small unit in a pile (most empty grasps on paper_b).
+  const double opening =
+      plan.unit_width_m > 0 ? std::min(maxGripperOpening(), plan.unit_width_m + config_.grasp_opening_margin_m)
+                            : maxGripperOpening();
+  setGripper(opening, kFingerEffortMax);
   phase_ = "moving above the grasp";
   std::string why = moveAbove(plan.grasp_B, plan.closing_yaw_rad, plan.pregrasp_height_m);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
