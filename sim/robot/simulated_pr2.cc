@@ -186,6 +186,13 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
   return {};
 }
 
+std::string SimulatedPr2::riseTo(double z) {
+  Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
+  if (X.translation().z() >= z) return {};
+  X.translation().z() = z;
+  return moveLinear(X, config_.cartesian_speed);
+}
+
 bool SimulatedPr2::handOverTable() const {
   const Eigen::Vector3d p_tool = (X_BT() * arm_->forward(q_cmd_)).translation();
   const TableSpec& table = scene_.world().table();
@@ -210,11 +217,7 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   }
   if (handOverTable()) {
     // Already over the table (after a grasp, or a failed move): rise, then travel at transfer height.
-    Eigen::Isometry3d X_B_up = X_BT() * arm_->forward(q_cmd_);
-    if (X_B_up.translation().z() < transfer_z) {
-      X_B_up.translation().z() = transfer_z;
-      if (std::string why = moveLinear(X_B_up, config_.cartesian_speed); !why.empty()) return "rising: " + why;
-    }
+    if (std::string why = riseTo(transfer_z); !why.empty()) return "rising: " + why;
   } else {
     // From the retract side: joint space only to the staging point beside the pile, high up.
     Eigen::Isometry3d X_B_staging = X_B_goal;
@@ -252,13 +255,8 @@ ActionReport SimulatedPr2::retract() {
   if (handOverTable()) {
     // The reverse of moveAbove: rise, travel to the staging point, then joint space.
     // Best effort: an unreachable leg still ends in the retract pose.
+    riseTo(scene_.world().tableTop() + config_.transfer_height_m);
     Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-    const double transfer_z = scene_.world().tableTop() + config_.transfer_height_m;
-    if (X.translation().z() < transfer_z) {
-      X.translation().z() = transfer_z;
-      moveLinear(X, config_.cartesian_speed);
-    }
-    X = X_BT() * arm_->forward(q_cmd_);
     X.translation().head<2>() = config_.staging_B;
     moveLinear(X, config_.transfer_speed);
   }
@@ -412,14 +410,9 @@ ActionReport SimulatedPr2::place() {
     // counted again. Take it out of the workcell beside the table instead.
     phase_ = "taking an item that could not be placed off the table";
     const TableSpec& table = scene_.world().table();
-    Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-    const double transfer_z = scene_.world().tableTop() + config_.transfer_height_m;
-    if (X.translation().z() < transfer_z) {
-      X.translation().z() = transfer_z;
-      moveLinear(X, config_.cartesian_speed);
-    }
+    riseTo(scene_.world().tableTop() + config_.transfer_height_m);
     // 12 cm beyond the table's near edge, level with the staging point.
-    X = X_BT() * arm_->forward(q_cmd_);
+    Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
     X.translation().head<2>() =
         Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
     if (!moveLinear(X, config_.transfer_speed).empty()) retract();

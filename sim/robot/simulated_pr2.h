@@ -67,6 +67,8 @@ class SimulatedPr2 : public RobotInterface {
   /// retract side through the staging point, over the table at transfer height.
   std::string moveAbove(const Eigen::Vector3d& p_B, double yaw, double height);
   bool handOverTable() const;
+  /// Straight up to height z (base frame) unless the tool is already that high.
+  std::string riseTo(double z);
   void setGripper(double gap, double effort);
   void run(double seconds);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B
