@@ -354,6 +354,9 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
       const bool left = last_contact_.find("_l_finger") != std::string::npos;
       const bool right = last_contact_.find("_r_finger") != std::string::npos;
       if (left == right) break;  // the palm, or both: shifting will not help
+      // The last descent closes where it stopped: rising and shifting after it closed 3 cm
+      // higher, over nothing (all 27 empty grasps of paper_a seed 101).
+      if (attempt + 1 == config_.grasp_descent_retries) break;
       Eigen::Isometry3d X_up = X_BT() * arm_->forward(q_cmd_);
       X_up.translation().z() += config_.grasp_retry_rise_m;
       moveLinear(X_up, config_.cartesian_speed);
@@ -367,6 +370,8 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   if (why.empty()) {
     phase_ = "closing the gripper on the target";
     setGripper(0.0, config_.gripper_effort_n);
+    // The report's gap is after the lift: this tells closing on nothing from a slip.
+    spdlog::debug("gripper closed: fingertip gap {:.4f} m before lifting", fingertipGap());
     phase_ = "lifting the grasp";
     X.translation().z() = scene_.world().tableTop() + config_.lift_height_m;
     why = moveLinear(X, config_.cartesian_speed);

@@ -13,6 +13,8 @@ void PhysicsConfig::load(YamlFields& y) {
   y.read("max_linear_speed", &max_linear_speed);
   y.read("max_angular_speed", &max_angular_speed);
   y.read("workspace_radius", &workspace_radius);
+  y.read("sleep_linear_speed", &sleep_linear_speed);
+  y.read("sleep_angular_speed", &sleep_angular_speed);
   y.read("motor_kp", &motor_kp);
   y.read("motor_kd", &motor_kd);
 }
@@ -28,6 +30,10 @@ void PhysicsConfig::validate(Problems* p, const std::string& file, const std::st
   p->check(max_angular_speed > 0, file, f("max_angular_speed"),
            fmt::format("must be positive, got {}", max_angular_speed));
   p->check(workspace_radius > 0, file, f("workspace_radius"), fmt::format("must be positive, got {}", workspace_radius));
+  p->check(sleep_linear_speed >= 0, file, f("sleep_linear_speed"),
+           fmt::format("must be non-negative, got {}", sleep_linear_speed));
+  p->check(sleep_angular_speed >= 0, file, f("sleep_angular_speed"),
+           fmt::format("must be non-negative, got {}", sleep_angular_speed));
   p->check(motor_kp > 0, file, f("motor_kp"), fmt::format("must be positive, got {}", motor_kp));
   p->check(motor_kd >= 0, file, f("motor_kd"), fmt::format("must be non-negative, got {}", motor_kd));
 }

@@ -18,6 +18,11 @@ struct PhysicsConfig {
   double max_linear_speed = 5.0;    ///< m/s; faster bodies count as a blow-up
   double max_angular_speed = 200.0; ///< rad/s; faster bodies count as a blow-up
   double workspace_radius = 5.0;    ///< metres from the robot base beyond which a body has blown up
+  /// An item slower than both sleep speeds for 2 s falls asleep (is not simulated until touched).
+  /// Bullet's 0.8 m/s lets an item still sliding at half a metre a second freeze; below ~0.1 m/s
+  /// and 1 rad/s resting piles never sleep, as the solver's jitter at rest reaches ~0.05 m/s.
+  double sleep_linear_speed = 0.1;   ///< m/s
+  double sleep_angular_speed = 1.0;  ///< rad/s
   double motor_kp = 1.0;            ///< position gain of the joint motors (Bullet's velocity-level units)
   double motor_kd = 1.0;            ///< velocity gain of the joint motors
 

@@ -28,6 +28,12 @@ std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type) {
     auto hull = std::make_unique<btConvexHullShape>();
     for (const TriMesh* part : parts)
       for (const auto& p : part->positions) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+    // The cached local AABB keeps the margin it was computed with: Bullet's default 4 cm, so
+    // every item's broadphase box is 4 cm a side too large. Known and kept for now: with the
+    // AABB recomputed after setMargin (tight boxes, 30% fewer broadphase pairs, 3x fewer contact
+    // manifolds, ~28% less physics time per simulated second) the relative contact-breaking
+    // thresholds halve with the bounding sphere and grasps slip (4 item types fall below 18 of
+    // 20 lifts in SimulatedPr2.GraspLiftsAndCounts...); see BENCHMARKS.md, "Physics step".
     hull->recalcLocalAabb();
     hull->optimizeConvexHull();
     hull->setMargin(kCollisionMargin);
@@ -139,6 +145,9 @@ int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
   // Light damping stands in for air drag and contact losses so piles come to rest.
   info.m_linearDamping = kItemLinearDamping;
   info.m_angularDamping = kItemAngularDamping;
+  // Sleep only when at rest (see PhysicsConfig::sleep_linear_speed).
+  info.m_linearSleepingThreshold = physics_.sleep_linear_speed;
+  info.m_angularSleepingThreshold = physics_.sleep_angular_speed;
   item.body = std::make_unique<btRigidBody>(info);
   impl_->world.addRigidBody(item.body.get());
   impl_->items.push_back(std::move(item));

@@ -209,7 +209,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},
                         {"min_grasp_height_m", gp.min_grasp_height_m},
-                        {"max_grasp_height_m", gp.max_grasp_height_m}};
+                        {"max_grasp_height_m", gp.max_grasp_height_m},
+                        {"avoid_neighbours", gp.avoid_neighbours}};
 
   const perception::SegmentationConfig& s = c.perception.segmentation;
   nlohmann::ordered_json seg = {{"workspace_min_B", vec(s.workspace_min_B)},

@@ -9,7 +9,7 @@
 //   max_pushes_per_target: 10
 //   max_actions: 400
 //   perception_time_per_observation_s: 2.0
-//   likelihood_model: assets/models/likelihood_default.yaml
+//   likelihood_model: assets/models/likelihood_trained.yaml
 //   push_planner: {...}             # planning::PushPlannerConfig
 //   grasp_planner: {...}            # planning::GraspPlannerConfig
 //   perception:
@@ -59,7 +59,7 @@ struct InteractionConfig {
   /// Likelihood model file. A relative path resolves against the data directory
   /// (singulate::dataPath), like the shipped default. Wins over perception.likelihood_model,
   /// which this file does not accept.
-  std::string likelihood_model = "assets/models/likelihood_default.yaml";
+  std::string likelihood_model = "assets/models/likelihood_trained.yaml";
   planning::PushPlannerConfig push;    ///< YAML key push_planner
   planning::GraspPlannerConfig grasp;  ///< YAML key grasp_planner
   /// YAML key perception: segmentation and push_evaluation (likelihood_model is ignored here).

@@ -16,7 +16,7 @@ namespace singulate::perception {
 struct PerceptionConfig {
   SegmentationConfig segmentation;
   PushEvaluationConfig push_evaluation;
-  std::string likelihood_model;  ///< model file; empty = the shipped assets/models/likelihood_default.yaml
+  std::string likelihood_model;  ///< model file; empty = the shipped assets/models/likelihood_trained.yaml
 
   void validate(Problems* problems, const std::string& file) const;
 };

@@ -289,6 +289,8 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
   SegmentationResult result;
   result.scene.width = frame.intrinsics.width;
   result.scene.height = frame.intrinsics.height;
+  result.scene.workspace_min_B = config.workspace_min_B.head<2>();
+  result.scene.workspace_max_B = config.workspace_max_B.head<2>();
   const CloudXYZRGB::Ptr cloud = organizedCloud(frame);
 
   // Crop to the workspace box above the table.

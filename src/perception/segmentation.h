@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,11 @@ struct SceneState {
   TablePlane table;
   int width = 0;   ///< image size the pixel indices refer to
   int height = 0;
+  /// (x, y) extent of the workspace box the frame was cropped to: nothing beyond it is seen,
+  /// so a unit reaching it may be part of a larger item and pushing across it moves the item
+  /// out of view. Unbounded for hand-built scenes.
+  Eigen::Vector2d workspace_min_B = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector2d workspace_max_B = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
 
   /// The unit with this id, or nullptr.
   const SpatialUnit* find(int id) const;

@@ -1,10 +1,12 @@
 #include "planning/grasp_planner.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "common/yaml_fields.h"
 
@@ -51,6 +53,65 @@ NarrowAxis narrowAxis(const std::vector<Eigen::Vector2d>& hull) {
   return best;
 }
 
+// Where the open fingers come down, as the executor opens them (PR2 gripper, URDF
+// finger boxes): each pad is 1 cm thick along the closing axis and 2 cm wide across
+// it, reaches 1 cm below the tool frame, and its inner face stops 1.5 cm beyond the
+// unit's extent (the executor opens to the unit's width + 3 cm, at most fully).
+constexpr double kFingerMarginM = 0.015;
+constexpr double kFingerThicknessM = 0.01;
+constexpr double kFingerWidthM = 0.02;
+constexpr double kFingerReachM = 0.01;
+// Points this close to a pad count as under it (depth noise, the hand's tracking error).
+constexpr double kPadClearanceM = 0.005;
+// Closing directions tried: the narrow axis, then turned by +-15, +-30, ... 90 deg.
+constexpr int kYawSteps = 12;
+
+// Extent [lo, hi] of the hull along a unit direction.
+std::pair<double, double> extentAlong(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& a) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& v : hull) {
+    lo = std::min(lo, a.dot(v));
+    hi = std::max(hi, a.dot(v));
+  }
+  return {lo, hi};
+}
+
+// A candidate closing direction: where the fingers land and what is under them.
+struct FingerPlacement {
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  ///< closing axis, unit
+  Eigen::Vector2d centre_xy = Eigen::Vector2d::Zero();    ///< grasp centre, base frame (x, y)
+  double width_m = 0.0;                                   ///< the unit's extent along `direction`
+  int blocked_points = 0;  ///< other units' points under the pads, higher than the fingertips reach down to
+};
+
+// The fingers close along `a` about the middle of the unit's extent along `a` (level with
+// the centroid across it); counts the other units' points a descending pad would land on.
+FingerPlacement placeFingers(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& a,
+                             double fingertip_z_above_table, double max_opening_m) {
+  FingerPlacement f;
+  f.direction = a;
+  const Eigen::Vector2d b(-a.y(), a.x());
+  const auto [lo, hi] = extentAlong(target.footprint_B, a);
+  f.width_m = hi - lo;
+  const Eigen::Vector2d c = target.centroid_B.head<2>();
+  f.centre_xy = c + (0.5 * (lo + hi) - a.dot(c)) * a;
+  const double margin = std::max(0.0, std::min(kFingerMarginM, 0.5 * (max_opening_m - f.width_m)));
+  // Each pad spans [inner, inner + thickness] outwards from the centre along a, +-width/2 across.
+  const double inner = 0.5 * f.width_m + margin;
+  for (const SpatialUnit& u : scene.units) {
+    if (u.id == target.id) continue;
+    for (Eigen::Index i = 0; i < u.points_B.rows(); ++i) {
+      const Eigen::Vector3d p = u.points_B.row(i).transpose();
+      const Eigen::Vector2d d = p.head<2>() - f.centre_xy;
+      const double s = std::abs(a.dot(d)), t = std::abs(b.dot(d));
+      if (s < inner - kPadClearanceM || s > inner + kFingerThicknessM + kPadClearanceM) continue;
+      if (t > 0.5 * kFingerWidthM + kPadClearanceM) continue;
+      if (p.z() - tableZ(scene.table, p.head<2>()) > fingertip_z_above_table) ++f.blocked_points;
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 void GraspPlannerConfig::load(YamlFields& y) {
@@ -58,6 +119,7 @@ void GraspPlannerConfig::load(YamlFields& y) {
   y.read("grasp_depth_fraction", &grasp_depth_fraction);
   y.read("min_grasp_height_m", &min_grasp_height_m);
   y.read("max_grasp_height_m", &max_grasp_height_m);
+  y.read("avoid_neighbours", &avoid_neighbours);
 }
 
 void GraspPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -99,21 +161,55 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   plan.target_unit = target_id;
   plan.pregrasp_height_m = config.pregrasp_height_m;
 
-  // Position: above the centroid, at a depth set by the unit's height, clamped.
-  const Eigen::Vector2d c = target->centroid_B.head<2>();
+  // Depth: set by the unit's height, clamped.
   const double above = std::clamp(config.grasp_depth_fraction * target->height_m, config.min_grasp_height_m,
                                   config.max_grasp_height_m);
-  plan.grasp_B = Eigen::Vector3d(c.x(), c.y(), tableZ(scene.table, c) + above);
 
-  // Closing direction: across the footprint's narrowest extent; yaw folded into [-pi/2, pi/2)
-  // since the two fingers make the direction's sign irrelevant.
+  // Closing direction: across the footprint's narrowest extent, unless a finger would come
+  // down on a neighbour there. In a pile that happened on every empty grasp of paper_a
+  // seed 101 (27 of 30 grasps, the same blocked plan repeated up to 13 times): a pad
+  // lands on the neighbour's top and the hand closes there, in 23 of them above the
+  // target's top. So turn the closing axis in steps away from the narrow one and take the
+  // first direction whose pads are clear and whose extent the gripper spans; none clear:
+  // the least blocked.
   const NarrowAxis axis = narrowAxis(target->footprint_B);
-  double yaw = std::atan2(axis.direction.y(), axis.direction.x());
+  const double base_yaw = std::atan2(axis.direction.y(), axis.direction.x());
+  const double fingertip_z = above - kFingerReachM;
+  FingerPlacement best;
+  bool have_best = false;
+  int narrow_blocked = 0, turned_deg = 0;
+  const int yaw_steps = config.avoid_neighbours ? kYawSteps : 1;
+  for (int k = 0; k < yaw_steps; ++k) {
+    // 0, +15, -15, +30, -30, ..., +90 deg (the sign of a direction does not matter).
+    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+    const double yaw = base_yaw + step * M_PI / kYawSteps;
+    const FingerPlacement f =
+        placeFingers(scene, *target, Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), fingertip_z, max_opening_m);
+    if (k == 0) narrow_blocked = f.blocked_points;
+    if (k > 0 && f.width_m > max_opening_m) continue;  // only the narrow axis is tried on a too-wide unit
+    if (!have_best || f.blocked_points < best.blocked_points) {
+      best = f;
+      have_best = true;
+      turned_deg = step * 180 / kYawSteps;
+    }
+    if (best.blocked_points == 0) break;
+  }
+  if (narrow_blocked > 0) {
+    spdlog::debug("grasp plan for unit {}: {} points of other units under the fingers across the narrow axis; "
+                  "closing axis turned {} deg, {} points under the fingers there",
+                  target_id, narrow_blocked, turned_deg, best.blocked_points);
+  }
+  // Position: above the middle of the unit's extent along the closing axis, level with the
+  // centroid across it, so both fingers clear the seen extent by the same margin.
+  if (!config.avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
+  plan.grasp_B << best.centre_xy, tableZ(scene.table, best.centre_xy) + above;
+  // Yaw folded into [-pi/2, pi/2) since the two fingers make the direction's sign irrelevant.
+  double yaw = std::atan2(best.direction.y(), best.direction.x());
   if (yaw >= M_PI / 2) yaw -= M_PI;
   if (yaw < -M_PI / 2) yaw += M_PI;
   plan.closing_yaw_rad = yaw;
-  plan.unit_width_m = axis.width_m;
-  plan.wider_than_gripper = axis.width_m > max_opening_m;
+  plan.unit_width_m = best.width_m;
+  plan.wider_than_gripper = best.width_m > max_opening_m;
   return plan;
 }
 

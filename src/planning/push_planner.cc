@@ -125,8 +125,22 @@ double translationClearance(const Polygon& target, const Eigen::Vector2d& target
   return best;
 }
 
+// How far the footprint can translate along d before a vertex leaves the workspace box: beyond
+// its edge the camera sees nothing, so the edge counts as an obstacle.
+double workspaceClearance(const SceneState& scene, const Polygon& footprint, const Eigen::Vector2d& d) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& v : footprint) {
+    for (int a = 0; a < 2; ++a) {
+      if (std::abs(d[a]) < kEps) continue;
+      const double edge = d[a] > 0 ? scene.workspace_max_B[a] : scene.workspace_min_B[a];
+      best = std::min(best, (edge - v[a]) / d[a]);
+    }
+  }
+  return best;
+}
+
 double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon) {
-  double best = horizon;
+  double best = std::min(horizon, workspaceClearance(scene, target.footprint_B, d));
   const Eigen::Vector2d c = target.centroid_B.head<2>();
   for (const SpatialUnit& u : scene.units) {
     if (u.id == target.id) continue;

@@ -4,7 +4,8 @@
 // units. Candidate directions come from points sampled on the target's footprint
 // boundary, each pushing from that point through the centroid; a direction scores
 // well when the footprint has a large forward clearance (free distance to other
-// units ahead) and a small backward clearance. The gripper's start position,
+// units, or to the edge of the workspace the camera sees, ahead) and a small
+// backward clearance. The gripper's start position,
 // behind the boundary point, must be collision-free. The length is the distance
 // from the boundary point to the centroid, capped. The plan does not model
 // rotations or surface properties, as in the paper.

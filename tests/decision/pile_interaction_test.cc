@@ -34,7 +34,7 @@ SyntheticScene scene(const std::vector<testing::SyntheticBox>& boxes) {
 }
 
 // One textured box in the middle of the view.
-SyntheticScene oneBox() { return scene({boxOnTable(0.75, 0.0, 0.0, {0.06, 0.05, 0.04}, 1)}); }
+SyntheticScene oneBox(double x = 0.75) { return scene({boxOnTable(x, 0.0, 0.0, {0.06, 0.05, 0.04}, 1)}); }
 
 InteractionConfig config(const std::string& strategy) {
   InteractionConfig c;
@@ -144,7 +144,10 @@ TEST(PileInteraction, AdaptiveGraspsOnceTheRatioPassesAndAgainAfterAFurtherPush)
 }
 
 TEST(PileInteraction, AdaptiveNeverGraspsBelowTheThresholdAndResetsAfterTenPushes) {
-  ScriptedRobot robot(oneBox());
+  // 10 cm further from the robot than the other tests' box: its 14 pushes drift it ~9 cm
+  // towards -x, and it must stay more than the planner's clearance horizon from the
+  // workspace edge so that every push keeps the same geometry and is evaluated.
+  ScriptedRobot robot(oneBox(0.85));
   robot.push_scale = 0.2;
   InteractionConfig c = config("adaptive");
   c.max_actions = 14;

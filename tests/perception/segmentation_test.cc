@@ -69,6 +69,10 @@ TEST(Segmentation, SeparatedBoxesGiveOneUnitEach) {
   ASSERT_EQ(r.scene.units.size(), 3u);
   // The table plane is found at its true height (residual ~0.1 mm; tolerance 2 mm).
   EXPECT_NEAR(-r.scene.table.offset / r.scene.table.normal_B.z(), 0.75, 0.002);
+  // The scene remembers how far the camera's view was cropped (the push planner's edge).
+  const SegmentationConfig defaults;
+  EXPECT_EQ(r.scene.workspace_min_B, defaults.workspace_min_B.head<2>());
+  EXPECT_EQ(r.scene.workspace_max_B, defaults.workspace_max_B.head<2>());
   for (const SyntheticBox& box : scene.boxes) {
     // Match by nearest centroid in (x, y); the footprint is the box's base area within 10%.
     const SpatialUnit* best = nullptr;

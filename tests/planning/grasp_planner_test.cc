@@ -1,9 +1,10 @@
-// Tests for planning/grasp_planner: a top-down grasp at the centroid closing across the
-// footprint's narrow axis.
+// Tests for planning/grasp_planner: a top-down grasp closing across the footprint's
+// narrow axis, turned where a finger would land on a neighbour.
 #include "planning/grasp_planner.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "common/yaml_fields.h"
@@ -74,6 +75,95 @@ TEST(GraspPlanner, GraspAtCentroidWithClampedHeight) {
   EXPECT_EQ(mid.pregrasp_height_m, config.pregrasp_height_m);
 }
 
+// Seen points on the top of a box unit (yaw 0) every 2.5 mm, as the camera sees tops: the
+// neighbours a descending finger would land on.
+perception::SpatialUnit withTopPoints(perception::SpatialUnit u, double table_z = 0.75) {
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  for (const auto& v : u.footprint_B) {
+    lo_x = std::min(lo_x, v.x());
+    hi_x = std::max(hi_x, v.x());
+    lo_y = std::min(lo_y, v.y());
+    hi_y = std::max(hi_y, v.y());
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (double x = lo_x; x <= hi_x + 1e-9; x += 0.0025)
+    for (double y = lo_y; y <= hi_y + 1e-9; y += 0.0025) points.emplace_back(x, y, table_z + u.height_m);
+  u.points_B.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) u.points_B.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return u;
+}
+
+// Centres of the two finger pads of a plan, opened as the executor does (width + 3 cm, at
+// most `max_opening_m`; pads 1 cm thick): an independent check of where the fingers land.
+std::array<Eigen::Vector2d, 2> padCentres(const GraspPlan& g, double max_opening_m) {
+  const double opening = std::min(max_opening_m, g.unit_width_m + 0.03);
+  const Eigen::Vector2d a(std::cos(g.closing_yaw_rad), std::sin(g.closing_yaw_rad));
+  const Eigen::Vector2d c = g.grasp_B.head<2>();
+  return {c + (0.5 * opening + 0.005) * a, c - (0.5 * opening + 0.005) * a};
+}
+
+TEST(GraspPlanner, TurnsTheClosingAxisSoNoFingerLandsOnATallNeighbour) {
+  // A 3 x 5 cm target (narrow along x) and a 3 x 3 cm box 5 cm tall 5 cm beyond it along +x:
+  // closing along x, the +x finger (pad 3-4 cm from the centre) would land on its top.
+  const perception::SpatialUnit target = withTopPoints(makeBox(1, 0.70, 0.0, 0.03, 0.05, 0.04));
+  const perception::SpatialUnit neighbour = withTopPoints(makeBox(2, 0.75, 0.0, 0.03, 0.03, 0.05));
+  const double max_opening = 0.09;
+  const GraspPlan alone = planGrasp(makeScene({target}), 1, GraspPlannerConfig{}, max_opening);
+  EXPECT_LT(lineAngleDiff(alone.closing_yaw_rad, 0.0), 1.0 * kDeg);
+  for (const Eigen::Vector2d& p : padCentres(alone, max_opening)) {
+    if (p.x() > 0.7) {
+      EXPECT_LT(testing::distanceToAxisAlignedBox(p, neighbour), 1e-9) << "the test's premise";
+    }
+  }
+
+  const GraspPlan g = planGrasp(makeScene({target, neighbour}), 1, GraspPlannerConfig{}, max_opening);
+  EXPECT_GT(lineAngleDiff(g.closing_yaw_rad, 0.0), 10.0 * kDeg);
+  EXPECT_FALSE(g.wider_than_gripper);
+  // Both pads (1 x 2 cm, so within ~1.2 cm of their centres) are clear of the neighbour.
+  for (const Eigen::Vector2d& p : padCentres(g, max_opening)) {
+    EXPECT_GT(testing::distanceToAxisAlignedBox(p, neighbour), 0.0112) << p.transpose();
+  }
+  // The gripper still spans the target along the new axis.
+  EXPECT_LE(g.unit_width_m + 0.01, max_opening);
+  EXPECT_NEAR(g.grasp_B.x(), 0.70, 1e-9);
+  EXPECT_NEAR(g.grasp_B.y(), 0.0, 1e-9);
+}
+
+TEST(GraspPlanner, ThePlainPlannerIgnoresNeighboursAndGraspsAtTheCentroid) {
+  // avoid_neighbours: false keeps the narrow axis over the tall neighbour of the test above
+  // and the centroid, even where it is off the footprint's middle.
+  perception::SpatialUnit target = withTopPoints(makeBox(1, 0.70, 0.0, 0.03, 0.05, 0.04));
+  target.centroid_B.x() = 0.705;
+  const perception::SpatialUnit neighbour = withTopPoints(makeBox(2, 0.75, 0.0, 0.03, 0.03, 0.05));
+  GraspPlannerConfig plain;
+  plain.avoid_neighbours = false;
+  const GraspPlan g = planGrasp(makeScene({target, neighbour}), 1, plain, 0.09);
+  EXPECT_LT(lineAngleDiff(g.closing_yaw_rad, 0.0), 1.0 * kDeg);
+  EXPECT_NEAR(g.grasp_B.x(), 0.705, 1e-9);
+  EXPECT_NEAR(g.grasp_B.y(), 0.0, 1e-9);
+}
+
+TEST(GraspPlanner, KeepsTheNarrowAxisOverANeighbourBelowTheFingertips) {
+  // The same neighbour 1 cm tall: the fingertips come down to 1 cm below the tool frame at
+  // half the target's 6 cm, 2 cm above the table, so they pass above it.
+  const perception::SpatialUnit target = withTopPoints(makeBox(1, 0.70, 0.0, 0.03, 0.05, 0.06));
+  const perception::SpatialUnit low = withTopPoints(makeBox(2, 0.75, 0.0, 0.03, 0.03, 0.01));
+  const GraspPlan g = planGrasp(makeScene({target, low}), 1, GraspPlannerConfig{}, 0.09);
+  EXPECT_LT(lineAngleDiff(g.closing_yaw_rad, 0.0), 1.0 * kDeg);
+}
+
+TEST(GraspPlanner, CentresTheFingersOnTheSeenExtentNotTheCentroid) {
+  // The centroid sits 1 cm off the footprint's middle along the closing axis (more points on
+  // one side, as on an item seen from the side): the fingers still clear both edges equally.
+  perception::SpatialUnit u = makeBox(1, 0.70, 0.0, 0.03, 0.06, 0.04);
+  u.centroid_B.x() = 0.71;
+  u.centroid_B.y() = 0.005;
+  const GraspPlan g = planGrasp(makeScene({u}), 1, GraspPlannerConfig{}, 0.09);
+  EXPECT_LT(lineAngleDiff(g.closing_yaw_rad, 0.0), 1.0 * kDeg);
+  EXPECT_NEAR(g.grasp_B.x(), 0.70, 1e-9);
+  EXPECT_NEAR(g.grasp_B.y(), 0.005, 1e-9);  // across the closing axis: level with the centroid
+}
+
 TEST(GraspPlanner, UnknownTargetThrowsInputErrorListingIds) {
   const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.03, 0.04), makeBox(2, 0.8, 0.0, 0.05, 0.03, 0.04)});
   try {
@@ -106,7 +196,7 @@ TEST(GraspPlannerConfig, ValidationNamesBadFields) {
 
 TEST(GraspPlannerConfig, LoadsYaml) {
   Problems p;
-  const YAML::Node node = parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\n", "mem");
+  const YAML::Node node = parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\navoid_neighbours: false\n", "mem");
   YamlFields fields(node, "planner.yaml", "grasp_planner", &p);
   GraspPlannerConfig c;
   c.load(fields);
@@ -114,6 +204,7 @@ TEST(GraspPlannerConfig, LoadsYaml) {
   EXPECT_TRUE(p.empty());
   EXPECT_EQ(c.pregrasp_height_m, 0.12);
   EXPECT_EQ(c.grasp_depth_fraction, 0.6);
+  EXPECT_FALSE(c.avoid_neighbours);
 }
 
 }  // namespace

@@ -88,6 +88,23 @@ TEST(PushPlanner, ClearanceIsSweptFootprintNotJustVertices) {
   EXPECT_NEAR(r.plan.forward_clearance_m, config.clearance_horizon_m, 1e-6);
 }
 
+TEST(PushPlanner, TheWorkspaceEdgeIsAnObstacle) {
+  // A lone unit 2 cm inside the workspace's -y edge (the camera sees nothing beyond it): the
+  // push goes inwards, and the clearance towards the edge is the 2 cm left.
+  const PushPlannerConfig config;
+  auto scene = makeScene({makeBox(1, 0.7, -0.33, 0.06, 0.06, 0.05)});
+  scene.workspace_min_B = Eigen::Vector2d(0.35, -0.38);
+  scene.workspace_max_B = Eigen::Vector2d(1.15, 0.5);
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_GT(r.plan.direction_B.dot(Eigen::Vector3d::UnitY()), 0.99);
+  EXPECT_NEAR(r.plan.backward_clearance_m, 0.02, 1e-6);
+  EXPECT_NEAR(r.plan.forward_clearance_m, config.clearance_horizon_m, 1e-6);
+  // Without the edge every direction is free and the first sample (from vertex 0, +x+y) wins.
+  const PushPlanResult unbounded = planPush(makeScene({makeBox(1, 0.7, -0.33, 0.06, 0.06, 0.05)}), 1, config);
+  EXPECT_LT(unbounded.plan.direction_B.dot(Eigen::Vector3d::UnitY()), 0.99);
+}
+
 TEST(PushPlanner, StartIsClearOfOtherUnits) {
   PushPlannerConfig config;
   // A 3 cm gap: the straight-away push would start 1 cm from the neighbour.

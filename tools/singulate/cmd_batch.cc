@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "common/error.h"
+#include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
 #include "tools/singulate/commands.h"
 
@@ -43,20 +44,13 @@ void addBatchCommand(CLI::App& app, Run* run) {
   auto o = std::make_shared<BatchCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "batch", "Run every (scenario, strategy, episode) in parallel worker processes into a resumable batch folder");
-  cmd->add_option("--scenarios", o->def.scenario_files, "scenario YAML files")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--strategies", o->def.strategies, "grasp-only | fixed | adaptive (one or more)")->required();
-  cmd->add_option("--episodes", o->def.episodes, "episodes per (scenario, strategy); seeds from (scenario seed, index)")
-      ->required();
+  addBatchDefinitionOptions(cmd, &o->def, "episodes per (scenario, strategy); seeds from (scenario seed, index)");
   cmd->add_option("--jobs,-j", o->jobs, "worker processes (default: number of cores)");
   cmd->add_option("--out", o->out, "batch folder: manifest.json, results.jsonl, episodes/")->required();
   cmd->add_flag("--resume", o->resume,
                 "continue the batch in --out: skip recorded episodes, run the rest (refused if the batch "
                 "definition or build differ)");
   cmd->add_option("--shard", o->shard, "K/N: run only episode indices equal to K modulo N (default 0/1)");
-  cmd->add_option("--config", o->def.config_file, "interaction config YAML (default: all defaults)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", o->def.overrides, "config override dotted.key=value (repeatable), e.g. max_actions=30");
-  cmd->add_option("--time-limit", o->def.time_limit_s, "per-episode limit on CPU seconds (wall-clock backstop 10x), 0: none (default 1800)");
   cmd->callback([run, o] { *run = [o] { return runBatchCommand(*o); }; });
 }
 

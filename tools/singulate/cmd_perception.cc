@@ -75,7 +75,7 @@ int runEvaluate(const EvaluateOptions& o) {
   const PerceptionConfig config = loadConfig(o.config);
   const std::string model_path = !o.model.empty()                      ? o.model
                                  : !config.likelihood_model.empty() ? config.likelihood_model
-                                                                    : dataPath("assets/models/likelihood_default.yaml").string();
+                                                                    : dataPath("assets/models/likelihood_trained.yaml").string();
   const LikelihoodModel model = LikelihoodModel::load(model_path);
   if (!o.out.empty()) prepareOutputDir(o.out, o.force);
   const Frame before = readFrame(o.before), after = readFrame(o.after);
@@ -137,7 +137,7 @@ void addPerceptionCommands(CLI::App& app, Run* run) {
   evaluate->add_option("--after", ev->after, "frame folder after the push")->required();
   evaluate->add_option("--target", ev->target, "id of the pushed unit in the before frame (see `segment`)")
       ->required();
-  evaluate->add_option("--model", ev->model, "likelihood model YAML (default: assets/models/likelihood_default.yaml)")
+  evaluate->add_option("--model", ev->model, "likelihood model YAML (default: assets/models/likelihood_trained.yaml)")
       ->check(CLI::ExistingFile);
   evaluate->add_option("--config", ev->config, "perception config YAML (default: built-in defaults)")
       ->check(CLI::ExistingFile);

@@ -24,6 +24,7 @@
 #include "common/paths.h"
 #include "metrics/batch_results.h"
 #include "metrics/report.h"
+#include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
 #include "tools/singulate/commands.h"
 
@@ -345,17 +346,11 @@ void addSweepCommand(CLI::App& app, Run* run) {
       "sweep", "Run one batch per parameter value (combination) and tabulate Table II figures per value");
   cmd->add_option("--param", o->params, "NAME=V1,V2,... config key and its values (repeatable: all combinations)")
       ->required();
-  cmd->add_option("--scenarios", o->base.scenario_files, "scenario YAML files")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--strategies", o->base.strategies, "grasp-only | fixed | adaptive (one or more)")->required();
-  cmd->add_option("--episodes", o->base.episodes, "episodes per (value, scenario, strategy)")->required();
+  addBatchDefinitionOptions(cmd, &o->base, "episodes per (value, scenario, strategy)");
   cmd->add_option("--jobs,-j", o->jobs, "worker processes (default: number of cores)");
   cmd->add_option("--out", o->out, "sweep folder: sweep.json, one batch folder per value, sweep.md/.csv/.png")
       ->required();
   cmd->add_flag("--resume", o->resume, "continue the sweep in --out (refused if its definition differs)");
-  cmd->add_option("--config", o->base.config_file, "interaction config YAML (default: all defaults)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", o->base.overrides, "config override dotted.key=value for every value (repeatable)");
-  cmd->add_option("--time-limit", o->base.time_limit_s, "per-episode limit on CPU seconds (wall-clock backstop 10x), 0: none (default 1800)");
   cmd->callback([run, o] { *run = [o] { return runSweepCommand(*o); }; });
 }
 

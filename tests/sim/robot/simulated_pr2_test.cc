@@ -142,6 +142,40 @@ TEST(SimulatedPr2, GraspOverEmptyTableReadsEmpty) {
   EXPECT_LT(report.fingertip_gap_m, 0.004);
 }
 
+TEST(SimulatedPr2, GraspWhoseLastDescentLandsOnANeighbourClosesWhereItStopped) {
+  // A 4.5 cm cube with a 3 cm tall box 5 mm beside it, under the +y finger of a grasp
+  // closing along y: the descent stops with the fingertips on the box's top, 3 cm up,
+  // where closing still takes the cube. Rising the retry height (3 cm) before closing,
+  // as the last descent once did, closes above the cube's top on nothing.
+  ScenarioSpec spec = singleItem("cube_dots");
+  spec.items.push_back(ItemCount{"box_checker", 1});
+  auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
+  World& world = scene->world();
+  int cube = 0, box = 0;
+  for (const ItemState& it : world.items()) (it.type == "cube_dots" ? cube : box) = it.id;
+  ASSERT_TRUE(cube > 0 && box > 0);
+  const Eigen::Vector2d c(0.60, -0.15);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << c, world.tableTop() + 0.5 * world.itemType(cube).extents.z() + 0.001;
+  world.setItemPose(cube, X);
+  X.translation() << c.x(), c.y() + 0.0225 + 0.005 + 0.02, world.tableTop() + 0.5 * world.itemType(box).extents.z() + 0.001;
+  world.setItemPose(box, X);
+  world.step(static_cast<int>(std::ceil(1.0 / world.physics().time_step)));
+
+  ManipulationConfig one_descent;
+  one_descent.grasp_descent_retries = 1;  // no shifted retries: the first descent is the last
+  SimulatedPr2 robot(*scene, one_descent, 1);
+  const auto before = world.items();
+  GraspPlan plan;
+  plan.grasp_B << world.item(cube).X_BM.translation().head<2>(), world.tableTop() + 0.0225;
+  plan.closing_yaw_rad = M_PI / 2;
+  plan.unit_width_m = 0.045;  // opens to 7.5 cm: the +y finger's pad spans 3.75-4.75 cm, over the box
+  const GraspReport report = robot.grasp(plan);
+  EXPECT_EQ(report.status, ActionStatus::kDone) << report.reason;
+  EXPECT_TRUE(report.holding) << "gap " << report.fingertip_gap_m;
+  EXPECT_EQ(itemsLifted(world, before), std::vector<int>{cube});
+}
+
 TEST(SimulatedPr2, PlaceCarriesTheHeldItemToTheArrangementArea) {
   auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
   SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);

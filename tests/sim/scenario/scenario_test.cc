@@ -55,11 +55,12 @@ TEST(Scenario, PaperPilesHaveThePapersItemCounts) {
 TEST(Scenario, BadValuesAreNamedFieldByField) {
   const auto p = problemsOf(
       "items: [{type: box_checker, count: -1}]\n"
-      "physics: {time_step: -0.01}\n"
+      "physics: {time_step: -0.01, sleep_linear_speed: -1}\n"
       "camera: {fx: 0, min_range: 5, max_range: 4}\n"
       "table: {size: [0.5, .nan]}\n");
   EXPECT_TRUE(mentions(p, "items[0].count"));
   EXPECT_TRUE(mentions(p, "physics.time_step"));
+  EXPECT_TRUE(mentions(p, "physics.sleep_linear_speed"));
   EXPECT_TRUE(mentions(p, "camera.fx"));
   EXPECT_TRUE(mentions(p, "camera.max_range"));
   EXPECT_TRUE(mentions(p, "table.size[1]"));

@@ -67,5 +67,25 @@ TEST_F(WorldTest, AnItemOffTheTableLandsOnTheFloorWithoutABlowUp) {
   EXPECT_NEAR(world_.item(id).X_BM.translation().z(), 0.015, 0.003);
 }
 
+TEST_F(WorldTest, AnItemSlidingSlowlyStaysAwake) {
+  // Bullet's default sleeping speed (0.8 m/s) freezes an item still sliding at 0.2 m/s after
+  // 2 s; the item must keep its motion.
+  PhysicsConfig physics;
+  physics.gravity = 0.0;
+  World world(physics, TableSpec{});
+  const int id = world.addItem(box(), at(0.5, -0.1, 1.2));
+  world.setItemVelocity(id, Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d::Zero());
+  world.step(3 * 240);
+  const ItemState s = world.item(id);
+  EXPECT_FALSE(s.sleeping);
+  EXPECT_GT(s.X_BM.translation().x() - 0.5, 0.5);  // 0.56 m after 3 s with 5 %/s damping
+}
+
+TEST_F(WorldTest, AnItemAtRestFallsAsleep) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.8));
+  world_.step(5 * 240);
+  EXPECT_TRUE(world_.item(id).sleeping);
+}
+
 }  // namespace
 }  // namespace singulate::sim
