@@ -19,7 +19,7 @@ struct ManipulationConfig {
   double cartesian_speed = 0.08;         ///< m/s along straight-line motions (descents, pushes)
   double push_speed = 0.04;              ///< m/s while pushing
   double joint_speed_fraction = 0.5;     ///< of each joint's URDF velocity limit for joint-space moves
-  double waypoint_spacing_m = 0.01;      ///< Cartesian path resolution (IK per waypoint, joints interpolated between)
+  double waypoint_spacing_m = 0.004;     ///< Cartesian path resolution (IK per waypoint; 1 cm lost the path near the reach)
   double settle_time_s = 0.15;           ///< wait after each motion for the motors to converge
   /// Closing force limit of each finger while grasping, N. At 20 N the 1.1-1.2 cm flat
   /// toiletry items were squeezed into the table (0-8 of 20 seeds held); at 8 N all

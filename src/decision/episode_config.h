@@ -49,6 +49,14 @@ struct InteractionConfig {
   /// All strategies: ContinueTestingLastTarget is false once the target has had more
   /// than this many pushes (the target is reset; paper: "more than 10 pushes").
   int max_pushes_per_target = 10;
+  /// All strategies: after this many actions in a row that the robot could not execute
+  /// (an unreachable push or grasp, a blocked descent) on units at the same spot, that spot
+  /// is left alone: the target is dropped and units within failed_spot_radius_m of it are
+  /// chosen only when nothing else is left. Without it an out-of-reach unit, the smallest,
+  /// is selected again and again until the action cap (not in the paper, whose PR2 had a
+  /// human watching it).
+  int max_failed_actions_at_spot = 3;
+  double failed_spot_radius_m = 0.03;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -86,13 +86,22 @@ bool PileInteraction::taskIncomplete() const {
 bool PileInteraction::continueTestingLastTarget() const {
   const TargetState& t = history_.target;
   return strategy_.continuesTesting() && t.unit_id != 0 && t.pushes_on_target <= config_.max_pushes_per_target &&
-         scene_.find(t.unit_id) != nullptr;
+         !drop_target_ && scene_.find(t.unit_id) != nullptr;
 }
 
 int PileInteraction::highestUtilityTarget() const {
   // The smallest unit by footprint area is the likeliest single item.
+  const auto at_failed_spot = [&](const perception::SpatialUnit& u) {
+    for (const Eigen::Vector3d& spot : failed_spots_B_) {
+      if ((u.centroid_B - spot).head<2>().norm() <= config_.failed_spot_radius_m) return true;
+    }
+    return false;
+  };
+  bool any_clear = false;
+  for (const perception::SpatialUnit& u : scene_.units) any_clear = any_clear || !at_failed_spot(u);
   const perception::SpatialUnit* best = nullptr;
   for (const perception::SpatialUnit& u : scene_.units) {
+    if (any_clear && at_failed_spot(u)) continue;
     if (!best || u.footprint_area_m2 < best->footprint_area_m2 ||
         (u.footprint_area_m2 == best->footprint_area_m2 &&
          (u.size() < best->size() || (u.size() == best->size() && u.id < best->id)))) {
@@ -111,6 +120,9 @@ int PileInteraction::selectTarget() {
   if (history_.target.unit_id != 0) {
     if (!strategy_.continuesTesting()) {
       history_.reset_reason = "the strategy always selects the smallest unit";
+    } else if (drop_target_) {
+      history_.reset_reason = fmt::format("{} actions in a row the robot could not execute at this spot",
+                                          config_.max_failed_actions_at_spot);
     } else if (history_.target.pushes_on_target > config_.max_pushes_per_target) {
       history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
     } else {
@@ -118,6 +130,7 @@ int PileInteraction::selectTarget() {
     }
   }
   // A new target: fresh counters and evidence.
+  drop_target_ = false;
   history_.target = TargetState{};
   history_.target.unit_id = highestUtilityTarget();
   accumulator_.reset();
@@ -252,6 +265,21 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     t.pushes_since_last_grasp = 0;
   }
   t.last_action = rec.kind;
+
+  // Give up on a spot where the robot keeps failing (out of reach, say), whatever the target.
+  if (rec.robot_report.status == ActionStatus::kFailed) {
+    const bool same_spot = failed_in_a_row_ > 0 && (rec.target_centroid_B - last_failed_centroid_B_).head<2>().norm() <=
+                                                       config_.failed_spot_radius_m;
+    failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
+    last_failed_centroid_B_ = rec.target_centroid_B;
+    if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {
+      failed_spots_B_.push_back(rec.target_centroid_B);
+      failed_in_a_row_ = 0;
+      drop_target_ = true;
+    }
+  } else {
+    failed_in_a_row_ = 0;
+  }
   t.log_ratio = accumulator_.logRatio();
   t.ratio = std::exp(t.log_ratio);
 

@@ -83,7 +83,8 @@ class PileInteraction {
   /// The last target is still there, was not reset or removed, the strategy keeps
   /// targets, and it has had at most max_pushes_per_target pushes.
   bool continueTestingLastTarget() const;
-  /// The unit with the smallest footprint area (ties: fewer points, then lower id).
+  /// The unit with the smallest footprint area (ties: fewer points, then lower id), among
+  /// those away from spots where actions kept failing (all units if none is).
   int highestUtilityTarget() const;
   /// ConfidentOfSingulation ? kGrasp (CompleteAction) : kPush (TestAction).
   ActionKind selectAction() const;
@@ -112,6 +113,12 @@ class PileInteraction {
   perception::LikelihoodAccumulator accumulator_;    // evidence of the current target
   std::vector<Eigen::Vector3d> avoid_directions_B_;  // pushes on the current target that moved nothing
   std::string selection_;                            // how the last selectTarget chose
+  // Robot-failed actions in a row at one spot (target centroids within failed_spot_radius_m),
+  // and the spots given up on.
+  int failed_in_a_row_ = 0;
+  Eigen::Vector3d last_failed_centroid_B_ = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> failed_spots_B_;
+  bool drop_target_ = false;  // the current target sits at a spot just given up on
   int observations_ = 0;
   bool failed_ = false;
   std::string failure_reason_;

@@ -82,6 +82,19 @@ TEST(InteractionConfig, StrategyThatCouldNeverGraspIsRejected) {
   EXPECT_NO_THROW(parseInteractionConfig("pushes_before_grasp: 11\n", "mem.yaml"));
 }
 
+TEST(InteractionConfig, FailedSpotRuleIsReadAndChecked) {
+  const InteractionConfig c =
+      parseInteractionConfig("max_failed_actions_at_spot: 5\nfailed_spot_radius_m: 0.05\n", "mem.yaml");
+  EXPECT_EQ(c.max_failed_actions_at_spot, 5);
+  EXPECT_EQ(c.failed_spot_radius_m, 0.05);
+  try {
+    parseInteractionConfig("max_failed_actions_at_spot: 0\nfailed_spot_radius_m: -1\n", "mem.yaml");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(fields(e), (std::vector<std::string>{"max_failed_actions_at_spot", "failed_spot_radius_m"}));
+  }
+}
+
 TEST(InteractionConfig, CommandLineOverridesLoadOnTopOfTheFile) {
   const InteractionConfig c = parseInteractionConfig(
       "strategy: fixed\nratio_threshold: 3\n", "mem.yaml",

@@ -274,6 +274,39 @@ TEST(PileInteraction, FailedPushIsRecordedAndItsDirectionAvoided) {
   EXPECT_LT(robot.push_directions_B[0].dot(robot.push_directions_B[1]), std::cos(20.0 * M_PI / 180.0));
 }
 
+TEST(PileInteraction, ASpotWhereActionsKeepFailingIsLeftForTheOtherUnits) {
+  // A small box (the first target) and a larger one 30 cm away; the robot cannot push the
+  // small one (3 failures, as for a unit beyond the arm's reach): the loop drops it and
+  // turns to the larger box instead of pushing the small one until the action cap.
+  ScriptedRobot robot(scene({boxOnTable(0.75, -0.1, 0.0, {0.04, 0.04, 0.04}, 1),
+                             boxOnTable(0.75, 0.2, 0.0, {0.08, 0.06, 0.04}, 2)}),
+                      {0, 1});
+  robot.push_scale = 0.3;
+  robot.failing_pushes = 3;
+  InteractionConfig c = config("adaptive");  // failed pushes give no evidence: it keeps pushing
+  c.max_actions = 5;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.result.actions.size(), 5u);
+  const Eigen::Vector3d small = r.result.actions[0].target_centroid_B;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.result.actions[static_cast<std::size_t>(i)].robot_report.status, ActionStatus::kFailed) << i;
+    EXPECT_LT((r.result.actions[static_cast<std::size_t>(i)].target_centroid_B - small).norm(), 0.01) << i;
+  }
+  const ActionRecord& next = r.result.actions[3];
+  EXPECT_EQ(next.selection, "highest_utility");
+  EXPECT_GT((next.target_centroid_B - small).norm(), 0.2) << "the loop went back to the failing spot";
+
+  // With the rule off (a huge count) the small box stays the target.
+  c.max_failed_actions_at_spot = 1000;
+  ScriptedRobot again(scene({boxOnTable(0.75, -0.1, 0.0, {0.04, 0.04, 0.04}, 1),
+                             boxOnTable(0.75, 0.2, 0.0, {0.08, 0.06, 0.04}, 2)}),
+                      {0, 1});
+  again.push_scale = 0.3;
+  again.failing_pushes = 3;
+  const Outcome kept = runEpisode(c, again, constantModel(true));
+  EXPECT_LT((kept.result.actions[3].target_centroid_B - small).norm(), 0.01);
+}
+
 TEST(PileInteraction, EmptyGraspThatMovesTheTargetKeepsFollowingIt) {
   ScriptedRobot robot(oneBox());
   robot.push_scale = 0.3;
