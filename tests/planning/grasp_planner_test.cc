@@ -78,16 +78,10 @@ TEST(GraspPlanner, GraspAtCentroidWithClampedHeight) {
 // Seen points on the top of a box unit (yaw 0) every 2.5 mm, as the camera sees tops: the
 // neighbours a descending finger would land on.
 perception::SpatialUnit withTopPoints(perception::SpatialUnit u, double table_z = 0.75) {
-  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
-  for (const auto& v : u.footprint_B) {
-    lo_x = std::min(lo_x, v.x());
-    hi_x = std::max(hi_x, v.x());
-    lo_y = std::min(lo_y, v.y());
-    hi_y = std::max(hi_y, v.y());
-  }
+  const testing::FootprintBounds b = testing::footprintBounds(u);
   std::vector<Eigen::Vector3d> points;
-  for (double x = lo_x; x <= hi_x + 1e-9; x += 0.0025)
-    for (double y = lo_y; y <= hi_y + 1e-9; y += 0.0025) points.emplace_back(x, y, table_z + u.height_m);
+  for (double x = b.lo_x; x <= b.hi_x + 1e-9; x += 0.0025)
+    for (double y = b.lo_y; y <= b.hi_y + 1e-9; y += 0.0025) points.emplace_back(x, y, table_z + u.height_m);
   u.points_B.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (std::size_t i = 0; i < points.size(); ++i) u.points_B.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   return u;

@@ -2,6 +2,7 @@
 // Hand-built scene states for the planner tests: box-shaped units on a table at
 // z = 0.75 m (the TablePlane default), base frame B, metres.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -26,17 +27,26 @@ inline perception::SpatialUnit makeBox(int id, double cx, double cy, double sx, 
   return u;
 }
 
+/// The (x, y) bounding box of a unit's footprint.
+struct FootprintBounds {
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+};
+inline FootprintBounds footprintBounds(const perception::SpatialUnit& u) {
+  FootprintBounds b;
+  for (const auto& v : u.footprint_B) {
+    b.lo_x = std::min(b.lo_x, v.x());
+    b.hi_x = std::max(b.hi_x, v.x());
+    b.lo_y = std::min(b.lo_y, v.y());
+    b.hi_y = std::max(b.hi_y, v.y());
+  }
+  return b;
+}
+
 /// Distance from p to an axis-aligned box unit (yaw 0), 0 inside: an independent check of clearances.
 inline double distanceToAxisAlignedBox(const Eigen::Vector2d& p, const perception::SpatialUnit& u) {
-  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
-  for (const auto& v : u.footprint_B) {
-    lo_x = std::min(lo_x, v.x());
-    hi_x = std::max(hi_x, v.x());
-    lo_y = std::min(lo_y, v.y());
-    hi_y = std::max(hi_y, v.y());
-  }
-  const double dx = std::max({lo_x - p.x(), 0.0, p.x() - hi_x});
-  const double dy = std::max({lo_y - p.y(), 0.0, p.y() - hi_y});
+  const FootprintBounds b = footprintBounds(u);
+  const double dx = std::max({b.lo_x - p.x(), 0.0, p.x() - b.hi_x});
+  const double dy = std::max({b.lo_y - p.y(), 0.0, p.y() - b.hi_y});
   return std::hypot(dx, dy);
 }
 
