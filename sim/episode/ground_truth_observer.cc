@@ -44,9 +44,9 @@ GraspReport GroundTruthRobot::grasp(const GraspPlan& plan) {
   return report;
 }
 
-ActionReport GroundTruthRobot::place() {
+PlaceReport GroundTruthRobot::place() {
   timer_.mark(&EpisodeWallTimes::other_s);
-  ActionReport report = inner_.place();
+  PlaceReport report = inner_.place();
   timer_.mark(&EpisodeWallTimes::physics_s);
   return report;
 }

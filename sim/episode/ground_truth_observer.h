@@ -75,7 +75,7 @@ class GroundTruthRobot final : public RobotInterface {
   Frame observe() override;
   ActionReport push(const PushPlan& plan) override;
   GraspReport grasp(const GraspPlan& plan) override;
-  ActionReport place() override;
+  PlaceReport place() override;
   double clockSeconds() const override { return inner_.clockSeconds(); }
   double maxGripperOpening() const override { return inner_.maxGripperOpening(); }
 

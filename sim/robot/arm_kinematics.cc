@@ -69,6 +69,7 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
     impl_->chain.addSegment(KDL::Segment(model.links()[static_cast<std::size_t>(spec.child_link)].name, joint, X_PJ));
     if (spec.movable()) {
       joint_names_.push_back(spec.name);
+      continuous_.push_back(!spec.hasLimits());
       lower.push_back(spec.hasLimits() ? spec.lower : -kContinuousRange);
       upper.push_back(spec.hasLimits() ? spec.upper : kContinuousRange);
     }
@@ -119,6 +120,13 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen
     const double dr = Eigen::AngleAxisd(X.linear().transpose() * X_base_tip.linear()).angle();
     const bool within = ((q.array() >= lower_.array() - 1e-9) && (q.array() <= upper_.array() + 1e-9)).all();
     if (within && dp < 1e-3 && dr < 1e-2) {
+      // A continuous joint takes the turn nearest the caller's seed: a solution from a fixed
+      // seed a full turn away spun the forearm 2 pi between two 4 mm waypoints (lifts of 4-8 s).
+      for (int i = 0; i < dof(); ++i) {
+        if (!continuous_[static_cast<std::size_t>(i)]) continue;
+        const double nearest = q_seed[i] + std::remainder(q[i] - q_seed[i], 2.0 * M_PI);
+        if (nearest >= lower_[i] && nearest <= upper_[i]) q[i] = nearest;
+      }
       result.ok = true;
       result.q = q;
       result.position_error_m = dp;

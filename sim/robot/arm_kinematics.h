@@ -47,6 +47,7 @@ class ArmKinematics {
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> joint_names_;
   Eigen::VectorXd lower_, upper_;
+  std::vector<bool> continuous_;  ///< per chain joint: no limits, any turn of 2 pi is the same pose
 };
 
 }  // namespace singulate::sim

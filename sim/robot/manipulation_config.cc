@@ -27,6 +27,7 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("transfer_speed", &transfer_speed);
   y.read("push_retry_backoff_m", &push_retry_backoff_m);
   y.read("release_height_m", &release_height_m);
+  y.read("release_opening_margin_m", &release_opening_margin_m);
   y.read("arrangement_origin_B", &arrangement_origin_B);
   y.read("arrangement_spacing_m", &arrangement_spacing_m);
   y.read("arrangement_columns", &arrangement_columns);
@@ -49,6 +50,7 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   positive(transfer_height_m, "transfer_height_m");
   positive(grasp_retry_shift_m, "grasp_retry_shift_m");
   positive(grasp_opening_margin_m, "grasp_opening_margin_m");
+  positive(release_opening_margin_m, "release_opening_margin_m");
   positive(grasp_retry_rise_m, "grasp_retry_rise_m");
   p->check(grasp_descent_retries >= 1 && grasp_descent_retries <= 10, file, path + ".grasp_descent_retries",
            fmt::format("must be in [1, 10], got {}", grasp_descent_retries));

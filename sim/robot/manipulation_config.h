@@ -51,10 +51,18 @@ struct ManipulationConfig {
   double grasp_retry_shift_m = 0.012;
   double grasp_retry_rise_m = 0.03;
   double release_height_m = 0.015;       ///< gap above the table when releasing in a slot
-  Eigen::Vector2d arrangement_origin_B{0.42, -0.44};  ///< first slot (x, y), metres
+  /// Releasing opens the fingers this much wider than the held item, not fully: fully
+  /// open (9 cm) at full effort, a finger struck the item in the next slot 8 cm away and
+  /// threw it off the table (6 of 11 placed items lost on paper_b seed 101, adaptive).
+  double release_opening_margin_m = 0.02;
+  /// 12 slots, as many as the largest shipped pile has items, all reachable top-down;
+  /// the last row 10 cm inside the table's edge (a fourth row 2 cm from it dropped items
+  /// that overhung it). A fifth column at x = 0.72 m is at the edge of the reach: the arm
+  /// retracting from it swept the first row off the table.
+  Eigen::Vector2d arrangement_origin_B{0.40, -0.44};  ///< first slot (x, y), metres
   double arrangement_spacing_m = 0.08;
   int arrangement_columns = 4;  ///< along +x
-  int arrangement_rows = 4;     ///< along -y (16 slots: more than any shipped pile holds)
+  int arrangement_rows = 3;     ///< along -y
 
   /// Right-arm pose between actions: raised to the robot's right side, out of the
   /// camera's view and away from the table, so joint-space moves from it to a pose

@@ -206,11 +206,13 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   // Transfer height: the configured one, or lower where the top-down pose over a far goal
   // is out of reach up there (about 1 in 5 pushes on paper_b at 20 cm).
   double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
+  IkResult over;  // the arm's solution above the goal, kept for the joint-space fallback below
   for (double fraction : {1.0, 0.75, 0.5}) {
     const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
     Eigen::Isometry3d X_B_over = X_B_goal;
     X_B_over.translation().z() = z;
-    if (arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_).ok) {
+    over = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
+    if (over.ok) {
       transfer_z = z;
       break;
     }
@@ -231,7 +233,10 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   if (std::string why = moveLinear(X_B_over, config_.transfer_speed); !why.empty()) {
     // The straight line leaves the arm's reach (an IK branch change near the goal): both
     // ends are high above the pile, so a joint-space move between them stays clear.
-    const IkResult ik = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
+    // IK is seed-dependent: from the staging pose it can miss a goal that the solution found
+    // from the retract pose reaches (~300 failed pushes in one paper_b episode).
+    IkResult ik = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
+    if (!ik.ok && over.ok) ik = over;
     if (!ik.ok) return "transfer: " + why;
     if (why = moveJoints(ik.q); !why.empty()) return "transfer: " + why;
   }
@@ -242,10 +247,18 @@ void SimulatedPr2::setGripper(double gap, double effort) {
   RobotMultibody& robot = *scene_.world().robot();
   robot.setJointEffortLimit(kLeftFinger, effort);
   robot.setJointEffortLimit(kRightFinger, effort);
-  const double start = fingertipGap();
-  const double per_finger = std::clamp(0.5 * gap, 0.0, 0.045);
-  robot.setJointTargets({{kLeftFinger, per_finger}, {kRightFinger, per_finger}});
-  run(std::abs(gap - start) / (2 * config_.gripper_speed) + config_.settle_time_s);
+  // Ramp the finger targets at gripper_speed: a step target moved the fingers within
+  // one physics step (~2 m/s) and a finger opening beside a placed item threw it off the table.
+  const double start = 0.5 * fingertipGap();
+  const double goal = std::clamp(0.5 * gap, 0.0, 0.045);
+  const double dt = scene_.world().physics().time_step;
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(goal - start) / (config_.gripper_speed * dt))));
+  for (int s = 1; s <= steps; ++s) {
+    const double q = start + (goal - start) * (static_cast<double>(s) / steps);
+    robot.setJointTargets({{kLeftFinger, q}, {kRightFinger, q}});
+    run(dt);
+  }
+  run(config_.settle_time_s);
 }
 
 ActionReport SimulatedPr2::retract() {
@@ -254,11 +267,18 @@ ActionReport SimulatedPr2::retract() {
   if ((q_cmd_ - q_retract_).norm() < 1e-6) return ActionReport{};
   if (handOverTable()) {
     // The reverse of moveAbove: rise, travel to the staging point, then joint space.
-    // Best effort: an unreachable leg still ends in the retract pose.
-    riseTo(scene_.world().tableTop() + config_.transfer_height_m);
+    // Best effort: an unreachable leg still ends in the retract pose. Rise as high as the
+    // arm reaches, and travel to the staging point only from above the items: after a rise
+    // that failed at the pile, the straight line 3 cm above the table swept the pile into
+    // the arrangement area.
+    for (double fraction : {1.0, 0.75, 0.5}) {
+      if (riseTo(scene_.world().tableTop() + fraction * config_.transfer_height_m).empty()) break;
+    }
     Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-    X.translation().head<2>() = config_.staging_B;
-    moveLinear(X, config_.transfer_speed);
+    if (X.translation().z() >= scene_.world().tableTop() + 0.5 * config_.transfer_height_m - 1e-3) {
+      X.translation().head<2>() = config_.staging_B;
+      moveLinear(X, config_.transfer_speed);
+    }
   }
   moveJoints(q_retract_);
   ActionReport r;
@@ -370,6 +390,7 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   if (why.empty()) {
     phase_ = "closing the gripper on the target";
     setGripper(0.0, config_.gripper_effort_n);
+    held_tool_height_m_ = toolPose().translation().z() - scene_.world().tableTop();
     // The report's gap is after the lift: this tells closing on nothing from a slip.
     spdlog::debug("gripper closed: fingertip gap {:.4f} m before lifting", fingertipGap());
     phase_ = "lifting the grasp";
@@ -391,7 +412,7 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   return report;
 }
 
-ActionReport SimulatedPr2::place() {
+PlaceReport SimulatedPr2::place() {
   const double start = clock_s_;
   phase_ = "placing in the arrangement area";
   const auto slots = arrangementSlots();
@@ -400,7 +421,11 @@ ActionReport SimulatedPr2::place() {
   while (next_slot_ < static_cast<int>(slots.size())) {
     const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_++)];
     const double yaw = 0.0;
-    const Eigen::Vector3d p(slot.x(), slot.y(), scene_.world().tableTop() + config_.release_height_m + 0.02);
+    // Release at the height the item was picked from plus the gap, so its bottom clears the
+    // table: a fixed height pressed items picked high into the table, and they shot out
+    // at ~1 m/s when released, into the neighbouring slots.
+    const Eigen::Vector3d p(slot.x(), slot.y(),
+                            scene_.world().tableTop() + held_tool_height_m_ + config_.release_height_m);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = topDownRotation(yaw);
     X.translation() = p;
@@ -421,15 +446,21 @@ ActionReport SimulatedPr2::place() {
     X.translation().head<2>() =
         Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
     if (!moveLinear(X, config_.transfer_speed).empty()) retract();
+    const bool delivered = fingertipGap() > config_.empty_gap_m;
     setGripper(maxGripperOpening(), kFingerEffortMax);
     retract();
     setGripper(0.0, kFingerEffortMax);
-    return failed("place: " + why + "; the item was released beside the table", clock_s_ - start);
+    PlaceReport r;
+    static_cast<ActionReport&>(r) = failed("place: " + why + "; the item was released beside the table", clock_s_ - start);
+    r.delivered = delivered;
+    return r;
   }
-  setGripper(maxGripperOpening(), kFingerEffortMax);
+  // The fingers closed on nothing: the item slipped out on the way (back onto the table).
+  PlaceReport r;
+  r.delivered = fingertipGap() > config_.empty_gap_m;
+  setGripper(std::min(maxGripperOpening(), fingertipGap() + config_.release_opening_margin_m), kFingerEffortMax);
   retract();
   setGripper(0.0, kFingerEffortMax);
-  ActionReport r;
   r.duration_s = clock_s_ - start;
   return r;
 }

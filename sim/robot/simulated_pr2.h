@@ -26,7 +26,7 @@ class SimulatedPr2 : public RobotInterface {
   Frame observe() override;
   ActionReport push(const PushPlan& plan) override;
   GraspReport grasp(const GraspPlan& plan) override;
-  ActionReport place() override;
+  PlaceReport place() override;
   double clockSeconds() const override { return clock_s_; }
   double maxGripperOpening() const override { return 0.09; }
 
@@ -85,6 +85,8 @@ class SimulatedPr2 : public RobotInterface {
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
   std::string phase_ = "idle";  ///< what the arm is doing, for simulation error messages
   int next_slot_ = 0;
+  /// Tool height above the table where the gripper last closed on something.
+  double held_tool_height_m_ = 0.02;
 };
 
 }  // namespace singulate::sim

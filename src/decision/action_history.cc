@@ -91,7 +91,11 @@ nlohmann::ordered_json toJson(const ActionRecord& r) {
     g["holding"] = r.grasp_report->holding;
     j["grasp_report"] = g;
   }
-  if (r.place_report) j["place_report"] = toJson(*r.place_report);
+  if (r.place_report) {
+    nlohmann::ordered_json p = toJson(static_cast<const ActionReport&>(*r.place_report));
+    p["delivered"] = r.place_report->delivered;
+    j["place_report"] = p;
+  }
   if (r.kind == ActionKind::kGrasp) j["counted"] = r.counted;
   j["robot_report"] = toJson(r.robot_report);
   j["target_fate"] = toString(r.target_fate);

@@ -63,7 +63,7 @@ struct ActionRecord {
   // Grasp (kind == kGrasp).
   std::optional<GraspPlan> grasp_plan;
   std::optional<GraspReport> grasp_report;
-  std::optional<ActionReport> place_report;  ///< set when something was held and placed
+  std::optional<PlaceReport> place_report;  ///< set when something was held and placed
   bool counted = false;                      ///< the robot counted an item (holding after the grasp)
 
   ActionReport robot_report;  ///< push or grasp execution: status, reason, duration

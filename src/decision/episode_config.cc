@@ -64,6 +64,7 @@ void InteractionConfig::load(YamlFields& y) {
   y.read("max_pushes_per_target", &max_pushes_per_target);
   y.read("max_failed_actions_at_spot", &max_failed_actions_at_spot);
   y.read("failed_spot_radius_m", &failed_spot_radius_m);
+  y.read("max_give_ups_at_spot", &max_give_ups_at_spot);
   y.read("max_actions", &max_actions);
   y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
   y.read("likelihood_model", &likelihood_model);
@@ -87,6 +88,8 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
            fmt::format("must not be negative, got {}", min_pushes_adaptive));
   p->check(max_failed_actions_at_spot >= 1, file, "max_failed_actions_at_spot",
            fmt::format("must be at least 1, got {}", max_failed_actions_at_spot));
+  p->check(max_give_ups_at_spot >= 1, file, "max_give_ups_at_spot",
+           fmt::format("must be at least 1, got {}", max_give_ups_at_spot));
   p->check(failed_spot_radius_m >= 0, file, "failed_spot_radius_m",
            fmt::format("must not be negative, got {}", failed_spot_radius_m));
   if (p->check(max_pushes_per_target >= 1, file, "max_pushes_per_target",
@@ -201,6 +204,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["max_pushes_per_target"] = c.max_pushes_per_target;
   j["max_failed_actions_at_spot"] = c.max_failed_actions_at_spot;
   j["failed_spot_radius_m"] = c.failed_spot_radius_m;
+  j["max_give_ups_at_spot"] = c.max_give_ups_at_spot;
   j["max_actions"] = c.max_actions;
   j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
   j["likelihood_model"] = c.likelihood_model;

@@ -57,6 +57,10 @@ struct InteractionConfig {
   /// human watching it).
   int max_failed_actions_at_spot = 3;
   double failed_spot_radius_m = 0.03;
+  /// All strategies: the episode ends as incomplete once every unit left sits at a spot
+  /// given up on this many times (the robot cannot act on any of them; before this rule
+  /// an unreachable last unit took every action up to the cap: 314 of 400 on paper_b).
+  int max_give_ups_at_spot = 2;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <tuple>
 
 #include "perception/push_evaluation.h"
 #include "perception/unit_matching.h"
@@ -79,8 +80,25 @@ bool PileInteraction::getCurrentState() {
 
 bool PileInteraction::taskIncomplete() const {
   // The arrangement task ends when no spatial unit remains on the table (Sec. IV);
-  // the action cap and a perception failure end it early.
-  return !failed_ && !scene_.units.empty() && history_.numActions() < config_.max_actions;
+  // the action cap, a perception failure and units the robot cannot act on end it early.
+  return !failed_ && !scene_.units.empty() && history_.numActions() < config_.max_actions &&
+         !onlyAbandonedUnitsRemain();
+}
+
+const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
+  for (const FailedSpot& spot : failed_spots_) {
+    if ((u.centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) return &spot;
+  }
+  return nullptr;
+}
+
+bool PileInteraction::onlyAbandonedUnitsRemain() const {
+  if (scene_.units.empty()) return false;
+  for (const perception::SpatialUnit& u : scene_.units) {
+    const FailedSpot* spot = failedSpotOf(u);
+    if (!spot || spot->times_given_up < config_.max_give_ups_at_spot) return false;
+  }
+  return true;
 }
 
 bool PileInteraction::continueTestingLastTarget() const {
@@ -90,21 +108,16 @@ bool PileInteraction::continueTestingLastTarget() const {
 }
 
 int PileInteraction::highestUtilityTarget() const {
-  // The smallest unit by footprint area is the likeliest single item.
-  const auto at_failed_spot = [&](const perception::SpatialUnit& u) {
-    for (const Eigen::Vector3d& spot : failed_spots_B_) {
-      if ((u.centroid_B - spot).head<2>().norm() <= config_.failed_spot_radius_m) return true;
-    }
-    return false;
+  // The smallest unit by footprint area is the likeliest single item. Units at spots given
+  // up on come after all others, the least given up on first, so each gets its turn.
+  const auto given_up = [&](const perception::SpatialUnit& u) {
+    const FailedSpot* spot = failedSpotOf(u);
+    return spot ? spot->times_given_up : 0;
   };
-  bool any_clear = false;
-  for (const perception::SpatialUnit& u : scene_.units) any_clear = any_clear || !at_failed_spot(u);
   const perception::SpatialUnit* best = nullptr;
   for (const perception::SpatialUnit& u : scene_.units) {
-    if (any_clear && at_failed_spot(u)) continue;
-    if (!best || u.footprint_area_m2 < best->footprint_area_m2 ||
-        (u.footprint_area_m2 == best->footprint_area_m2 &&
-         (u.size() < best->size() || (u.size() == best->size() && u.id < best->id)))) {
+    if (!best || std::make_tuple(given_up(u), u.footprint_area_m2, u.size(), u.id) <
+                     std::make_tuple(given_up(*best), best->footprint_area_m2, best->size(), best->id)) {
       best = &u;
     }
   }
@@ -208,8 +221,9 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     const GraspReport report = robot_.grasp(*rec.grasp_plan);
     rec.grasp_report = report;
     rec.robot_report = report;
-    rec.counted = report.holding;
     if (report.holding) rec.place_report = robot_.place();
+    // Counted once delivered: an item that slipped out on the way is back on the table.
+    rec.counted = report.holding && rec.place_report->delivered;
     const bool ok = observe(&frame_after, &after);
     rec.observation_after = observations_ - 1;
     if (!ok) {
@@ -273,7 +287,12 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
     last_failed_centroid_B_ = rec.target_centroid_B;
     if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {
-      failed_spots_B_.push_back(rec.target_centroid_B);
+      FailedSpot* known = nullptr;
+      for (FailedSpot& spot : failed_spots_) {
+        if ((rec.target_centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) known = &spot;
+      }
+      if (!known) known = &failed_spots_.emplace_back(FailedSpot{rec.target_centroid_B, 0});
+      ++known->times_given_up;
       failed_in_a_row_ = 0;
       drop_target_ = true;
     }
@@ -334,6 +353,11 @@ EpisodeResult PileInteraction::run() {
   } else if (scene_.units.empty()) {
     r.status = EpisodeStatus::kComplete;
     r.reason = fmt::format("no spatial units remain after {} actions", r.actions.size());
+  } else if (onlyAbandonedUnitsRemain()) {
+    r.status = EpisodeStatus::kIncomplete;
+    r.reason = fmt::format("the robot could not act on the {} units left on the table ({} times {} failed actions "
+                           "in a row at each of their spots)",
+                           r.units_remaining, config_.max_give_ups_at_spot, config_.max_failed_actions_at_spot);
   } else {
     r.status = EpisodeStatus::kIncomplete;
     r.reason =

@@ -117,7 +117,15 @@ class PileInteraction {
   // and the spots given up on.
   int failed_in_a_row_ = 0;
   Eigen::Vector3d last_failed_centroid_B_ = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> failed_spots_B_;
+  struct FailedSpot {
+    Eigen::Vector3d centroid_B;
+    int times_given_up = 0;
+  };
+  std::vector<FailedSpot> failed_spots_;
+  /// The failed spot `u` lies at, or null.
+  const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
+  /// Every remaining unit sits at a spot given up on max_give_ups_at_spot times.
+  bool onlyAbandonedUnitsRemain() const;
   bool drop_target_ = false;  // the current target sits at a spot just given up on
   int observations_ = 0;
   bool failed_ = false;

@@ -44,6 +44,12 @@ struct ActionReport {
   double duration_s = 0.0;  ///< robot time the action took
 };
 
+struct PlaceReport : ActionReport {
+  /// The hand still held something when it reached the arrangement area. False when the
+  /// item slipped out on the way: it fell back onto the table and must not be counted.
+  bool delivered = true;
+};
+
 struct GraspReport : ActionReport {
   double fingertip_gap_m = 0.0;  ///< gap between the fingertips after closing and lifting
   bool holding = false;          ///< the fingers stopped short of closed: something is in the hand
@@ -58,7 +64,7 @@ class RobotInterface {
   /// Open, descend, close (force-limited), lift. Reports the fingertip gap.
   virtual GraspReport grasp(const GraspPlan& plan) = 0;
   /// Carries what the gripper holds to the next free slot of the arrangement area and releases it.
-  virtual ActionReport place() = 0;
+  virtual PlaceReport place() = 0;
   /// Robot time since the start, seconds (motion time; perception time is the caller's).
   virtual double clockSeconds() const = 0;
   /// Widest fingertip gap, metres.

@@ -211,6 +211,22 @@ TEST(PileInteraction, GraspRemovesTheTargetAndTheTaskEndsWhenNoUnitsRemain) {
   EXPECT_DOUBLE_EQ(r.result.robot_time_s, r.result.robot_clock_s + 7 * 2.0);
 }
 
+TEST(PileInteraction, AnItemThatSlipsOutBeforeThePlaceIsNotCounted) {
+  // The grasp held the box, but it slipped out on the way to the arrangement area and fell
+  // back onto the table: not counted, and grasped again later (counted once in all).
+  ScriptedRobot robot(scene({boxOnTable(0.72, -0.1, 0.0, {0.05, 0.05, 0.04}, 1)}));
+  robot.slips_before_place = {true};
+  const Outcome r = runEpisode(config("grasp-only"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "GG");
+  ASSERT_EQ(r.result.actions.size(), 2u);
+  ASSERT_TRUE(r.result.actions[0].place_report.has_value());
+  EXPECT_FALSE(r.result.actions[0].place_report->delivered);
+  EXPECT_FALSE(r.result.actions[0].counted);
+  EXPECT_TRUE(r.result.actions[1].counted);
+  EXPECT_EQ(r.result.items_counted, 1);
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+}
+
 TEST(PileInteraction, EmptyTableIsCompleteWithoutActions) {
   ScriptedRobot robot(scene({}));
   const Outcome r = runEpisode(config("adaptive"), robot, constantModel(true));
@@ -305,6 +321,27 @@ TEST(PileInteraction, ASpotWhereActionsKeepFailingIsLeftForTheOtherUnits) {
   again.failing_pushes = 3;
   const Outcome kept = runEpisode(c, again, constantModel(true));
   EXPECT_LT((kept.result.actions[3].target_centroid_B - small).norm(), 0.01);
+}
+
+TEST(PileInteraction, UnitsTheRobotCannotActOnEndTheEpisodeTakingTurns) {
+  // Every push fails (both boxes beyond the arm's reach, say): each spot is given up on in
+  // turn, the least given up on first, and once both were given up on twice the episode
+  // ends as incomplete, long before the action cap.
+  ScriptedRobot robot(scene({boxOnTable(0.75, -0.1, 0.0, {0.04, 0.04, 0.04}, 1),
+                             boxOnTable(0.75, 0.2, 0.0, {0.08, 0.06, 0.04}, 2)}),
+                      {0, 1});
+  robot.failing_pushes = 1000;
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 400;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.result.actions.size(), 12u) << r.result.reason;
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(r.result.reason.find("could not act on the 2 units"), std::string::npos) << r.result.reason;
+  const Eigen::Vector3d small = r.result.actions[0].target_centroid_B;
+  for (std::size_t i = 0; i < 12; ++i) {
+    const bool on_small = (r.result.actions[i].target_centroid_B - small).norm() < 0.01;
+    EXPECT_EQ(on_small, (i / 3) % 2 == 0) << "action " << i;
+  }
 }
 
 TEST(PileInteraction, EmptyGraspThatMovesTheTargetKeepsFollowingIt) {

@@ -105,9 +105,12 @@ GraspReport ScriptedRobot::grasp(const GraspPlan& plan) {
   kept.boxes.clear();
   std::vector<int> kept_groups;
   int lifted = 0;
+  held_.clear();
+  held_group_ = group;
   for (std::size_t i = 0; i < scene_.boxes.size(); ++i) {
     if (groups_[i] == group) {
       ++lifted;
+      held_.push_back(scene_.boxes[i]);
     } else {
       kept.boxes.push_back(scene_.boxes[i]);
       kept_groups.push_back(groups_[i]);
@@ -122,11 +125,24 @@ GraspReport ScriptedRobot::grasp(const GraspPlan& plan) {
   return report;
 }
 
-ActionReport ScriptedRobot::place() {
+PlaceReport ScriptedRobot::place() {
   calls.push_back("place");
   clock_s_ += place_duration_s;
   holding_ = 0;
-  return {};
+  PlaceReport report;
+  if (!slips_before_place.empty()) {
+    report.delivered = !slips_before_place.front();
+    slips_before_place.pop_front();
+  }
+  if (!report.delivered) {
+    // The held boxes fall back where they were picked from.
+    for (const SyntheticBox& b : held_) {
+      scene_.boxes.push_back(b);
+      groups_.push_back(held_group_);
+    }
+  }
+  held_.clear();
+  return report;
 }
 
 }  // namespace singulate::testing

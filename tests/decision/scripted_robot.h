@@ -26,7 +26,7 @@ class ScriptedRobot : public RobotInterface {
   Frame observe() override;
   ActionReport push(const PushPlan& plan) override;
   GraspReport grasp(const GraspPlan& plan) override;
-  ActionReport place() override;
+  PlaceReport place() override;
   double clockSeconds() const override { return clock_s_; }
   double maxGripperOpening() const override { return 0.09; }
 
@@ -34,6 +34,7 @@ class ScriptedRobot : public RobotInterface {
   std::deque<bool> grasp_succeeds;   ///< front is the next grasp's outcome; empty = succeed
   std::map<int, int> split_at_push;  ///< group -> the push of that group at which it splits
   double push_scale = 1.0;           ///< boxes move scale * plan length (0: pushes move nothing)
+  std::deque<bool> slips_before_place;  ///< front: the next held item slips out before the slot; empty = never
   int failing_pushes = 0;            ///< this many next pushes report kFailed and move nothing
   Eigen::Vector2d empty_grasp_shift_B = Eigen::Vector2d::Zero();  ///< an empty grasp shifts the group under it, m
   double push_duration_s = 10.0, grasp_duration_s = 12.0, place_duration_s = 8.0, observe_duration_s = 1.0;
@@ -53,6 +54,8 @@ class ScriptedRobot : public RobotInterface {
   std::map<int, int> group_pushes_;
   int next_group_ = 1000;
   int holding_ = 0;
+  std::vector<SyntheticBox> held_;  ///< the boxes of the last successful grasp
+  int held_group_ = 0;
   double clock_s_ = 0.0;
 };
 

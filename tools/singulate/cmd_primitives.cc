@@ -96,8 +96,8 @@ int runPrimitive(const PrimitiveOptions& o, bool is_push) {
     out["execution"] = {{"status", statusName(r.status)}, {"reason", r.reason},
                         {"fingertip_gap_m", r.fingertip_gap_m}, {"holding", r.holding}};
     if (r.holding) {
-      const ActionReport placed = robot.place();
-      out["place"] = {{"status", statusName(placed.status)}, {"reason", placed.reason}};
+      const PlaceReport placed = robot.place();
+      out["place"] = {{"status", statusName(placed.status)}, {"reason", placed.reason}, {"delivered", placed.delivered}};
     }
   }
   const Frame after = robot.observe();
