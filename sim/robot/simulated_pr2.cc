@@ -186,6 +186,13 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
   return {};
 }
 
+bool SimulatedPr2::riseAsHighAsReachable() {
+  for (double fraction : {1.0, 0.75, 0.5}) {
+    if (riseTo(scene_.world().tableTop() + fraction * config_.transfer_height_m).empty()) return true;
+  }
+  return false;
+}
+
 std::string SimulatedPr2::riseTo(double z) {
   Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
   if (X.translation().z() >= z) return {};
@@ -218,8 +225,20 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
     }
   }
   if (handOverTable()) {
-    // Already over the table (after a grasp, or a failed move): rise, then travel at transfer height.
-    if (std::string why = riseTo(transfer_z); !why.empty()) return "rising: " + why;
+    // Already over the table (after a grasp, or a failed move): rise, then travel at transfer
+    // height; lower where the arm cannot rise that high from here (far over the pile).
+    std::string why;
+    for (double fraction : {1.0, 0.75, 0.5}) {
+      const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
+      if (z > transfer_z + 1e-9) continue;
+      why = riseTo(z);
+      if (why.empty()) {
+        if (z < transfer_z) over.ok = false;  // solved for another height
+        transfer_z = z;
+        break;
+      }
+    }
+    if (!why.empty()) return "rising: " + why;
   } else {
     // From the retract side: joint space only to the staging point beside the pile, high up.
     Eigen::Isometry3d X_B_staging = X_B_goal;
@@ -271,11 +290,8 @@ ActionReport SimulatedPr2::retract() {
     // arm reaches, and travel to the staging point only from above the items: after a rise
     // that failed at the pile, the straight line 3 cm above the table swept the pile into
     // the arrangement area.
-    for (double fraction : {1.0, 0.75, 0.5}) {
-      if (riseTo(scene_.world().tableTop() + fraction * config_.transfer_height_m).empty()) break;
-    }
-    Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-    if (X.translation().z() >= scene_.world().tableTop() + 0.5 * config_.transfer_height_m - 1e-3) {
+    if (riseAsHighAsReachable()) {
+      Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
       X.translation().head<2>() = config_.staging_B;
       moveLinear(X, config_.transfer_speed);
     }
@@ -417,9 +433,11 @@ PlaceReport SimulatedPr2::place() {
   phase_ = "placing in the arrangement area";
   const auto slots = arrangementSlots();
   std::string why = fmt::format("all {} arrangement slots are used or out of reach", slots.size());
-  // Try the free slots in order; one the arm cannot reach is skipped for good.
+  // Try the free slots in order; one the arm cannot reach is skipped for good. A motion that
+  // fails on the way (rising from the pile, say) keeps the slot for the next item: it once
+  // used up all 12 slots on one item, and every later item was dropped beside the table.
   while (next_slot_ < static_cast<int>(slots.size())) {
-    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_++)];
+    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)];
     const double yaw = 0.0;
     // Release at the height the item was picked from plus the gap, so its bottom clears the
     // table: a fixed height pressed items picked high into the table, and they shot out
@@ -430,22 +448,28 @@ PlaceReport SimulatedPr2::place() {
     X.linear() = topDownRotation(yaw);
     X.translation() = p;
     // Check the release pose before moving, so an unreachable slot costs no motion.
-    if (!arm_->inverse(X_BT().inverse() * X, q_retract_).ok) continue;
+    if (!arm_->inverse(X_BT().inverse() * X, q_retract_).ok) {
+      ++next_slot_;
+      continue;
+    }
     why = moveAbove(p, yaw, config_.lift_height_m - 0.02);
-    if (why.empty()) why = moveLinear(X, config_.cartesian_speed);
-    if (why.empty()) break;
+    if (!why.empty()) break;  // on the way there: the slot stays free
+    ++next_slot_;             // reached above it: used, whatever the descent does
+    why = moveLinear(X, config_.cartesian_speed);
+    break;
   }
   if (!why.empty()) {
     // Never release over the table: the item would fall back into the pile and be
     // counted again. Take it out of the workcell beside the table instead.
     phase_ = "taking an item that could not be placed off the table";
     const TableSpec& table = scene_.world().table();
-    riseTo(scene_.world().tableTop() + config_.transfer_height_m);
-    // 12 cm beyond the table's near edge, level with the staging point.
+    // 12 cm beyond the table's near edge, level with the staging point; never in a straight
+    // line low over the table (it would sweep the pile and the arrangement area).
+    const bool high = riseAsHighAsReachable();
     Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
     X.translation().head<2>() =
         Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
-    if (!moveLinear(X, config_.transfer_speed).empty()) retract();
+    if (!high || !moveLinear(X, config_.transfer_speed).empty()) retract();
     const bool delivered = fingertipGap() > config_.empty_gap_m;
     setGripper(maxGripperOpening(), kFingerEffortMax);
     retract();

@@ -69,6 +69,9 @@ class SimulatedPr2 : public RobotInterface {
   bool handOverTable() const;
   /// Straight up to height z (base frame) unless the tool is already that high.
   std::string riseTo(double z);
+  /// Rises to transfer height, or to 3/4 or 1/2 of it where the arm cannot reach higher
+  /// from here; false when it cannot even rise to half (the hand stays where it was).
+  bool riseAsHighAsReachable();
   void setGripper(double gap, double effort);
   void run(double seconds);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B
