@@ -85,6 +85,12 @@ std::vector<Eigen::Vector2d> SimulatedPr2::arrangementSlots() const {
   return slots;
 }
 
+namespace {
+// Transfer heights tried in order, as fractions of transfer_height_m: lower where the arm
+// cannot reach the full height (far over the pile). One list for every rise and transfer.
+constexpr double kTransferHeightFractions[] = {1.0, 0.75, 0.5};
+}  // namespace
+
 void SimulatedPr2::run(double seconds) {
   const double dt = scene_.world().physics().time_step;
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
@@ -187,7 +193,7 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
 }
 
 bool SimulatedPr2::riseAsHighAsReachable() {
-  for (double fraction : {1.0, 0.75, 0.5}) {
+  for (double fraction : kTransferHeightFractions) {
     if (riseTo(scene_.world().tableTop() + fraction * config_.transfer_height_m).empty()) return true;
   }
   return false;
@@ -214,7 +220,7 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   // is out of reach up there (about 1 in 5 pushes on paper_b at 20 cm).
   double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
   IkResult over;  // the arm's solution above the goal, kept for the joint-space fallback below
-  for (double fraction : {1.0, 0.75, 0.5}) {
+  for (double fraction : kTransferHeightFractions) {
     const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
     Eigen::Isometry3d X_B_over = X_B_goal;
     X_B_over.translation().z() = z;
@@ -228,7 +234,7 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
     // Already over the table (after a grasp, or a failed move): rise, then travel at transfer
     // height; lower where the arm cannot rise that high from here (far over the pile).
     std::string why;
-    for (double fraction : {1.0, 0.75, 0.5}) {
+    for (double fraction : kTransferHeightFractions) {
       const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
       if (z > transfer_z + 1e-9) continue;
       why = riseTo(z);
