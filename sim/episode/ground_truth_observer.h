@@ -78,6 +78,8 @@ class GroundTruthRobot final : public RobotInterface {
   PlaceReport place() override;
   double clockSeconds() const override { return inner_.clockSeconds(); }
   double maxGripperOpening() const override { return inner_.maxGripperOpening(); }
+  std::string whyUnreachable(const PushPlan& plan) const override { return inner_.whyUnreachable(plan); }
+  std::string whyUnreachable(const GraspPlan& plan) const override { return inner_.whyUnreachable(plan); }
 
  private:
   RobotInterface& inner_;

@@ -89,6 +89,15 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
 
 ArmKinematics::~ArmKinematics() = default;
 
+Eigen::Matrix3d topDownToolRotation(double closing_yaw_rad) {
+  const Eigen::Vector3d x(0, 0, -1), y(std::cos(closing_yaw_rad), std::sin(closing_yaw_rad), 0);
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = x.cross(y);
+  return R;
+}
+
 Eigen::Isometry3d ArmKinematics::forward(const Eigen::VectorXd& q) const {
   KDL::JntArray jq(static_cast<unsigned>(q.size()));
   for (Eigen::Index i = 0; i < q.size(); ++i) jq(static_cast<unsigned>(i)) = q[i];

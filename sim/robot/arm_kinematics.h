@@ -15,6 +15,14 @@
 
 namespace singulate::sim {
 
+/// The PR2's right arm chain, as the simulated robot drives it.
+inline constexpr const char* kPr2ArmBaseLink = "torso_lift_link";
+inline constexpr const char* kPr2ToolLink = "r_gripper_tool_frame";
+
+/// Top-down tool orientation (tool x, the approach axis, points down) whose fingers close
+/// along `closing_yaw_rad` (tool y), an angle about +z from +x of the base frame.
+Eigen::Matrix3d topDownToolRotation(double closing_yaw_rad);
+
 struct IkResult {
   bool ok = false;
   std::string reason;            ///< why it failed (unreachable, joint limits, no convergence)

@@ -8,13 +8,21 @@
 namespace singulate::sim {
 namespace {
 
-constexpr const char* kArmBase = "torso_lift_link";
-constexpr const char* kTool = "r_gripper_tool_frame";
+constexpr const char* kArmBase = kPr2ArmBaseLink;
+constexpr const char* kTool = kPr2ToolLink;
 constexpr const char* kLeftFinger = "r_gripper_l_finger_joint";
 constexpr const char* kRightFinger = "r_gripper_r_finger_joint";
 constexpr double kFingerEffortMax = 1000.0;  // URDF effort of the finger joints, N
 // The closed fingers' pushing face leads the tool frame by half the pad depth (URDF finger box z / 2).
 constexpr double kPadHalfDepth = 0.01;
+
+// Closed fingers side by side across the push direction make the pushing face.
+double pushYaw(const Eigen::Vector3d& direction_B) { return std::atan2(direction_B.y(), direction_B.x()) + M_PI_2; }
+
+// Where the tool ends a push: the pad's face travels approach + length from the start.
+Eigen::Vector3d pushEnd(const PushPlan& plan, const Eigen::Vector3d& d) {
+  return plan.start_B + std::max(0.0, plan.approach_m + plan.length_m - kPadHalfDepth) * d;
+}
 
 ActionReport failed(std::string reason, double duration) {
   ActionReport r;
@@ -66,15 +74,7 @@ double SimulatedPr2::fingertipGap() const {
   return robot.jointPosition(kLeftFinger) + robot.jointPosition(kRightFinger);
 }
 
-Eigen::Matrix3d SimulatedPr2::topDownRotation(double closing_yaw_rad) {
-  // Tool x (the approach axis) points down, tool y (the closing axis) along the yaw.
-  const Eigen::Vector3d x(0, 0, -1), y(std::cos(closing_yaw_rad), std::sin(closing_yaw_rad), 0);
-  Eigen::Matrix3d R;
-  R.col(0) = x;
-  R.col(1) = y;
-  R.col(2) = x.cross(y);
-  return R;
-}
+Eigen::Matrix3d SimulatedPr2::topDownRotation(double closing_yaw_rad) { return topDownToolRotation(closing_yaw_rad); }
 
 std::vector<Eigen::Vector2d> SimulatedPr2::arrangementSlots() const {
   std::vector<Eigen::Vector2d> slots;
@@ -313,11 +313,40 @@ Frame SimulatedPr2::observe() {
   return camera_->capture(noise_rng_);
 }
 
+std::string SimulatedPr2::whyPosesUnreachable(const std::vector<NamedPose>& poses, double yaw) const {
+  const Eigen::Isometry3d X_TB = X_BT().inverse();
+  Eigen::VectorXd seed = q_retract_;
+  for (const NamedPose& pose : poses) {
+    Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
+    X_B.linear() = topDownRotation(yaw);
+    X_B.translation() = pose.p_B;
+    const IkResult ik = arm_->inverse(X_TB * X_B, seed);
+    if (!ik.ok) {
+      return fmt::format("{} at ({:.3f}, {:.3f}, {:.3f}) m: {}", pose.name, pose.p_B.x(), pose.p_B.y(), pose.p_B.z(),
+                         ik.reason);
+    }
+    seed = ik.q;
+  }
+  return {};
+}
+
+std::string SimulatedPr2::whyUnreachable(const PushPlan& plan) const {
+  const Eigen::Vector3d d = Eigen::Vector3d(plan.direction_B.x(), plan.direction_B.y(), 0).normalized();
+  const Eigen::Vector3d above = plan.start_B + Eigen::Vector3d(0, 0, config_.approach_height_m);
+  return whyPosesUnreachable({{"above the push start", above}, {"push start", plan.start_B},
+                              {"push end", pushEnd(plan, d)}},
+                             pushYaw(d));
+}
+
+std::string SimulatedPr2::whyUnreachable(const GraspPlan& plan) const {
+  const Eigen::Vector3d above = plan.grasp_B + Eigen::Vector3d(0, 0, plan.pregrasp_height_m);
+  return whyPosesUnreachable({{"pre-grasp pose", above}, {"grasp", plan.grasp_B}}, plan.closing_yaw_rad);
+}
+
 ActionReport SimulatedPr2::push(const PushPlan& plan) {
   const double start = clock_s_;
   const Eigen::Vector3d d = Eigen::Vector3d(plan.direction_B.x(), plan.direction_B.y(), 0).normalized();
-  // Closed fingers side by side across the push direction make the pushing face.
-  const double yaw = std::atan2(d.y(), d.x()) + M_PI_2;
+  const double yaw = pushYaw(d);
   phase_ = "closing the gripper for a push";
   setGripper(0.0, kFingerEffortMax);
   phase_ = "moving above the push start";
@@ -344,7 +373,7 @@ ActionReport SimulatedPr2::push(const PushPlan& plan) {
     why = moveLinear(X, config_.cartesian_speed);
   }
   if (why.empty()) {
-    X.translation() = plan.start_B + std::max(0.0, plan.approach_m + plan.length_m - kPadHalfDepth) * d;
+    X.translation() = pushEnd(plan, d);
     phase_ = "pushing";
     why = moveLinear(X, config_.push_speed);
   }

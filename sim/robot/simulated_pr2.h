@@ -29,6 +29,10 @@ class SimulatedPr2 : public RobotInterface {
   PlaceReport place() override;
   double clockSeconds() const override { return clock_s_; }
   double maxGripperOpening() const override { return 0.09; }
+  /// IK from the retract pose (where the planners plan) through the action's poses in order:
+  /// push: above the start, the start, the end; grasp: the pre-grasp pose, the grasp.
+  std::string whyUnreachable(const PushPlan& plan) const override;
+  std::string whyUnreachable(const GraspPlan& plan) const override;
 
   /// The tool frame's pose in the base frame, from the simulated arm.
   Eigen::Isometry3d toolPose() const;
@@ -72,6 +76,12 @@ class SimulatedPr2 : public RobotInterface {
   /// Rises to transfer height, or to 3/4 or 1/2 of it where the arm cannot reach higher
   /// from here; false when it cannot even rise to half (the hand stays where it was).
   bool riseAsHighAsReachable();
+  /// Solves the top-down poses in order, each seeded by the last solution; empty when all solve.
+  struct NamedPose {
+    const char* name;
+    Eigen::Vector3d p_B;
+  };
+  std::string whyPosesUnreachable(const std::vector<NamedPose>& poses, double yaw) const;
   void setGripper(double gap, double effort);
   void run(double seconds);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B

@@ -29,6 +29,7 @@ void loadPile(YamlFields y, PileSpec* p) {
   y.read("rest_angular_speed", &p->rest_angular_speed);
   y.read("rest_duration", &p->rest_duration);
   y.read("max_attempts", &p->max_attempts);
+  y.read("require_reachable", &p->require_reachable);
   y.finish();
 }
 

@@ -44,6 +44,10 @@ struct PileSpec {
   double rest_angular_speed = 0.05;    ///< rad/s below which an item counts as at rest
   double rest_duration = 0.25;         ///< seconds every item must stay at rest
   int max_attempts = 20;               ///< regenerations from successive sub-seeds before giving up
+  /// Reject a pile in which an item settled where the right arm cannot grasp it top-down:
+  /// items that rolled off the pile (up to 27 cm from its centre, to x = 0.85 m) were beyond
+  /// the reach from the start, and the episode could never finish.
+  bool require_reachable = true;
 };
 
 /// Axis-aligned box in the base frame where items may be: outside it an item is lost.

@@ -87,6 +87,29 @@ std::string Scene::checkPile(const World& world, const ScenarioSpec& spec) {
   return {};
 }
 
+std::string Scene::checkReach(const World& world, const ArmKinematics& arm) {
+  // A grasp 2 cm above the table and its pre-grasp pose 10 cm higher, as the grasp planner
+  // plans them (the yaw hardly matters: the wrist roll is continuous).
+  constexpr double kGraspHeight = 0.02, kPregraspHeight = 0.10;
+  const Eigen::Isometry3d X_TB = world.robot()->linkPose(kPr2ArmBaseLink).inverse();
+  for (const ItemState& s : world.items()) {
+    Eigen::VectorXd seed = Eigen::VectorXd::Zero(arm.dof());
+    for (double above : {kGraspHeight + kPregraspHeight, kGraspHeight}) {
+      Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
+      X_B.linear() = topDownToolRotation(0.0);
+      X_B.translation() << s.X_BM.translation().head<2>(), world.tableTop() + above;
+      const IkResult ik = arm.inverse(X_TB * X_B, seed);
+      if (!ik.ok) {
+        const Eigen::Vector3d p = s.X_BM.translation();
+        return fmt::format("item {} ({}) settled beyond the arm's top-down reach at ({:.3f}, {:.3f}, {:.3f}): {}", s.id,
+                           s.type, p.x(), p.y(), p.z(), ik.reason);
+      }
+      seed = ik.q;
+    }
+  }
+  return {};
+}
+
 std::unique_ptr<Scene> Scene::build(const ScenarioSpec& spec, std::uint64_t seed, ItemLibrary& library) {
   std::unique_ptr<Scene> scene(new Scene());
   scene->spec_ = spec;
@@ -106,6 +129,8 @@ std::unique_ptr<Scene> Scene::build(const ScenarioSpec& spec, std::uint64_t seed
     for (int c = 0; c < spec.items[i].count; ++c) items.push_back(type);
   }
 
+  std::unique_ptr<ArmKinematics> arm;
+  if (spec.pile.require_reachable) arm = std::make_unique<ArmKinematics>(*scene->robot_model_, kPr2ArmBaseLink, kPr2ToolLink);
   const int steps_max = static_cast<int>(std::ceil(spec.pile.settle_time_max / spec.physics.time_step));
   const int rest_steps = static_cast<int>(std::ceil(spec.pile.rest_duration / spec.physics.time_step));
   for (int attempt = 0; attempt < spec.pile.max_attempts; ++attempt) {
@@ -141,6 +166,7 @@ std::unique_ptr<Scene> Scene::build(const ScenarioSpec& spec, std::uint64_t seed
       rejection = std::string("blew up while settling: ") + e.what();
     }
     if (rejection.empty()) rejection = checkPile(*world, spec);
+    if (rejection.empty() && arm) rejection = checkReach(*world, *arm);
     scene->report_.attempts = attempt + 1;
     if (rejection.empty()) {
       scene->report_.accepted_sub_seed = sub_seed;

@@ -3,9 +3,10 @@
 //
 // Pile generation spawns the scenario's items without interpenetration above
 // the pile centre, drops them and steps until every item is at rest. A pile in
-// which an item ends off the table, below its surface or outside the workspace
-// is rejected and regenerated from the next sub-seed (logged). The same
-// scenario and seed give bit-identical item poses.
+// which an item ends off the table, below its surface or outside the workspace,
+// or (pile.require_reachable) where the right arm cannot grasp it top-down, is
+// rejected and regenerated from the next sub-seed (logged). The same scenario
+// and seed give bit-identical item poses.
 
 #include <cstdint>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "sim/objects/item_type.h"
+#include "sim/robot/arm_kinematics.h"
 #include "sim/scenario/scenario.h"
 #include "sim/world/world.h"
 
@@ -42,6 +44,9 @@ class Scene {
 
   /// Why a settled pile is unacceptable, or empty when it is fine.
   static std::string checkPile(const World& world, const ScenarioSpec& spec);
+  /// Why an item of the settled pile is out of the right arm's top-down reach (the grasp
+  /// and the pre-grasp pose 10 cm above it), or empty when every item is within it.
+  static std::string checkReach(const World& world, const ArmKinematics& arm);
 
  private:
   Scene() = default;

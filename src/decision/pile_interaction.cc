@@ -172,7 +172,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   // Plan the push; with no feasible push there is nothing left to test with, so the
   // complete action is tried instead (it perturbs the unit too, as in grasp-only).
   if (action == ActionKind::kPush) {
-    planning::PushPlanResult plan = planning::planPush(scene_, target_id, config_.push, avoid_directions_B_);
+    planning::PushPlanResult plan = planning::planPush(scene_, target_id, config_.push, avoid_directions_B_, &robot_);
     if (plan.status == planning::PlanStatus::kOk) {
       rec.push_plan = plan.plan;
     } else {

@@ -171,6 +171,29 @@ std::vector<Eigen::Vector2d> samplePerimeter(const Polygon& poly, int n) {
   return out;
 }
 
+// Why the arm could not act on the target after `plan` moved it by the plan's length:
+// a grasp at its new centroid, and a push back from just beyond its new leading edge.
+// Empty when both are reachable.
+std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit& target, const PushPlan& plan,
+                                 const PushPlannerConfig& config) {
+  const Eigen::Vector2d d = plan.direction_B.head<2>();
+  const Eigen::Vector2d c = target.centroid_B.head<2>() + plan.length_m * d;
+  GraspPlan grasp;
+  grasp.target_unit = target.id;
+  grasp.grasp_B = Eigen::Vector3d(c.x(), c.y(), plan.start_B.z());
+  grasp.closing_yaw_rad = std::atan2(d.y(), d.x());
+  if (std::string why = robot.whyUnreachable(grasp); !why.empty()) return "a grasp after it: " + why;
+  double lead = 0.0;  // the footprint's extent ahead of its centroid along d
+  for (const Eigen::Vector2d& v : target.footprint_B) lead = std::max(lead, d.dot(v - target.centroid_B.head<2>()));
+  PushPlan back = plan;
+  const Eigen::Vector2d back_start = c + (lead + config.start_offset_m) * d;
+  back.start_B = Eigen::Vector3d(back_start.x(), back_start.y(), plan.start_B.z());
+  back.direction_B = -plan.direction_B;
+  back.approach_m = config.start_offset_m;
+  if (std::string why = robot.whyUnreachable(back); !why.empty()) return "a push back after it: " + why;
+  return {};
+}
+
 std::string validIds(const SceneState& scene) {
   std::string ids;
   for (const SpatialUnit& u : scene.units) ids += (ids.empty() ? "" : ", ") + std::to_string(u.id);
@@ -191,6 +214,7 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("backward_weight", &backward_weight);
   y.read("repeat_penalty_angle_deg", &repeat_penalty_angle_deg);
   y.read("repeat_penalty_m", &repeat_penalty_m);
+  y.read("check_reach", &check_reach);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -219,7 +243,7 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
-                        const std::vector<Eigen::Vector3d>& avoid_directions_B) {
+                        const std::vector<Eigen::Vector3d>& avoid_directions_B, const RobotInterface* robot) {
   // Input contracts: a valid config, a known target, a usable table plane and avoid directions.
   Problems problems;
   config.validate(&problems, "<config>", "push_planner");
@@ -255,8 +279,11 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
   int inside_target = 0, near_other = 0;
   std::vector<int> blocking_ids;
-  double best_score = -std::numeric_limits<double>::infinity();
-  bool found = false;
+  struct Candidate {
+    double score;
+    PushPlan plan;
+  };
+  std::vector<Candidate> clear_candidates;
   for (const Eigen::Vector2d& boundary : samples) {
     const Eigen::Vector2d to_centroid = centroid - boundary;
     const double reach = to_centroid.norm();
@@ -295,22 +322,45 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
         break;
       }
     }
-    // Strictly greater: ties go to the earlier sample, so the plan is deterministic.
-    if (score > best_score) {
-      best_score = score;
-      found = true;
-      PushPlan& plan = result.plan;
-      plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
-      plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
-      plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
-      const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
-      plan.start_B = Eigen::Vector3d(start.x(), start.y(), tableZ(scene.table, start) + above);
-      plan.forward_clearance_m = forward;
-      plan.backward_clearance_m = backward;
-    }
+    PushPlan plan;
+    plan.target_unit = target_id;
+    plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
+    plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
+    plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
+    const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
+    plan.start_B = Eigen::Vector3d(start.x(), start.y(), tableZ(scene.table, start) + above);
+    plan.forward_clearance_m = forward;
+    plan.backward_clearance_m = backward;
+    clear_candidates.push_back({score, plan});
   }
 
-  if (!found) {
+  // Best score first; stable, so ties go to the earlier sample and the plan is deterministic.
+  std::stable_sort(clear_candidates.begin(), clear_candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  const bool check_reach = robot != nullptr && config.check_reach;
+  std::string first_unreachable;
+  bool found = false;
+  for (const Candidate& candidate : clear_candidates) {
+    if (check_reach) {
+      std::string why = robot->whyUnreachable(candidate.plan);
+      if (!why.empty()) why = "the push: " + why;
+      if (why.empty()) why = whyPushStrandsTarget(*robot, *target, candidate.plan, config);
+      if (!why.empty()) {
+        ++result.candidates_unreachable;
+        if (first_unreachable.empty()) first_unreachable = why;
+        continue;
+      }
+    }
+    result.plan = candidate.plan;
+    found = true;
+    break;
+  }
+
+  if (!found && !clear_candidates.empty()) {
+    result.status = PlanStatus::kNoFeasiblePlan;
+    result.reason = fmt::format("all {} clear candidate pushes are out of the arm's reach (the best: {})",
+                                clear_candidates.size(), first_unreachable);
+  } else if (!found) {
     result.status = PlanStatus::kNoFeasiblePlan;
     if (result.candidates_considered == 0) {
       result.reason = fmt::format("unit {} has a degenerate footprint ({} vertices): no boundary point to push from",

@@ -10,6 +10,12 @@
 // from the boundary point to the centroid, capped. The plan does not model
 // rotations or surface properties, as in the paper.
 //
+// Given a robot, the planner also asks it whether the arm can execute the push and
+// whether it could still act on the target where the push leaves it (grasp it, and
+// push it back), and takes the best-scoring candidate that passes: pushes that left
+// items beyond the arm's reach stranded them (most fixed and adaptive episodes ended
+// with units the robot could not act on).
+//
 // Frames: base frame B, metres; the table plane comes from the scene.
 
 #include <string>
@@ -38,6 +44,9 @@ struct PushPlannerConfig {
   /// Directions within this angle of a previous failed push on the same target are penalised.
   double repeat_penalty_angle_deg = 20.0;
   double repeat_penalty_m = 0.05;       ///< score penalty for such a direction
+  /// Ask the robot (when one is given) that the push, and a grasp and a push back of the
+  /// target where it leaves it, are within the arm's reach.
+  bool check_reach = true;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
@@ -45,7 +54,7 @@ struct PushPlannerConfig {
 
 enum class PlanStatus {
   kOk,
-  kNoFeasiblePlan,  ///< every candidate start collides with another unit (reason says why)
+  kNoFeasiblePlan,  ///< every candidate start collides with another unit or is out of reach (reason says why)
 };
 
 struct PushPlanResult {
@@ -53,13 +62,17 @@ struct PushPlanResult {
   std::string reason;
   PushPlan plan;
   int candidates_considered = 0;
-  int candidates_feasible = 0;
+  int candidates_feasible = 0;   ///< clear of the other units
+  int candidates_unreachable = 0;  ///< clear, but rejected by the robot's reach check (best first, until one passes)
 };
 
 /// Plans a push of unit `target_id` of `scene`. `avoid_directions_B` are unit
 /// directions of earlier pushes on this target to steer away from (the action
-/// history). Throws InputError for an unknown target id or an invalid config.
+/// history). `robot`, when given, answers the reach checks (see above); without one, or
+/// with check_reach off, every clear candidate counts as reachable.
+/// Throws InputError for an unknown target id or an invalid config.
 PushPlanResult planPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
-                        const std::vector<Eigen::Vector3d>& avoid_directions_B = {});
+                        const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
+                        const RobotInterface* robot = nullptr);
 
 }  // namespace singulate::planning

@@ -67,6 +67,11 @@ class RobotInterface {
   virtual PlaceReport place() = 0;
   /// Robot time since the start, seconds (motion time; perception time is the caller's).
   virtual double clockSeconds() const = 0;
+  /// Whether the arm can take every pose the plan needs, asked by the planners before they
+  /// commit to a plan: empty when it can, else why not. Kinematics only (no collision check,
+  /// no ground truth), from the pose the arm observes in.
+  virtual std::string whyUnreachable(const PushPlan& plan) const = 0;
+  virtual std::string whyUnreachable(const GraspPlan& plan) const = 0;
   /// Widest fingertip gap, metres.
   virtual double maxGripperOpening() const = 0;
 };

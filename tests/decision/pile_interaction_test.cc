@@ -273,6 +273,39 @@ TEST(PileInteraction, NoFeasiblePushFallsBackToAGrasp) {
   EXPECT_EQ(r.result.items_counted, 1);
 }
 
+TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
+  // A 6 x 5 cm box at x = 0.75 with a long neighbour 6 cm behind it: the best push is along
+  // +x, towards the reach limit at x = 0.77. Unchecked, two such pushes (2 cm each) leave the
+  // box where the grasp fails; with the planner asking the robot, the pushes go elsewhere.
+  auto make_robot = [] {
+    ScriptedRobot robot(scene({boxOnTable(0.75, 0.0, 0.0, {0.06, 0.05, 0.04}, 1),
+                               boxOnTable(0.63, 0.0, 0.0, {0.06, 0.40, 0.04}, 2)}),
+                        {0, 1});
+    robot.max_reach_x_m = 0.77;
+    return robot;
+  };
+  InteractionConfig c = config("fixed");
+  c.max_actions = 3;
+  c.push.check_reach = false;
+  ScriptedRobot unchecked_robot = make_robot();
+  const Outcome unchecked = runEpisode(c, unchecked_robot, constantModel(true));
+  ASSERT_EQ(unchecked.kinds, "PPG");
+  EXPECT_GT(unchecked.result.failed_actions, 0);
+  EXPECT_EQ(unchecked.result.items_counted, 0);
+
+  c.push.check_reach = true;
+  ScriptedRobot robot = make_robot();
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.kinds, "PPG");
+  EXPECT_EQ(r.result.failed_actions, 0);
+  EXPECT_EQ(r.result.items_counted, 1);
+  for (const ActionRecord& a : r.result.actions) {
+    if (a.push_plan) {
+      EXPECT_EQ(robot.whyUnreachable(*a.push_plan), "") << "step " << a.step;
+    }
+  }
+}
+
 TEST(PileInteraction, FailedPushIsRecordedAndItsDirectionAvoided) {
   ScriptedRobot robot(oneBox());
   robot.push_scale = 0.3;

@@ -1,6 +1,8 @@
 #include "tests/decision/scripted_robot.h"
 
+#include <algorithm>
 #include <limits>
+#include <string>
 #include <numeric>
 
 namespace singulate::testing {
@@ -36,12 +38,13 @@ ActionReport ScriptedRobot::push(const PushPlan& plan) {
   calls.push_back("push");
   clock_s_ += push_duration_s;
   push_directions_B.push_back(plan.direction_B);
-  if (failing_pushes > 0) {
-    --failing_pushes;
+  const std::string unreachable = whyUnreachable(plan);
+  if (failing_pushes > 0 || !unreachable.empty()) {
+    if (unreachable.empty()) --failing_pushes;
     pushed_group.push_back(-1);
     ActionReport failed;
     failed.status = ActionStatus::kFailed;
-    failed.reason = "scripted failure";
+    failed.reason = unreachable.empty() ? "scripted failure" : unreachable;
     return failed;
   }
   // The box the push runs into: nearest to the point a little ahead of the start.
@@ -88,6 +91,12 @@ GraspReport ScriptedRobot::grasp(const GraspPlan& plan) {
     grasp_succeeds.pop_front();
   }
   const int hit = nearestBox(plan.grasp_B.head<2>());
+  if (const std::string why = whyUnreachable(plan); !why.empty()) {
+    items_per_grasp.push_back(0);
+    report.status = ActionStatus::kFailed;
+    report.reason = why;
+    return report;
+  }
   if (!succeed || hit < 0) {
     items_per_grasp.push_back(0);
     if (hit >= 0 && !empty_grasp_shift_B.isZero()) {
@@ -123,6 +132,17 @@ GraspReport ScriptedRobot::grasp(const GraspPlan& plan) {
   report.holding = true;
   report.fingertip_gap_m = 0.04;
   return report;
+}
+
+std::string ScriptedRobot::whyUnreachable(const PushPlan& plan) const {
+  const Eigen::Vector3d end = plan.start_B + (plan.approach_m + plan.length_m) * plan.direction_B;
+  const double x = std::max(plan.start_B.x(), end.x());
+  return x > max_reach_x_m ? "push beyond the scripted reach at x = " + std::to_string(x) : std::string();
+}
+
+std::string ScriptedRobot::whyUnreachable(const GraspPlan& plan) const {
+  return plan.grasp_B.x() > max_reach_x_m ? "grasp beyond the scripted reach at x = " + std::to_string(plan.grasp_B.x())
+                                           : std::string();
 }
 
 PlaceReport ScriptedRobot::place() {

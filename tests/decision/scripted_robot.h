@@ -6,6 +6,7 @@
 //          the push; a group scripted to split at its n-th push comes apart instead.
 //   grasp: the group nearest the grasp point is lifted when the next scripted
 //          outcome is "succeed" (the default when the script is empty).
+//   reach: a push or grasp with a pose beyond max_reach_x_m fails and moves nothing.
 // Frames: base frame B, metres.
 
 #include <deque>
@@ -29,12 +30,16 @@ class ScriptedRobot : public RobotInterface {
   PlaceReport place() override;
   double clockSeconds() const override { return clock_s_; }
   double maxGripperOpening() const override { return 0.09; }
+  /// Reachable: every pose the plan needs lies at x <= max_reach_x_m.
+  std::string whyUnreachable(const PushPlan& plan) const override;
+  std::string whyUnreachable(const GraspPlan& plan) const override;
 
   // Script.
   std::deque<bool> grasp_succeeds;   ///< front is the next grasp's outcome; empty = succeed
   std::map<int, int> split_at_push;  ///< group -> the push of that group at which it splits
   double push_scale = 1.0;           ///< boxes move scale * plan length (0: pushes move nothing)
   std::deque<bool> slips_before_place;  ///< front: the next held item slips out before the slot; empty = never
+  double max_reach_x_m = 1e9;        ///< the arm reaches no pose beyond this x
   int failing_pushes = 0;            ///< this many next pushes report kFailed and move nothing
   Eigen::Vector2d empty_grasp_shift_B = Eigen::Vector2d::Zero();  ///< an empty grasp shifts the group under it, m
   double push_duration_s = 10.0, grasp_duration_s = 12.0, place_duration_s = 8.0, observe_duration_s = 1.0;

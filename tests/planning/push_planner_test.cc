@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "common/yaml_fields.h"
 #include "planning/test_scenes.h"
@@ -181,6 +183,79 @@ TEST(PushPlanner, IsDeterministic) {
   EXPECT_EQ(a.plan.direction_B, b.plan.direction_B);
   EXPECT_EQ(a.plan.length_m, b.plan.length_m);
   EXPECT_EQ(a.candidates_feasible, b.candidates_feasible);
+}
+
+// A robot whose arm reaches every pose at x <= max_x and none beyond; it only answers reach queries.
+class ReachUpToX : public RobotInterface {
+ public:
+  explicit ReachUpToX(double max_x) : max_x_(max_x) {}
+  Frame observe() override { throw std::logic_error("not used"); }
+  ActionReport push(const PushPlan&) override { throw std::logic_error("not used"); }
+  GraspReport grasp(const GraspPlan&) override { throw std::logic_error("not used"); }
+  PlaceReport place() override { throw std::logic_error("not used"); }
+  double clockSeconds() const override { return 0.0; }
+  double maxGripperOpening() const override { return 0.09; }
+  std::string whyUnreachable(const PushPlan& plan) const override {
+    ++push_queries;
+    const Eigen::Vector3d end = plan.start_B + (plan.approach_m + plan.length_m) * plan.direction_B;
+    return std::max(plan.start_B.x(), end.x()) > max_x_ ? "push start or end beyond x = " + std::to_string(max_x_)
+                                                        : std::string();
+  }
+  std::string whyUnreachable(const GraspPlan& plan) const override {
+    ++grasp_queries;
+    return plan.grasp_B.x() > max_x_ ? "grasp beyond x = " + std::to_string(max_x_) : std::string();
+  }
+  mutable int push_queries = 0, grasp_queries = 0;
+
+ private:
+  double max_x_;
+};
+
+// A 6 cm target at (0.7, 0) and a long neighbour 6 cm to its -x: the best push is along +x.
+perception::SceneState neighbourOnMinusX() {
+  return makeScene({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05), makeBox(2, 0.7 - 0.03 - 0.06 - 0.03, 0.0, 0.06, 0.4, 0.05)});
+}
+
+TEST(PushPlanner, APushThatWouldLeaveTheTargetBeyondReachIsNotPlanned) {
+  const PushPlannerConfig config;
+  const auto scene = neighbourOnMinusX();
+  const PushPlanResult unchecked = planPush(scene, 1, config);
+  ASSERT_EQ(unchecked.status, PlanStatus::kOk) << unchecked.reason;
+  ASSERT_GT(unchecked.plan.direction_B.x(), 0.9) << "away from the neighbour, towards the reach limit";
+
+  // The +x push itself stays within x <= 0.76 (it ends at 0.70), but it leaves the target's
+  // far edge at 0.76: a push back would have to start beyond the limit.
+  const ReachUpToX robot(0.76);
+  const PushPlanResult r = planPush(scene, 1, config, {}, &robot);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_GT(r.candidates_unreachable, 0);
+  EXPECT_GT(robot.push_queries, r.candidates_unreachable);  // the chosen one was asked too
+  EXPECT_GT(robot.grasp_queries, 0);
+  EXPECT_EQ(robot.whyUnreachable(r.plan), "");
+  const double moved_centroid_x = 0.7 + r.plan.length_m * r.plan.direction_B.x();
+  EXPECT_LE(moved_centroid_x + config.start_offset_m, 0.76);
+  EXPECT_LT(r.plan.direction_B.x(), unchecked.plan.direction_B.x());
+}
+
+TEST(PushPlanner, ATargetBeyondReachHasNoFeasiblePushAndTheReasonSaysSo) {
+  const ReachUpToX robot(0.6);
+  const PushPlanResult r = planPush(neighbourOnMinusX(), 1, PushPlannerConfig{}, {}, &robot);
+  EXPECT_EQ(r.status, PlanStatus::kNoFeasiblePlan);
+  EXPECT_EQ(r.candidates_unreachable, r.candidates_feasible);
+  EXPECT_NE(r.reason.find("out of the arm's reach"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("beyond x = 0.6"), std::string::npos) << r.reason;
+}
+
+TEST(PushPlanner, ReachCheckOffIgnoresTheRobot) {
+  PushPlannerConfig config;
+  config.check_reach = false;
+  const ReachUpToX robot(0.6);
+  const PushPlanResult r = planPush(neighbourOnMinusX(), 1, config, {}, &robot);
+  const PushPlanResult unchecked = planPush(neighbourOnMinusX(), 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_EQ(robot.push_queries + robot.grasp_queries, 0);
+  EXPECT_EQ(r.plan.direction_B, unchecked.plan.direction_B);
+  EXPECT_EQ(r.plan.start_B, unchecked.plan.start_B);
 }
 
 TEST(PushPlanner, UnknownTargetThrowsInputErrorListingIds) {

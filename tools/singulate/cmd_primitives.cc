@@ -77,7 +77,7 @@ int runPrimitive(const PrimitiveOptions& o, bool is_push) {
   const double clock0 = robot.clockSeconds();
   std::vector<int> lifted;
   if (is_push) {
-    const auto planned = planning::planPush(segmentation.scene, target, planning::PushPlannerConfig{});
+    const auto planned = planning::planPush(segmentation.scene, target, planning::PushPlannerConfig{}, {}, &robot);
     if (planned.status != planning::PlanStatus::kOk) throw InputError("<cli>", "--target", "no push: " + planned.reason);
     const PushPlan& p = planned.plan;
     out["plan"] = {{"start_B", vec(p.start_B)}, {"direction_B", vec(p.direction_B)}, {"approach_m", p.approach_m},

@@ -97,6 +97,7 @@ TEST(SimulatedPr2, PushMovesAnIsolatedBoxInThePlannedDirection) {
     for (int a = 0; a < 3; ++a) near_face += half[a] * std::abs(before.X_BM.linear().col(a).dot(plan.direction_B));
     plan.approach_m = radius + 0.02 - near_face;
     plan.length_m = 0.03;
+    EXPECT_EQ(robot.whyUnreachable(plan), "") << "seed " << seed;
     const double clock0 = robot.clockSeconds();
     const ActionReport report = robot.push(plan);
     ASSERT_EQ(report.status, ActionStatus::kDone) << report.reason;
@@ -110,6 +111,36 @@ TEST(SimulatedPr2, PushMovesAnIsolatedBoxInThePlannedDirection) {
     if (!ok) std::printf("seed %d: moved %.4f m at %.1f deg off\n", seed, moved.head<2>().norm(), angle_error * 180 / M_PI);
   }
   EXPECT_GE(good, 18);  // 90% of seeds
+}
+
+TEST(SimulatedPr2, ReachCheckAgreesWithWhatTheArmCanDo) {
+  // Pushes along +x and grasps over the empty table (y = 0.1, clear of the item at y = -0.15),
+  // from well inside the reach to beyond it: the planners' reach check must say "unreachable"
+  // exactly where the action then fails, or pushes strand items or good pushes are refused.
+  auto scene = Scene::build(singleItem("box_checker"), 1, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  int reachable = 0, unreachable = 0;
+  for (double x = 0.62; x <= 0.90; x += 0.04) {
+    PushPlan push;
+    push.start_B = Eigen::Vector3d(x, 0.1, 0.75 + 0.015);
+    push.direction_B = Eigen::Vector3d::UnitX();
+    push.approach_m = 0.02;
+    push.length_m = 0.03;
+    const std::string why_push = robot.whyUnreachable(push);
+    const ActionReport pushed = robot.push(push);
+    EXPECT_EQ(why_push.empty(), pushed.status == ActionStatus::kDone)
+        << "push at x " << x << ": check '" << why_push << "', action '" << pushed.reason << "'";
+    GraspPlan grasp;
+    grasp.grasp_B = Eigen::Vector3d(x, 0.1, 0.75 + 0.02);
+    grasp.closing_yaw_rad = 0.4;
+    const std::string why_grasp = robot.whyUnreachable(grasp);
+    const GraspReport grasped = robot.grasp(grasp);
+    EXPECT_EQ(why_grasp.empty(), grasped.status == ActionStatus::kDone)
+        << "grasp at x " << x << ": check '" << why_grasp << "', action '" << grasped.reason << "'";
+    (why_push.empty() ? reachable : unreachable) += 1;
+  }
+  EXPECT_GE(reachable, 2);
+  EXPECT_GE(unreachable, 2);
 }
 
 // A top-down grasp at the item's true centre (tests may use ground truth to plan).

@@ -110,5 +110,46 @@ TEST(Scene, RejectedPilesAreRegeneratedFromTheNextSubSeed) {
   EXPECT_GT(regenerated, 0);
 }
 
+TEST(Scene, APileWithAnItemBeyondTheArmsReachIsRegeneratedUntilEveryItemIsWithinIt) {
+  // Items at the far side of a pile 17 cm beyond the usual centre are out of the arm's
+  // top-down reach (x ~ 0.77 m and more): those piles are regenerated.
+  const ScenarioSpec spec = parse(
+      "items: [{type: box_checker, count: 3}]\n"
+      "pile: {centre: [0.74, -0.15], spread: 0.05, max_attempts: 20}\n");
+  auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
+  const ArmKinematics arm(scene->robotModel(), kPr2ArmBaseLink, kPr2ToolLink);
+  EXPECT_EQ(Scene::checkReach(scene->world(), arm), "");
+  int reach_rejections = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    auto s = Scene::build(spec, seed, ItemLibrary::shipped());
+    for (const std::string& why : s->pileReport().rejections) {
+      reach_rejections += why.find("beyond the arm's top-down reach") != std::string::npos;
+    }
+  }
+  EXPECT_GT(reach_rejections, 0);
+
+  // Without the requirement, the same seeds keep piles the arm cannot clear.
+  ScenarioSpec anywhere = spec;
+  anywhere.pile.require_reachable = false;
+  int unreachable = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    auto s = Scene::build(anywhere, seed, ItemLibrary::shipped());
+    unreachable += !Scene::checkReach(s->world(), arm).empty();
+  }
+  EXPECT_GT(unreachable, 0);
+}
+
+TEST(Scene, AnUnreachablePileCentreFailsNamingTheReach) {
+  const ScenarioSpec spec = parse(
+      "items: [{type: box_checker, count: 1}]\n"
+      "pile: {centre: [0.95, -0.15], spread: 0.01, max_attempts: 2}\n");
+  try {
+    Scene::build(spec, 1, ItemLibrary::shipped());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("beyond the arm's top-down reach at (0.9"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace singulate::sim
