@@ -100,6 +100,7 @@ nlohmann::ordered_json toJson(const ActionRecord& r) {
   j["robot_report"] = toJson(r.robot_report);
   j["target_fate"] = toString(r.target_fate);
   j["fate_reason"] = r.fate_reason;
+  j["moved_nothing"] = r.moved_nothing;
   j["target_after_id"] = r.target_after_id;
   j["target_after"] = toJson(r.target_after);
   j["robot_clock_s"] = round(r.robot_clock_s, 1e-6);

@@ -69,6 +69,7 @@ struct ActionRecord {
   ActionReport robot_report;  ///< push or grasp execution: status, reason, duration
   TargetFate target_fate = TargetFate::kKept;
   std::string fate_reason;     ///< a sentence, for every fate
+  bool moved_nothing = false;  ///< executed, but no unit moved in the camera's view (push or empty grasp)
   int target_after_id = 0;     ///< unit id in the scene after the action; 0 unless kept
   TargetState target_after;    ///< the target's counters after UpdateState (zeros after a reset)
   double robot_clock_s = 0.0;  ///< robot clock after the action (and the observation), s

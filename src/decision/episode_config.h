@@ -49,12 +49,14 @@ struct InteractionConfig {
   /// All strategies: ContinueTestingLastTarget is false once the target has had more
   /// than this many pushes (the target is reset; paper: "more than 10 pushes").
   int max_pushes_per_target = 10;
-  /// All strategies: after this many actions in a row that the robot could not execute
-  /// (an unreachable push or grasp, a blocked descent) on units at the same spot, that spot
-  /// is left alone: the target is dropped and units within failed_spot_radius_m of it are
-  /// chosen only when nothing else is left. Without it an out-of-reach unit, the smallest,
-  /// is selected again and again until the action cap (not in the paper, whose PR2 had a
-  /// human watching it).
+  /// All strategies: after this many futile actions in a row on units at the same spot,
+  /// that spot is left alone: the target is dropped and units within failed_spot_radius_m
+  /// of it are chosen only when nothing else is left. Futile: the robot could not execute
+  /// the action (an unreachable push or grasp, a blocked descent), or it ran and changed
+  /// nothing the camera sees (a push or an empty grasp after which no unit moved). Without
+  /// it an out-of-reach unit, the smallest, is selected again and again until the action
+  /// cap, and a box wedged against a neighbour took 9 identical empty grasps in a row
+  /// (not in the paper, whose PR2 had a human watching it).
   int max_failed_actions_at_spot = 3;
   double failed_spot_radius_m = 0.03;
   /// All strategies: the episode ends as incomplete once every unit left sits at a spot

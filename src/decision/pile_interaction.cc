@@ -212,6 +212,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
         break;
       case perception::PushOutcome::kNoMotion:
         keepByOverlap(target, after.scene, &rec, "the push moved nothing");
+        rec.moved_nothing = rec.robot_report.status == ActionStatus::kDone;
         break;
     }
   } else {
@@ -251,6 +252,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
           break;
         case perception::MatchOutcome::kNoMotion:
           keepByOverlap(target, after.scene, &rec, "empty grasp moved nothing");
+          rec.moved_nothing = rec.robot_report.status == ActionStatus::kDone;
           break;
       }
     }
@@ -270,18 +272,18 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
       if (rec.push_evaluation->likelihood_ratio) ++t.evaluated_pushes;
     }
     // Steer the next push on this target away from a direction that did nothing.
-    const bool moved_nothing =
-        rec.robot_report.status == ActionStatus::kFailed ||
-        (rec.push_evaluation && rec.push_evaluation->outcome == perception::PushOutcome::kNoMotion);
-    if (moved_nothing) avoid_directions_B_.push_back(rec.push_plan->direction_B);
+    if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
+      avoid_directions_B_.push_back(rec.push_plan->direction_B);
+    }
   } else {
     ++t.grasps_on_target;
     t.pushes_since_last_grasp = 0;
   }
   t.last_action = rec.kind;
 
-  // Give up on a spot where the robot keeps failing (out of reach, say), whatever the target.
-  if (rec.robot_report.status == ActionStatus::kFailed) {
+  // Give up on a spot where the robot keeps failing (out of reach, say) or keeps changing
+  // nothing (the same empty grasp on a wedged box), whatever the target.
+  if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
     const bool same_spot = failed_in_a_row_ > 0 && (rec.target_centroid_B - last_failed_centroid_B_).head<2>().norm() <=
                                                        config_.failed_spot_radius_m;
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;

@@ -33,7 +33,7 @@ TEST(ActionHistory, GraspRecordJsonHasStableKeysAndRoundedNumbers) {
   for (auto it = j.begin(); it != j.end(); ++it) keys += it.key() + ",";
   EXPECT_EQ(keys,
             "step,kind,selection,reason,target,observation_before,observation_after,grasp_plan,grasp_report,counted,"
-            "robot_report,target_fate,fate_reason,target_after_id,target_after,robot_clock_s,");
+            "robot_report,target_fate,fate_reason,moved_nothing,target_after_id,target_after,robot_clock_s,");
   EXPECT_DOUBLE_EQ(j["target"]["centroid_B"][0].get<double>(), 0.7512);
   EXPECT_DOUBLE_EQ(j["grasp_report"]["fingertip_gap_m"].get<double>(), 0.04123);
   EXPECT_EQ(j["target_fate"], "removed");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
 
 #include "tests/decision/scripted_robot.h"
 
@@ -375,6 +376,34 @@ TEST(PileInteraction, UnitsTheRobotCannotActOnEndTheEpisodeTakingTurns) {
     const bool on_small = (r.result.actions[i].target_centroid_B - small).norm() < 0.01;
     EXPECT_EQ(on_small, (i / 3) % 2 == 0) << "action " << i;
   }
+}
+
+TEST(PileInteraction, ActionsThatChangeNothingGiveUpTheSpotLikeFailedOnes) {
+  // A box the hand cannot take (every grasp closes on nothing) and pushes cannot move: the
+  // fixed strategy's push, push, grasp changes nothing the camera sees, three times in a
+  // row, so the spot is given up; the second time the episode ends instead of repeating the
+  // same empty grasp until the action cap.
+  ScriptedRobot robot(oneBox());
+  robot.push_scale = 0.0;
+  robot.grasp_succeeds = std::deque<bool>(100, false);
+  InteractionConfig c = config("fixed");
+  c.max_actions = 60;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "PPGPPG");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(r.result.reason.find("could not act on the 1 units"), std::string::npos) << r.result.reason;
+  for (const ActionRecord& a : r.result.actions) {
+    EXPECT_TRUE(a.moved_nothing) << "step " << a.step << ": " << a.fate_reason;
+    EXPECT_EQ(a.robot_report.status, ActionStatus::kDone);
+  }
+
+  // A push that moves the box is not futile: the same box, pushable, is grasped in the end.
+  ScriptedRobot movable(oneBox());
+  movable.push_scale = 0.3;
+  movable.grasp_succeeds = {false, false, false, true};
+  const Outcome moved = runEpisode(c, movable, constantModel(true));
+  EXPECT_EQ(moved.result.items_counted, 1) << moved.result.reason;
+  EXPECT_FALSE(moved.result.actions[0].moved_nothing);
 }
 
 TEST(PileInteraction, EmptyGraspThatMovesTheTargetKeepsFollowingIt) {
