@@ -236,6 +236,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                                 {"cluster_tolerance", s.cluster_tolerance},
                                 {"min_cluster_points", s.min_cluster_points},
                                 {"max_cluster_points", s.max_cluster_points},
+                                {"workspace_edge_margin_m", s.workspace_edge_margin_m},
                                 {"clustering", perception::toString(s.clustering)}};
   const perception::PushEvaluationConfig& e = c.perception.push_evaluation;
   nlohmann::ordered_json ev;

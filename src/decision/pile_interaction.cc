@@ -81,8 +81,12 @@ bool PileInteraction::getCurrentState() {
 bool PileInteraction::taskIncomplete() const {
   // The arrangement task ends when no spatial unit remains on the table (Sec. IV);
   // the action cap, a perception failure and units the robot cannot act on end it early.
-  return !failed_ && !scene_.units.empty() && history_.numActions() < config_.max_actions &&
-         !onlyAbandonedUnitsRemain();
+  return !failed_ && unitsInView() > 0 && history_.numActions() < config_.max_actions && !onlyAbandonedUnitsRemain();
+}
+
+int PileInteraction::unitsInView() const {
+  return static_cast<int>(std::count_if(scene_.units.begin(), scene_.units.end(),
+                                        [](const perception::SpatialUnit& u) { return !u.cut_by_workspace; }));
 }
 
 const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
@@ -93,8 +97,9 @@ const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perceptio
 }
 
 bool PileInteraction::onlyAbandonedUnitsRemain() const {
-  if (scene_.units.empty()) return false;
+  if (unitsInView() == 0) return false;
   for (const perception::SpatialUnit& u : scene_.units) {
+    if (u.cut_by_workspace) continue;
     const FailedSpot* spot = failedSpotOf(u);
     if (!spot || spot->times_given_up < config_.max_give_ups_at_spot) return false;
   }
@@ -103,8 +108,9 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
 
 bool PileInteraction::continueTestingLastTarget() const {
   const TargetState& t = history_.target;
+  const perception::SpatialUnit* target = scene_.find(t.unit_id);
   return strategy_.continuesTesting() && t.unit_id != 0 && t.pushes_on_target <= config_.max_pushes_per_target &&
-         !drop_target_ && scene_.find(t.unit_id) != nullptr;
+         !drop_target_ && target != nullptr && !target->cut_by_workspace;
 }
 
 int PileInteraction::highestUtilityTarget() const {
@@ -116,6 +122,7 @@ int PileInteraction::highestUtilityTarget() const {
   };
   const perception::SpatialUnit* best = nullptr;
   for (const perception::SpatialUnit& u : scene_.units) {
+    if (u.cut_by_workspace) continue;  // partly out of view: an arranged item reaching in, say
     if (!best || std::make_tuple(given_up(u), u.footprint_area_m2, u.size(), u.id) <
                      std::make_tuple(given_up(*best), best->footprint_area_m2, best->size(), best->id)) {
       best = &u;
@@ -134,7 +141,7 @@ int PileInteraction::selectTarget() {
     if (!strategy_.continuesTesting()) {
       history_.reset_reason = "the strategy always selects the smallest unit";
     } else if (drop_target_) {
-      history_.reset_reason = fmt::format("{} actions in a row the robot could not execute at this spot",
+      history_.reset_reason = fmt::format("{} actions in a row at this spot failed or changed nothing",
                                           config_.max_failed_actions_at_spot);
     } else if (history_.target.pushes_on_target > config_.max_pushes_per_target) {
       history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
@@ -345,19 +352,23 @@ EpisodeResult PileInteraction::run() {
     if (a.counted) ++r.items_counted;
   }
   r.observations = observations_;
-  r.units_remaining = static_cast<int>(scene_.units.size());
+  r.units_remaining = unitsInView();
+  r.units_cut_by_workspace = static_cast<int>(scene_.units.size()) - r.units_remaining;
   r.robot_clock_s = robot_.clockSeconds() - clock_start_s_;
   r.perception_time_s = observations_ * config_.perception_time_per_observation_s;
   r.robot_time_s = r.robot_clock_s + r.perception_time_s;
   if (failed_) {
     r.status = EpisodeStatus::kFailed;
     r.reason = failure_reason_;
-  } else if (scene_.units.empty()) {
+  } else if (r.units_remaining == 0) {
     r.status = EpisodeStatus::kComplete;
     r.reason = fmt::format("no spatial units remain after {} actions", r.actions.size());
+    if (r.units_cut_by_workspace > 0) {
+      r.reason += fmt::format(" ({} cut by the edge of the camera's workspace left alone)", r.units_cut_by_workspace);
+    }
   } else if (onlyAbandonedUnitsRemain()) {
     r.status = EpisodeStatus::kIncomplete;
-    r.reason = fmt::format("the robot could not act on the {} units left on the table ({} times {} failed actions "
+    r.reason = fmt::format("the robot could not act on the {} units left on the table ({} times {} futile actions "
                            "in a row at each of their spots)",
                            r.units_remaining, config_.max_give_ups_at_spot, config_.max_failed_actions_at_spot);
   } else {
@@ -391,6 +402,7 @@ nlohmann::ordered_json toJson(const EpisodeResult& r) {
   j["failed_actions"] = r.failed_actions;
   j["observations"] = r.observations;
   j["units_remaining"] = r.units_remaining;
+  j["units_cut_by_workspace"] = r.units_cut_by_workspace;
   j["robot_clock_s"] = r.robot_clock_s;
   j["perception_time_s"] = r.perception_time_s;
   j["robot_time_s"] = r.robot_time_s;

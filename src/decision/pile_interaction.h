@@ -43,7 +43,8 @@ struct EpisodeResult {
   int grasp_attempts = 0;             ///< grasp actions the robot executed (report kDone)
   int failed_actions = 0;             ///< actions the robot reported as not executed (kFailed)
   int observations = 0;               ///< frames observed, the initial one included
-  int units_remaining = 0;            ///< spatial units in the last scene
+  int units_remaining = 0;            ///< spatial units in full view in the last scene
+  int units_cut_by_workspace = 0;     ///< and units reaching the edge of the camera's workspace (not acted on)
   double robot_clock_s = 0.0;         ///< robot motion time of the episode, s
   double perception_time_s = 0.0;     ///< observations * perception_time_per_observation_s
   double robot_time_s = 0.0;          ///< robot_clock_s + perception_time_s (Table II's time)
@@ -126,6 +127,8 @@ class PileInteraction {
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
   /// Every remaining unit sits at a spot given up on max_give_ups_at_spot times.
   bool onlyAbandonedUnitsRemain() const;
+  /// Units not cut by the workspace edge: the ones the loop acts on.
+  int unitsInView() const;
   bool drop_target_ = false;  // the current target sits at a spot just given up on
   int observations_ = 0;
   bool failed_ = false;

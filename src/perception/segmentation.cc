@@ -229,6 +229,8 @@ void SegmentationConfig::validate(Problems* p, const std::string& file, const st
   p->check(cluster_tolerance > 0, file, f("cluster_tolerance"), fmt::format("must be positive, got {}", cluster_tolerance));
   p->check(min_cluster_points >= 1, file, f("min_cluster_points"),
            fmt::format("must be at least 1, got {}", min_cluster_points));
+  p->check(workspace_edge_margin_m >= 0, file, f("workspace_edge_margin_m"),
+           fmt::format("must not be negative, got {}", workspace_edge_margin_m));
   p->check(max_cluster_points >= min_cluster_points, file, f("max_cluster_points"),
            fmt::format("must be at least min_cluster_points ({}), got {}", min_cluster_points, max_cluster_points));
 }
@@ -245,6 +247,7 @@ void SegmentationConfig::load(YamlFields& y) {
   y.read("cluster_tolerance", &cluster_tolerance);
   y.read("min_cluster_points", &min_cluster_points);
   y.read("max_cluster_points", &max_cluster_points);
+  y.read("workspace_edge_margin_m", &workspace_edge_margin_m);
   std::string method;
   y.read("clustering", &method);
   if (!method.empty()) clustering = parseClustering(method, y.problems(), y.file(), y.fieldPath("clustering"), clustering);
@@ -360,8 +363,14 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
   for (auto& c : clusters) std::sort(c.begin(), c.end());
   std::sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
   for (auto& c : clusters) {
-    result.scene.units.push_back(makeUnit(*foreground, std::move(c), table));
-    result.scene.units.back().id = static_cast<int>(result.scene.units.size());
+    SpatialUnit& unit = result.scene.units.emplace_back(makeUnit(*foreground, std::move(c), table));
+    unit.id = static_cast<int>(result.scene.units.size());
+    const Eigen::Array2d lo_xy = config.workspace_min_B.head<2>().array() + config.workspace_edge_margin_m;
+    const Eigen::Array2d hi_xy = config.workspace_max_B.head<2>().array() - config.workspace_edge_margin_m;
+    for (Eigen::Index i = 0; i < unit.points_B.rows() && !unit.cut_by_workspace; ++i) {
+      const Eigen::Array2d p = unit.points_B.row(i).head<2>().transpose().array();
+      unit.cut_by_workspace = (p < lo_xy).any() || (p > hi_xy).any();
+    }
   }
   return result;
 }

@@ -38,6 +38,10 @@ struct SegmentationConfig {
   double cluster_tolerance = 0.01;          ///< neighbouring points closer than this join one unit, m
   int min_cluster_points = 150;             ///< smaller clusters are noise
   int max_cluster_points = 1000000;         ///< larger clusters are dropped
+  /// A unit with a point this close to a side (x or y) of the workspace box is cut by it:
+  /// part of it may be out of view (an arranged item reaching in from the arrangement area,
+  /// a pile item across the edge), so the decision layer leaves it alone.
+  double workspace_edge_margin_m = 0.005;
   ClusteringMethod clustering = ClusteringMethod::kOrganized;
 
   /// Appends a problem for each invalid field, named `path`.field.
@@ -66,6 +70,7 @@ struct SpatialUnit {
   double height_m = 0.0;                     ///< highest point above the table plane
   Eigen::Vector3d mean_rgb = Eigen::Vector3d::Zero();    ///< mean colour, R, G, B in 0..255
   Eigen::Vector3d stddev_rgb = Eigen::Vector3d::Zero();  ///< per-channel standard deviation
+  bool cut_by_workspace = false;  ///< reaches a side of the workspace box (SegmentationConfig::workspace_edge_margin_m)
 
   int size() const { return static_cast<int>(points_B.rows()); }
 };

@@ -307,6 +307,21 @@ TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
   }
 }
 
+TEST(PileInteraction, AUnitCutByTheEdgeOfTheViewIsLeftAlone) {
+  // One box in view and one straddling the workspace side at y = -0.38 (as an arranged item
+  // reaching in from the arrangement area does): only the first is grasped, and the task is
+  // complete with the cut one named in the reason.
+  ScriptedRobot robot(scene({boxOnTable(0.70, -0.38, 0.0, {0.06, 0.05, 0.04}, 1),
+                             boxOnTable(0.75, 0.0, 0.0, {0.08, 0.06, 0.04}, 2)}));
+  const Outcome r = runEpisode(config("grasp-only"), robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "G");
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  EXPECT_EQ(r.result.units_remaining, 0);
+  EXPECT_EQ(r.result.units_cut_by_workspace, 1);
+  EXPECT_NE(r.result.reason.find("1 cut by the edge"), std::string::npos) << r.result.reason;
+  EXPECT_EQ(robot.boxesOnTable(), 1);
+}
+
 TEST(PileInteraction, FailedPushIsRecordedAndItsDirectionAvoided) {
   ScriptedRobot robot(oneBox());
   robot.push_scale = 0.3;

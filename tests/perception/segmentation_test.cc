@@ -94,6 +94,23 @@ TEST(Segmentation, SeparatedBoxesGiveOneUnitEach) {
   }
 }
 
+TEST(Segmentation, UnitsReachingASideOfTheWorkspaceAreMarkedCut) {
+  // Crop at y = 0: box 1 (y = -0.15) is out of view, box 2 (y = 0, 6 cm) straddles the side
+  // (half of it is seen), box 3 (y = 0.15) is wholly inside.
+  SegmentationConfig config;
+  config.workspace_min_B.y() = 0.0;
+  const SegmentationResult r = segment(renderScene(threeSeparatedBoxes()), config);
+  ASSERT_EQ(r.status, SegmentationStatus::kOk) << r.reason;
+  ASSERT_EQ(r.scene.units.size(), 2u);
+  for (const SpatialUnit& u : r.scene.units) {
+    const bool straddles = u.centroid_B.y() < 0.08;
+    EXPECT_EQ(u.cut_by_workspace, straddles) << "unit at y " << u.centroid_B.y();
+  }
+  // Without the crop nothing is cut.
+  const SegmentationResult whole = segment(renderScene(threeSeparatedBoxes()));
+  for (const SpatialUnit& u : whole.scene.units) EXPECT_FALSE(u.cut_by_workspace) << "unit " << u.id;
+}
+
 TEST(Segmentation, UnitsCarryPixelIndicesOfTheirPoints) {
   const Frame frame = renderScene(threeSeparatedBoxes());
   const SegmentationResult r = segment(frame);
