@@ -89,6 +89,23 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
 
 ArmKinematics::~ArmKinematics() = default;
 
+std::string whyTopDownPosesUnreachable(const ArmKinematics& arm, const Eigen::Isometry3d& X_TB,
+                                       const std::vector<TopDownPose>& poses, double closing_yaw_rad,
+                                       Eigen::VectorXd q_seed) {
+  for (const TopDownPose& pose : poses) {
+    Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
+    X_B.linear() = topDownToolRotation(closing_yaw_rad);
+    X_B.translation() = pose.p_B;
+    const IkResult ik = arm.inverse(X_TB * X_B, q_seed);
+    if (!ik.ok) {
+      return fmt::format("{} at ({:.3f}, {:.3f}, {:.3f}) m: {}", pose.name, pose.p_B.x(), pose.p_B.y(), pose.p_B.z(),
+                         ik.reason);
+    }
+    q_seed = ik.q;
+  }
+  return {};
+}
+
 Eigen::Matrix3d topDownToolRotation(double closing_yaw_rad) {
   const Eigen::Vector3d x(0, 0, -1), y(std::cos(closing_yaw_rad), std::sin(closing_yaw_rad), 0);
   Eigen::Matrix3d R;

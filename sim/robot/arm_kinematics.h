@@ -58,4 +58,18 @@ class ArmKinematics {
   std::vector<bool> continuous_;  ///< per chain joint: no limits, any turn of 2 pi is the same pose
 };
 
+/// A named tool position, for the reach checks.
+struct TopDownPose {
+  const char* name;
+  Eigen::Vector3d p_B;
+};
+
+/// Solves the top-down tool poses (fingers closing along `closing_yaw_rad`) in order, the first
+/// from `q_seed`, each later one from the solution before it, as a motion through them would.
+/// `X_TB` maps the base frame B into the chain's base link. Empty when every pose solves, else
+/// which one failed and why.
+std::string whyTopDownPosesUnreachable(const ArmKinematics& arm, const Eigen::Isometry3d& X_TB,
+                                       const std::vector<TopDownPose>& poses, double closing_yaw_rad,
+                                       Eigen::VectorXd q_seed);
+
 }  // namespace singulate::sim

@@ -313,34 +313,19 @@ Frame SimulatedPr2::observe() {
   return camera_->capture(noise_rng_);
 }
 
-std::string SimulatedPr2::whyPosesUnreachable(const std::vector<NamedPose>& poses, double yaw) const {
-  const Eigen::Isometry3d X_TB = X_BT().inverse();
-  Eigen::VectorXd seed = q_retract_;
-  for (const NamedPose& pose : poses) {
-    Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
-    X_B.linear() = topDownRotation(yaw);
-    X_B.translation() = pose.p_B;
-    const IkResult ik = arm_->inverse(X_TB * X_B, seed);
-    if (!ik.ok) {
-      return fmt::format("{} at ({:.3f}, {:.3f}, {:.3f}) m: {}", pose.name, pose.p_B.x(), pose.p_B.y(), pose.p_B.z(),
-                         ik.reason);
-    }
-    seed = ik.q;
-  }
-  return {};
-}
-
 std::string SimulatedPr2::whyUnreachable(const PushPlan& plan) const {
   const Eigen::Vector3d d = Eigen::Vector3d(plan.direction_B.x(), plan.direction_B.y(), 0).normalized();
   const Eigen::Vector3d above = plan.start_B + Eigen::Vector3d(0, 0, config_.approach_height_m);
-  return whyPosesUnreachable({{"above the push start", above}, {"push start", plan.start_B},
-                              {"push end", pushEnd(plan, d)}},
-                             pushYaw(d));
+  return whyTopDownPosesUnreachable(
+      *arm_, X_BT().inverse(),
+      {{"above the push start", above}, {"push start", plan.start_B}, {"push end", pushEnd(plan, d)}}, pushYaw(d),
+      q_retract_);
 }
 
 std::string SimulatedPr2::whyUnreachable(const GraspPlan& plan) const {
   const Eigen::Vector3d above = plan.grasp_B + Eigen::Vector3d(0, 0, plan.pregrasp_height_m);
-  return whyPosesUnreachable({{"pre-grasp pose", above}, {"grasp", plan.grasp_B}}, plan.closing_yaw_rad);
+  return whyTopDownPosesUnreachable(*arm_, X_BT().inverse(), {{"pre-grasp pose", above}, {"grasp", plan.grasp_B}},
+                                    plan.closing_yaw_rad, q_retract_);
 }
 
 ActionReport SimulatedPr2::push(const PushPlan& plan) {

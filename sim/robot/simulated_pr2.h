@@ -76,12 +76,6 @@ class SimulatedPr2 : public RobotInterface {
   /// Rises to transfer height, or to 3/4 or 1/2 of it where the arm cannot reach higher
   /// from here; false when it cannot even rise to half (the hand stays where it was).
   bool riseAsHighAsReachable();
-  /// Solves the top-down poses in order, each seeded by the last solution; empty when all solve.
-  struct NamedPose {
-    const char* name;
-    Eigen::Vector3d p_B;
-  };
-  std::string whyPosesUnreachable(const std::vector<NamedPose>& poses, double yaw) const;
   void setGripper(double gap, double effort);
   void run(double seconds);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B

@@ -93,18 +93,14 @@ std::string Scene::checkReach(const World& world, const ArmKinematics& arm) {
   constexpr double kGraspHeight = 0.02, kPregraspHeight = 0.10;
   const Eigen::Isometry3d X_TB = world.robot()->linkPose(kPr2ArmBaseLink).inverse();
   for (const ItemState& s : world.items()) {
-    Eigen::VectorXd seed = Eigen::VectorXd::Zero(arm.dof());
-    for (double above : {kGraspHeight + kPregraspHeight, kGraspHeight}) {
-      Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
-      X_B.linear() = topDownToolRotation(0.0);
-      X_B.translation() << s.X_BM.translation().head<2>(), world.tableTop() + above;
-      const IkResult ik = arm.inverse(X_TB * X_B, seed);
-      if (!ik.ok) {
-        const Eigen::Vector3d p = s.X_BM.translation();
-        return fmt::format("item {} ({}) settled beyond the arm's top-down reach at ({:.3f}, {:.3f}, {:.3f}): {}", s.id,
-                           s.type, p.x(), p.y(), p.z(), ik.reason);
-      }
-      seed = ik.q;
+    const Eigen::Vector3d p = s.X_BM.translation();
+    const Eigen::Vector3d grasp_B(p.x(), p.y(), world.tableTop() + kGraspHeight);
+    const std::string why = whyTopDownPosesUnreachable(
+        arm, X_TB, {{"pre-grasp pose", grasp_B + Eigen::Vector3d(0, 0, kPregraspHeight)}, {"grasp", grasp_B}}, 0.0,
+        Eigen::VectorXd::Zero(arm.dof()));
+    if (!why.empty()) {
+      return fmt::format("item {} ({}) settled beyond the arm's top-down reach at ({:.3f}, {:.3f}, {:.3f}): {}", s.id,
+                         s.type, p.x(), p.y(), p.z(), why);
     }
   }
   return {};
