@@ -216,7 +216,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
       {"min_push_height_m", pp.min_push_height_m}, {"gripper_clearance_m", pp.gripper_clearance_m},
       {"start_offset_m", pp.start_offset_m},       {"clearance_horizon_m", pp.clearance_horizon_m},
       {"backward_weight", pp.backward_weight},     {"repeat_penalty_angle_deg", pp.repeat_penalty_angle_deg},
-      {"repeat_penalty_m", pp.repeat_penalty_m},   {"check_reach", pp.check_reach}};
+      {"repeat_penalty_m", pp.repeat_penalty_m},   {"check_reach", pp.check_reach},
+      {"reach_margin_m", pp.reach_margin_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},

@@ -172,15 +172,17 @@ std::vector<Eigen::Vector2d> samplePerimeter(const Polygon& poly, int n) {
 }
 
 // Why the arm could not act on the target after `plan` moved it by the plan's length:
-// a grasp at its new centroid, and a push back from just beyond its new leading edge.
-// Empty when both are reachable.
+// a grasp at its new centroid (reach_margin_m further from the robot), and a push back
+// from just beyond its new leading edge. Empty when both are reachable.
 std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit& target, const PushPlan& plan,
                                  const PushPlannerConfig& config) {
   const Eigen::Vector2d d = plan.direction_B.head<2>();
   const Eigen::Vector2d c = target.centroid_B.head<2>() + plan.length_m * d;
+  const Eigen::Vector2d away = c.norm() > kEps ? Eigen::Vector2d(c.normalized()) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d c_grasp = c + config.reach_margin_m * away;
   GraspPlan grasp;
   grasp.target_unit = target.id;
-  grasp.grasp_B = Eigen::Vector3d(c.x(), c.y(), plan.start_B.z());
+  grasp.grasp_B = Eigen::Vector3d(c_grasp.x(), c_grasp.y(), plan.start_B.z());
   grasp.closing_yaw_rad = std::atan2(d.y(), d.x());
   if (std::string why = robot.whyUnreachable(grasp); !why.empty()) return "a grasp after it: " + why;
   double lead = 0.0;  // the footprint's extent ahead of its centroid along d
@@ -215,6 +217,7 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("repeat_penalty_angle_deg", &repeat_penalty_angle_deg);
   y.read("repeat_penalty_m", &repeat_penalty_m);
   y.read("check_reach", &check_reach);
+  y.read("reach_margin_m", &reach_margin_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -236,6 +239,8 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be positive, got {}", clearance_horizon_m));
   p->check(backward_weight >= 0, file, f("backward_weight"),
            fmt::format("must not be negative, got {}", backward_weight));
+  p->check(std::isfinite(reach_margin_m) && reach_margin_m >= 0, file, f("reach_margin_m"),
+           fmt::format("must not be negative, got {}", reach_margin_m));
   p->check(repeat_penalty_angle_deg >= 0 && repeat_penalty_angle_deg <= 180, file, f("repeat_penalty_angle_deg"),
            fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
   p->check(repeat_penalty_m >= 0, file, f("repeat_penalty_m"),

@@ -246,6 +246,26 @@ TEST(PushPlanner, ATargetBeyondReachHasNoFeasiblePushAndTheReasonSaysSo) {
   EXPECT_NE(r.reason.find("beyond x = 0.6"), std::string::npos) << r.reason;
 }
 
+// A 6 cm target at (0.73, 0) and a long neighbour 6 cm to its -y: the best push is along +y,
+// which keeps the target at x = 0.73, 1 cm inside a reach limit at x = 0.74.
+TEST(PushPlanner, TheGraspAfterAPushIsCheckedWithAMarginForDrift) {
+  const perception::SceneState scene =
+      makeScene({makeBox(1, 0.73, 0.0, 0.06, 0.06, 0.05), makeBox(2, 0.6, -0.03 - 0.06 - 0.03, 0.4, 0.06, 0.05)});
+  const ReachUpToX robot(0.74);
+  PushPlannerConfig no_margin;
+  no_margin.reach_margin_m = 0.0;
+  const PushPlanResult sideways = planPush(scene, 1, no_margin, {}, &robot);
+  ASSERT_EQ(sideways.status, PlanStatus::kOk) << sideways.reason;
+  EXPECT_GT(sideways.plan.direction_B.y(), 0.9) << "away from the neighbour";
+
+  // With 2 cm for drift the grasp after any push is checked at x >= 0.75: nothing passes.
+  PushPlannerConfig with_margin;
+  with_margin.reach_margin_m = 0.02;
+  const PushPlanResult r = planPush(scene, 1, with_margin, {}, &robot);
+  EXPECT_EQ(r.status, PlanStatus::kNoFeasiblePlan);
+  EXPECT_NE(r.reason.find("a grasp after it: grasp beyond x = 0.74"), std::string::npos) << r.reason;
+}
+
 TEST(PushPlanner, ReachCheckOffIgnoresTheRobot) {
   PushPlannerConfig config;
   config.check_reach = false;
@@ -288,14 +308,17 @@ TEST(PushPlannerConfig, ValidationNamesBadFields) {
   c.boundary_samples = 0;
   c.push_height_fraction = 1.5;
   c.max_push_length_m = 0.005;  // below min_push_length_m
+  c.reach_margin_m = -0.01;
   Problems p;
   c.validate(&p, "planner.yaml", "push_planner");
-  ASSERT_EQ(p.list().size(), 3u);
+  ASSERT_EQ(p.list().size(), 4u);
   EXPECT_EQ(p.list()[0].file, "planner.yaml");
   EXPECT_EQ(p.list()[0].field, "push_planner.boundary_samples");
   EXPECT_EQ(p.list()[1].field, "push_planner.max_push_length_m");
   EXPECT_EQ(p.list()[2].field, "push_planner.push_height_fraction");
   EXPECT_NE(p.list()[2].message.find("1.5"), std::string::npos);
+  EXPECT_EQ(p.list()[3].field, "push_planner.reach_margin_m");
+  EXPECT_NE(p.list()[3].message.find("-0.01"), std::string::npos);
 }
 
 TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
