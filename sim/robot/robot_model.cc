@@ -254,6 +254,18 @@ int RobotModel::movableJointCount() const {
   return n;
 }
 
+std::set<std::string> RobotModel::linksMovedBy(const std::string& joint_name) const {
+  std::set<std::string> moved;
+  std::vector<int> open = {joints_[static_cast<std::size_t>(jointIndex(joint_name))].child_link};
+  while (!open.empty()) {
+    const LinkSpec& link = links_[static_cast<std::size_t>(open.back())];
+    open.pop_back();
+    moved.insert(link.name);
+    for (int j : link.child_joints) open.push_back(joints_[static_cast<std::size_t>(j)].child_link);
+  }
+  return moved;
+}
+
 Eigen::Isometry3d jointTransform(const JointSpec& joint, double q) {
   Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
   if (joint.type == JointSpec::Type::kRevolute || joint.type == JointSpec::Type::kContinuous) {

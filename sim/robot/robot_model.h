@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,9 @@ class RobotModel {
   bool hasLink(const std::string& name) const { return link_index_.count(name) > 0; }
   bool hasJoint(const std::string& name) const { return joint_index_.count(name) > 0; }
   int movableJointCount() const;
+  /// Names of the links a joint moves: its child link and everything below it.
+  /// Throws std::out_of_range for an unknown joint.
+  std::set<std::string> linksMovedBy(const std::string& joint_name) const;
 
   /// Pose of every link frame in the base frame for the given joint positions
   /// (by joint name; joints not named are at 0). (links) poses, metres.

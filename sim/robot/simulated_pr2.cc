@@ -48,6 +48,7 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
         scene_.robotModel().joints()[static_cast<std::size_t>(scene_.robotModel().jointIndex(name))].velocity;
   }
   q_retract_ = q_cmd_;
+  arm_links_ = scene_.robotModel().linksMovedBy(arm_->jointNames().front());
   for (int i = 0; i < n; ++i) {
     const auto it = config_.retract_joints.find(arm_->jointNames()[static_cast<std::size_t>(i)]);
     if (it != config_.retract_joints.end()) q_retract_[i] = it->second;
@@ -132,7 +133,7 @@ bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Gua
     commandArm(q_start + dq * (static_cast<double>(s) / steps));
     run(dt);
     if (!logged && spdlog::should_log(spdlog::level::debug)) {
-      if (const std::string c = scene_.world().robotContactDescription(); !c.empty()) {
+      if (const std::string c = scene_.world().robotContactDescription(0.0, arm_links_); !c.empty()) {
         const Eigen::Vector3d p = toolPose().translation();
         spdlog::debug("while {}: {} (tool at {:.3f} {:.3f} {:.3f}, step {}/{})", phase_, c, p.x(), p.y(), p.z(), s, steps);
         logged = true;
@@ -140,8 +141,8 @@ bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Gua
     }
     // A contact normal within ~35 deg of vertical is pressing down, not brushing a side.
     const double min_normal_z = guard == Guard::kPressing ? 0.8 : 0.0;
-    if (guard != Guard::kNone && scene_.world().robotInContact(min_normal_z)) {
-      last_contact_ = scene_.world().robotContactDescription(min_normal_z);
+    if (guard != Guard::kNone && scene_.world().robotInContact(min_normal_z, arm_links_)) {
+      last_contact_ = scene_.world().robotContactDescription(min_normal_z, arm_links_);
       // Hold where the arm is instead of driving on into the obstacle.
       commandArm(measuredArmJoints());
       run(config_.settle_time_s);

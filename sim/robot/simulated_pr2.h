@@ -6,6 +6,8 @@
 // truth; the oracle (sim/world/oracle.h) does that for metrics and tests.
 
 #include <memory>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "common/random.h"
@@ -90,6 +92,9 @@ class SimulatedPr2 : public RobotInterface {
   Eigen::VectorXd velocity_limits_;
   double clock_s_ = 0.0;
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
+  /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
+  /// item resting against the base or the torso does not stop every move.
+  std::set<std::string> arm_links_;
   std::string phase_ = "idle";  ///< what the arm is doing, for simulation error messages
   int next_slot_ = 0;
   /// Tool height above the table where the gripper last closed on something.

@@ -203,9 +203,11 @@ void World::setItemVelocity(int id, const Eigen::Vector3d& v_B, const Eigen::Vec
   body.activate(true);
 }
 
-bool World::robotInContact(double min_normal_z) const { return !robotContactDescription(min_normal_z).empty(); }
+bool World::robotInContact(double min_normal_z, const std::set<std::string>& links) const {
+  return !robotContactDescription(min_normal_z, links).empty();
+}
 
-std::string World::robotContactDescription(double min_normal_z) const {
+std::string World::robotContactDescription(double min_normal_z, const std::set<std::string>& links) const {
   if (!robot_) return {};
   btDispatcher* dispatcher = impl_->world.getDispatcher();
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
@@ -218,11 +220,13 @@ std::string World::robotContactDescription(double min_normal_z) const {
       if (min_normal_z > 0.0 && std::abs(point.m_normalWorldOnB.z()) < min_normal_z) continue;
       const btCollisionObject* link = a ? m->getBody0() : m->getBody1();
       const btCollisionObject* other = a ? m->getBody1() : m->getBody0();
+      const std::string link_name = robot_->linkNameOf(link);
+      if (!links.empty() && links.count(link_name) == 0) break;  // this manifold's robot body is not watched
       std::string what = "the table or floor";
       for (std::size_t k = 0; k < impl_->items.size(); ++k) {
         if (impl_->items[k].body.get() == other) what = fmt::format("item {} ({})", k + 1, impl_->items[k].type->name);
       }
-      return fmt::format("{} touches {}", robot_->linkNameOf(link), what);
+      return fmt::format("{} touches {}", link_name, what);
     }
   }
   return {};

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -65,10 +66,13 @@ class World {
   /// guarded moves. It says nothing about which item is touched.
   /// With min_normal_z > 0 only contacts whose normal is at least that close to vertical
   /// count: the robot pressing down on something (or being pressed up), not brushing a side.
-  bool robotInContact(double min_normal_z = 0.0) const;
+  /// With `links` non-empty only contacts of those links count (by URDF link name; links
+  /// merged over fixed joints answer to the name of the first): a guarded arm move watches
+  /// the arm, not the base an item may lean against.
+  bool robotInContact(double min_normal_z = 0.0, const std::set<std::string>& links = {}) const;
   /// The first such contact in words ("r_gripper_l_finger_link touches item 3 (box_stripes)",
   /// "... touches the table"), or "" when there is none. For failure reasons and logs.
-  std::string robotContactDescription(double min_normal_z = 0.0) const;
+  std::string robotContactDescription(double min_normal_z = 0.0, const std::set<std::string>& links = {}) const;
 
   RobotMultibody* robot() { return robot_.get(); }
   const RobotMultibody* robot() const { return robot_.get(); }

@@ -28,6 +28,18 @@ TEST(RobotModel, Pr2HasTheExpectedLinksAndJoints) {
   EXPECT_EQ(pr2().links()[static_cast<std::size_t>(pr2().rootLink())].name, "base_footprint");
 }
 
+TEST(RobotModel, TheShoulderPanMovesTheWholeRightArmAndNothingElse) {
+  const std::set<std::string> moved = pr2().linksMovedBy("r_shoulder_pan_joint");
+  for (const char* link : {"r_shoulder_pan_link", "r_forearm_link", "r_gripper_palm_link", "r_gripper_l_finger_link",
+                           "r_gripper_r_finger_link", "r_gripper_tool_frame"}) {
+    EXPECT_EQ(moved.count(link), 1u) << link;
+  }
+  for (const char* link : {"base_footprint", "base_link", "torso_lift_link", "l_shoulder_pan_link", "head_pan_link"}) {
+    EXPECT_EQ(moved.count(link), 0u) << link;
+  }
+  EXPECT_THROW(pr2().linksMovedBy("no_such_joint"), std::out_of_range);
+}
+
 TEST(RobotModel, JointLimitsAreLoaded) {
   const auto& elbow = pr2().joints()[static_cast<std::size_t>(pr2().jointIndex("r_elbow_flex_joint"))];
   EXPECT_EQ(elbow.type, JointSpec::Type::kRevolute);

@@ -42,6 +42,21 @@ TEST(RobotMultibody, LinkPosesMatchTheUrdfForwardKinematics) {
   }
 }
 
+// An item that fell off the table's near edge onto the base (paper_b, adaptive, episode 9 of a
+// comparison batch: 43 guarded descents stopped by it). A guarded arm move watches the arm only.
+TEST(RobotMultibody, AnItemLyingOnTheBaseTouchesTheRobotButNotTheArm) {
+  World world(PhysicsConfig{}, TableSpec{});
+  world.addRobot(pr2(), "pr2.urdf", {});
+  Eigen::Isometry3d X_BM = Eigen::Isometry3d::Identity();
+  X_BM.translation() = Eigen::Vector3d(0.22, 0.0, 0.33);  // above the base's top (0.281 m), clear of the torso
+  world.addItem(ItemLibrary::shipped().get("box_checker"), X_BM);
+  world.step(240);
+  EXPECT_EQ(world.robotContactDescription(), "base_footprint touches item 1 (box_checker)");
+  const std::set<std::string> arm = pr2().linksMovedBy("r_shoulder_pan_joint");
+  EXPECT_FALSE(world.robotInContact(0.0, arm));
+  EXPECT_EQ(world.robotContactDescription(0.0, arm), "");
+}
+
 TEST(RobotMultibody, MotorsHoldThePoseUnderGravity) {
   World world(PhysicsConfig{}, TableSpec{});
   const std::map<std::string, double> q = {{"torso_lift_joint", 0.2},
