@@ -9,6 +9,7 @@
 
 #include "common/paths.h"
 #include "common/random.h"
+#include "robot/robot_interface.h"
 
 namespace singulate::sim {
 namespace {
@@ -88,9 +89,9 @@ std::string Scene::checkPile(const World& world, const ScenarioSpec& spec) {
 }
 
 std::string Scene::checkReach(const World& world, const ArmKinematics& arm) {
-  // A grasp 2 cm above the table and its pre-grasp pose 10 cm higher, as the grasp planner
-  // plans them (the yaw hardly matters: the wrist roll is continuous).
-  constexpr double kGraspHeight = 0.02, kPregraspHeight = 0.10;
+  // A grasp 2 cm above the table and its pre-grasp pose at the default height above it, as
+  // the grasp planner plans them (the yaw hardly matters: the wrist roll is continuous).
+  constexpr double kGraspHeight = 0.02, kPregraspHeight = kDefaultPregraspHeightM;
   const Eigen::Isometry3d X_TB = world.robot()->linkPose(kPr2ArmBaseLink).inverse();
   for (const ItemState& s : world.items()) {
     const Eigen::Vector3d p = s.X_BM.translation();

@@ -84,9 +84,12 @@ bool PileInteraction::taskIncomplete() const {
   return !failed_ && unitsInView() > 0 && history_.numActions() < config_.max_actions && !onlyAbandonedUnitsRemain();
 }
 
-int PileInteraction::unitsInView() const {
-  return static_cast<int>(std::count_if(scene_.units.begin(), scene_.units.end(),
-                                        [](const perception::SpatialUnit& u) { return !u.cut_by_workspace; }));
+std::vector<const perception::SpatialUnit*> PileInteraction::actionableUnits() const {
+  std::vector<const perception::SpatialUnit*> units;
+  for (const perception::SpatialUnit& u : scene_.units) {
+    if (!u.cut_by_workspace) units.push_back(&u);
+  }
+  return units;
 }
 
 const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
@@ -97,10 +100,10 @@ const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perceptio
 }
 
 bool PileInteraction::onlyAbandonedUnitsRemain() const {
-  if (unitsInView() == 0) return false;
-  for (const perception::SpatialUnit& u : scene_.units) {
-    if (u.cut_by_workspace) continue;
-    const FailedSpot* spot = failedSpotOf(u);
+  const std::vector<const perception::SpatialUnit*> units = actionableUnits();
+  if (units.empty()) return false;
+  for (const perception::SpatialUnit* u : units) {
+    const FailedSpot* spot = failedSpotOf(*u);
     if (!spot || spot->times_given_up < config_.max_give_ups_at_spot) return false;
   }
   return true;
@@ -108,9 +111,11 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
 
 bool PileInteraction::continueTestingLastTarget() const {
   const TargetState& t = history_.target;
-  const perception::SpatialUnit* target = scene_.find(t.unit_id);
+  const std::vector<const perception::SpatialUnit*> units = actionableUnits();
+  const bool target_actionable =
+      std::any_of(units.begin(), units.end(), [&](const perception::SpatialUnit* u) { return u->id == t.unit_id; });
   return strategy_.continuesTesting() && t.unit_id != 0 && t.pushes_on_target <= config_.max_pushes_per_target &&
-         !drop_target_ && target != nullptr && !target->cut_by_workspace;
+         !drop_target_ && target_actionable;
 }
 
 int PileInteraction::highestUtilityTarget() const {
@@ -121,11 +126,10 @@ int PileInteraction::highestUtilityTarget() const {
     return spot ? spot->times_given_up : 0;
   };
   const perception::SpatialUnit* best = nullptr;
-  for (const perception::SpatialUnit& u : scene_.units) {
-    if (u.cut_by_workspace) continue;  // partly out of view: an arranged item reaching in, say
-    if (!best || std::make_tuple(given_up(u), u.footprint_area_m2, u.size(), u.id) <
+  for (const perception::SpatialUnit* u : actionableUnits()) {
+    if (!best || std::make_tuple(given_up(*u), u->footprint_area_m2, u->size(), u->id) <
                      std::make_tuple(given_up(*best), best->footprint_area_m2, best->size(), best->id)) {
-      best = &u;
+      best = u;
     }
   }
   return best ? best->id : 0;

@@ -127,8 +127,10 @@ class PileInteraction {
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
   /// Every remaining unit sits at a spot given up on max_give_ups_at_spot times.
   bool onlyAbandonedUnitsRemain() const;
-  /// Units not cut by the workspace edge: the ones the loop acts on.
-  int unitsInView() const;
+  /// The units of the current scene the loop acts on: all but those cut by the workspace's
+  /// edge (partly out of view: an arranged item reaching in, say). The one place that rule lives.
+  std::vector<const perception::SpatialUnit*> actionableUnits() const;
+  int unitsInView() const { return static_cast<int>(actionableUnits().size()); }
   bool drop_target_ = false;  // the current target sits at a spot just given up on
   int observations_ = 0;
   bool failed_ = false;

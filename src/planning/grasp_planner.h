@@ -22,7 +22,7 @@ class YamlFields;
 namespace singulate::planning {
 
 struct GraspPlannerConfig {
-  double pregrasp_height_m = 0.10;       ///< pre-grasp pose above the grasp position
+  double pregrasp_height_m = kDefaultPregraspHeightM;  ///< pre-grasp pose above the grasp position
   double grasp_depth_fraction = 0.5;     ///< tool frame descends to this fraction of the unit's height
   double min_grasp_height_m = 0.013;     ///< never lower than this above the table (the fingertips reach 1 cm below the tool frame)
   double max_grasp_height_m = 0.05;      ///< never higher than this above the table

@@ -180,7 +180,7 @@ std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit&
   const Eigen::Vector2d c = target.centroid_B.head<2>() + plan.length_m * d;
   const Eigen::Vector2d away = c.norm() > kEps ? Eigen::Vector2d(c.normalized()) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d c_grasp = c + config.reach_margin_m * away;
-  GraspPlan grasp;
+  GraspPlan grasp;  // pre-grasp at kDefaultPregraspHeightM: the grasp planner's config is not known here
   grasp.target_unit = target.id;
   grasp.grasp_B = Eigen::Vector3d(c_grasp.x(), c_grasp.y(), plan.start_B.z());
   grasp.closing_yaw_rad = std::atan2(d.y(), d.x());

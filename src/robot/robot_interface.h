@@ -23,12 +23,16 @@ struct PushPlan {
   double backward_clearance_m = 0.0;  ///< free distance behind the target (planner's score)
 };
 
+/// The pre-grasp pose's default height above the grasp: the grasp planner's default, and what
+/// reach checks assume for grasps nobody planned yet (a pile's items, a target after a push).
+inline constexpr double kDefaultPregraspHeightM = 0.10;
+
 /// A top-down grasp (paper Sec. IV: the completion action).
 struct GraspPlan {
   int target_unit = 0;
   Eigen::Vector3d grasp_B = Eigen::Vector3d::Zero();  ///< tool-frame position at the bottom of the descent, m
   double closing_yaw_rad = 0.0;  ///< direction the fingers close along, angle about +z from +x of B
-  double pregrasp_height_m = 0.10;  ///< height of the pre-grasp pose above grasp_B
+  double pregrasp_height_m = kDefaultPregraspHeightM;  ///< height of the pre-grasp pose above grasp_B
   double unit_width_m = 0.0;     ///< the footprint's extent along the closing direction
   bool wider_than_gripper = false;  ///< planned anyway (the grasp-only strategy attempts it), flagged
 };
