@@ -195,6 +195,15 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     if (std::find(placed.begin(), placed.end(), id) == placed.end()) run.lost_item_ids.push_back(id);
   }
 
+  // Items neither arranged nor lost: still in the workspace when the loop stopped, e.g. units
+  // the camera never made out (too few points) or left alone at the workspace's edge.
+  for (const ItemState& item : scene->world().items()) {
+    const bool accounted = std::find(placed.begin(), placed.end(), item.id) != placed.end() ||
+                           std::find(run.lost_item_ids.begin(), run.lost_item_ids.end(), item.id) !=
+                               run.lost_item_ids.end();
+    if (!accounted) run.left_on_table_item_ids.push_back(item.id);
+  }
+
   // Table II.
   run.truth.actual_items = scene->world().itemCount();
   run.truth.items_lost = static_cast<int>(run.lost_item_ids.size());
@@ -219,6 +228,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   s["table2"] = metrics::toJson(run.row);
   s["in_arrangement_area"] = placed;
   s["lost_item_ids"] = run.lost_item_ids;
+  s["left_on_table_item_ids"] = run.left_on_table_item_ids;
   s["episode"] = decision::toJson(run.result);
   s["pile"] = {{"attempts", scene->pileReport().attempts}, {"accepted_sub_seed", scene->pileReport().accepted_sub_seed}};
   s["config"] = decision::toJson(config);

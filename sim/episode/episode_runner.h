@@ -53,6 +53,9 @@ struct EpisodeRun {
   std::vector<std::string> jsonl;  ///< episode.jsonl lines, without newlines
   nlohmann::ordered_json summary;  ///< summary.json
   std::vector<int> lost_item_ids;  ///< (vii)
+  /// Items neither in the arrangement area nor lost: on the table in the workspace at the end
+  /// (a "complete" episode has these when the camera did not make an item out).
+  std::vector<int> left_on_table_item_ids;
   EpisodeWallTimes wall;           ///< wall time split
   double build_wall_s = 0.0;       ///< pile generation and settling, wall seconds
   /// Set when the physics blew up mid-episode (SimulationError): the episode ends there,

@@ -73,6 +73,20 @@ TEST(EpisodeRunner, SingleItemIsGraspedOnceAsASingleGrasp) {
   }
 }
 
+// With units that need more points than any item gives, the camera sees an empty table: the
+// loop reports the task complete at once, and the ground truth says where the item still is.
+TEST(EpisodeRunner, AnItemTheCameraDoesNotMakeOutIsReportedAsLeftOnTheTable) {
+  const ScenarioSpec spec = shipped("single_item");
+  const decision::InteractionConfig config =
+      decision::loadInteractionConfig("", {"perception.segmentation.min_cluster_points=100000"});
+  const EpisodeRun run = runEpisode(spec, spec.seed, config, quietOptions());
+  EXPECT_EQ(run.result.status, decision::EpisodeStatus::kComplete);
+  EXPECT_EQ(run.row.counted, 0);
+  EXPECT_TRUE(run.lost_item_ids.empty());
+  EXPECT_EQ(run.left_on_table_item_ids, std::vector<int>{1});
+  EXPECT_EQ(run.summary["left_on_table_item_ids"], nlohmann::json::array({1}));
+}
+
 TEST(EpisodeRunner, SameInputsGiveByteIdenticalFiles) {
   const ScenarioSpec spec = shipped("single_item");
   const decision::InteractionConfig config = decision::loadInteractionConfig("", {"strategy=adaptive"});
