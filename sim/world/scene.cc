@@ -91,13 +91,13 @@ std::string Scene::checkPile(const World& world, const ScenarioSpec& spec) {
 std::string Scene::checkReach(const World& world, const ArmKinematics& arm) {
   // A grasp 2 cm above the table and its pre-grasp pose at the default height above it, as
   // the grasp planner plans them (the yaw hardly matters: the wrist roll is continuous).
-  constexpr double kGraspHeight = 0.02, kPregraspHeight = kDefaultPregraspHeightM;
+  constexpr double kGraspHeight = 0.02;
   const Eigen::Isometry3d X_TB = world.robot()->linkPose(kPr2ArmBaseLink).inverse();
   for (const ItemState& s : world.items()) {
     const Eigen::Vector3d p = s.X_BM.translation();
     const Eigen::Vector3d grasp_B(p.x(), p.y(), world.tableTop() + kGraspHeight);
     const std::string why = whyTopDownPosesUnreachable(
-        arm, X_TB, {{"pre-grasp pose", grasp_B + Eigen::Vector3d(0, 0, kPregraspHeight)}, {"grasp", grasp_B}}, 0.0,
+        arm, X_TB, {{"pre-grasp pose", grasp_B + Eigen::Vector3d(0, 0, kDefaultPregraspHeightM)}, {"grasp", grasp_B}}, 0.0,
         Eigen::VectorXd::Zero(arm.dof()));
     if (!why.empty()) {
       return fmt::format("item {} ({}) settled beyond the arm's top-down reach at ({:.3f}, {:.3f}, {:.3f}): {}", s.id,

@@ -362,11 +362,11 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
                                                : clusterEuclidean(foreground, fg_indices, config);
   for (auto& c : clusters) std::sort(c.begin(), c.end());
   std::sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  const Eigen::Array2d lo_xy = config.workspace_min_B.head<2>().array() + config.workspace_edge_margin_m;
+  const Eigen::Array2d hi_xy = config.workspace_max_B.head<2>().array() - config.workspace_edge_margin_m;
   for (auto& c : clusters) {
     SpatialUnit& unit = result.scene.units.emplace_back(makeUnit(*foreground, std::move(c), table));
     unit.id = static_cast<int>(result.scene.units.size());
-    const Eigen::Array2d lo_xy = config.workspace_min_B.head<2>().array() + config.workspace_edge_margin_m;
-    const Eigen::Array2d hi_xy = config.workspace_max_B.head<2>().array() - config.workspace_edge_margin_m;
     for (Eigen::Index i = 0; i < unit.points_B.rows() && !unit.cut_by_workspace; ++i) {
       const Eigen::Array2d p = unit.points_B.row(i).head<2>().transpose().array();
       unit.cut_by_workspace = (p < lo_xy).any() || (p > hi_xy).any();

@@ -48,8 +48,8 @@ struct PushPlannerConfig {
   /// target where it leaves it, are within the arm's reach.
   bool check_reach = true;
   /// The grasp after the push is checked this much further from the robot (radially from
-  /// B's origin) than the push's nominal end: items drift while pushed, and one left at the very edge of the reach was
-  /// beyond it after the push (100 failed grasps in one 40-episode adaptive batch).
+  /// B's origin) than the push's nominal end: items drift while pushed, and one left at the
+  /// very edge of the reach was beyond it (100 failed grasps in one 40-episode adaptive batch).
   double reach_margin_m = 0.02;
 
   void load(YamlFields& fields);
