@@ -156,7 +156,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   const auto build_start = std::chrono::steady_clock::now();
   auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
   run.build_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count();
-  SimulatedPr2 pr2(*scene, options.manipulation, deriveSeed(seed, kEpisodeNoiseStream));
+  SimulatedPr2 pr2(*scene, spec.manipulation, deriveSeed(seed, kEpisodeNoiseStream));
   RandomGenerator rng(deriveSeed(seed, kEpisodeDecisionStream));
 
   // Ground truth around the loop: the decorated robot and the observer.
@@ -244,6 +244,9 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     timer.mark(&EpisodeWallTimes::runner_s);
     nlohmann::ordered_json timing = toJson(timer.times());
     timing["build_s"] = run.build_wall_s;
+    // Robot-time steps the arm spent simulated and kinematic (ManipulationConfig::kinematic_free_moves).
+    timing["physics_steps"] = pr2.simulatedSteps();
+    timing["kinematic_steps"] = pr2.kinematicSteps();
     writeText(out / "timing.json", timing.dump(2) + "\n");
   }
   run.wall = timer.times();

@@ -41,8 +41,6 @@ struct EpisodeOptions {
   bool save_frames = false;       ///< write every observation under out_dir/frames/
   bool arrangement_picture = true;  ///< write out_dir/arrangement.png
   bool progress = true;           ///< one spdlog info line per action
-  /// Manipulation parameters of the simulated PR2 (the scenario does not carry them).
-  ManipulationConfig manipulation;
 };
 
 /// Everything an episode produced.

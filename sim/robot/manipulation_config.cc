@@ -12,6 +12,11 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("joint_speed_fraction", &joint_speed_fraction);
   y.read("waypoint_spacing_m", &waypoint_spacing_m);
   y.read("settle_time_s", &settle_time_s);
+  y.read("kinematic_free_moves", &kinematic_free_moves);
+  y.read("kinematic_clearance_m", &kinematic_clearance_m);
+  y.read("kinematic_rest_speed", &kinematic_rest_speed);
+  y.read("kinematic_rest_angular_speed", &kinematic_rest_angular_speed);
+  y.read("kinematic_rest_time_s", &kinematic_rest_time_s);
   y.read("gripper_effort_n", &gripper_effort_n);
   y.read("gripper_speed", &gripper_speed);
   y.read("empty_gap_m", &empty_gap_m);
@@ -55,6 +60,10 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   p->check(grasp_descent_retries >= 1 && grasp_descent_retries <= 10, file, path + ".grasp_descent_retries",
            fmt::format("must be in [1, 10], got {}", grasp_descent_retries));
   positive(transfer_speed, "transfer_speed");
+  positive(kinematic_clearance_m, "kinematic_clearance_m");
+  positive(kinematic_rest_speed, "kinematic_rest_speed");
+  positive(kinematic_rest_angular_speed, "kinematic_rest_angular_speed");
+  p->check(kinematic_rest_time_s >= 0, file, path + ".kinematic_rest_time_s", "must be non-negative");
   p->check(staging_B.allFinite(), file, path + ".staging_B", "must be finite");
   p->check(push_descent_retries >= 0 && push_descent_retries <= 10, file, path + ".push_descent_retries",
            fmt::format("must be in [0, 10], got {}", push_descent_retries));

@@ -21,6 +21,21 @@ struct ManipulationConfig {
   double joint_speed_fraction = 0.5;     ///< of each joint's URDF velocity limit for joint-space moves
   double waypoint_spacing_m = 0.004;     ///< Cartesian path resolution (IK per waypoint; 1 cm lost the path near the reach)
   double settle_time_s = 0.15;           ///< wait after each motion for the motors to converge
+  /// Every arm step is made kinematically while every item is at rest and the arm's links are
+  /// more than kinematic_clearance_m from every item and the table: the arm follows its
+  /// commanded path exactly and the clock advances without a physics step, since stepping
+  /// would move nothing but the arm (a guarded move has nothing to touch). Pushes, anything
+  /// near or holding an item, and any step while an item moves are simulated. Robot time is
+  /// unchanged; wall time is not. The clearance is several steps' travel of the hand.
+  /// "At rest" must be strict: with 1 cm/s, 0.1 rad/s and 0.2 s, items frozen while still
+  /// settling changed the next push (paper_b seed 9: the cube pushed 41 mm and 28 deg instead
+  /// of 25 mm and 8 deg) and adaptive paper_b episodes took 12.4 pushes per counted item
+  /// instead of 9.1 (see BENCHMARKS.md, "Kinematic free moves").
+  bool kinematic_free_moves = true;
+  double kinematic_clearance_m = 0.02;
+  double kinematic_rest_speed = 0.001;         ///< m/s: an item slower than this is at rest...
+  double kinematic_rest_angular_speed = 0.01;  ///< rad/s: ...and slower than this...
+  double kinematic_rest_time_s = 1.0;          ///< ...and below the sleeping speeds this long
   /// Closing force limit of each finger while grasping, N. At 20 N the 1.1-1.2 cm flat
   /// toiletry items were squeezed into the table (0-8 of 20 seeds held); at 8 N all
   /// 12 test seeds held. 8 N x 2 fingers x friction 0.64 still holds 1 kg.

@@ -67,6 +67,8 @@ class RobotMultibody {
   Eigen::Isometry3d linkPose(const std::string& link) const;
   /// Every URDF link's pose in the world frame (index as in model().links()).
   std::vector<Eigen::Isometry3d> linkPoses() const;
+  /// Every collision object of this robot (one per merged body with shapes).
+  const std::vector<btCollisionObject*>& colliders() const { return colliders_; }
   /// True if the collision object belongs to this robot.
   bool owns(const btCollisionObject* object) const;
   /// URDF name of the (first) link behind one of this robot's collision objects; "" if not ours.

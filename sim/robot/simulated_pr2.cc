@@ -92,11 +92,45 @@ namespace {
 constexpr double kTransferHeightFractions[] = {1.0, 0.75, 0.5};
 }  // namespace
 
+bool SimulatedPr2::canMoveKinematically() const {
+  const World& world = scene_.world();
+  return config_.kinematic_free_moves &&
+         world.itemsAtRest(config_.kinematic_rest_speed, config_.kinematic_rest_angular_speed,
+                           config_.kinematic_rest_time_s) &&
+         world.linksClear(arm_links_, config_.kinematic_clearance_m);
+}
+
+void SimulatedPr2::moveKinematically() {
+  std::map<std::string, double> q;
+  for (int i = 0; i < arm_->dof(); ++i) q[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
+  scene_.world().robot()->resetJoints(q);
+  skipSteps(1);
+  arm_at_command_ = true;
+}
+
+void SimulatedPr2::skipSteps(int steps) {
+  scene_.world().skipSteps(steps);
+  clock_s_ += steps * scene_.world().physics().time_step;
+  kinematic_steps_ += steps;
+}
+
+void SimulatedPr2::settle() {
+  // An arm that moved kinematically is already at rest on its target: nothing to converge.
+  if (arm_at_command_ && canMoveKinematically()) {
+    const int steps = static_cast<int>(std::lround(config_.settle_time_s / scene_.world().physics().time_step));
+    skipSteps(std::max(1, steps));
+    return;
+  }
+  run(config_.settle_time_s);
+}
+
 void SimulatedPr2::run(double seconds) {
   const double dt = scene_.world().physics().time_step;
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
   try {
     scene_.world().step(steps);
+    simulated_steps_ += steps;
+    arm_at_command_ = false;
   } catch (const SimulationError& e) {
     // Say what the robot was doing: most blow-ups start at the gripper.
     throw SimulationError(fmt::format("{} (while the robot was {})", e.what(), phase_));
@@ -113,7 +147,7 @@ std::string SimulatedPr2::moveJoints(const Eigen::VectorXd& q_target) {
   }
   const double dt = scene_.world().physics().time_step;
   interpolateTo(q_target, static_cast<int>(std::ceil(duration / dt)), Guard::kNone);
-  run(config_.settle_time_s);
+  settle();
   return {};
 }
 
@@ -131,6 +165,11 @@ bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Gua
   bool logged = false;
   for (int s = 1; s <= steps; ++s) {
     commandArm(q_start + dq * (static_cast<double>(s) / steps));
+    // Also guarded moves: clear of everything, there is no contact for the guard to find.
+    if (canMoveKinematically()) {
+      moveKinematically();
+      continue;
+    }
     run(dt);
     if (!logged && spdlog::should_log(spdlog::level::debug)) {
       if (const std::string c = scene_.world().robotContactDescription(0.0, arm_links_); !c.empty()) {
@@ -189,7 +228,7 @@ std::string SimulatedPr2::moveLinear(const Eigen::Isometry3d& X_B_goal, double s
     for (Eigen::Index i = 0; i < dq.size(); ++i) duration = std::max(duration, std::abs(dq[i]) / velocity_limits_[i]);
     if (!interpolateTo(q_next, std::max(1, static_cast<int>(std::ceil(duration / dt))), guard)) return kContact;
   }
-  run(config_.settle_time_s);
+  settle();
   return {};
 }
 
@@ -304,6 +343,18 @@ ActionReport SimulatedPr2::retract() {
     }
   }
   moveJoints(q_retract_);
+  ActionReport r;
+  r.duration_s = clock_s_ - start;
+  return r;
+}
+
+ActionReport SimulatedPr2::moveArmJoints(const Eigen::VectorXd& q_arm) {
+  if (q_arm.size() != arm_->dof()) {
+    throw std::invalid_argument(fmt::format("moveArmJoints: {} joint values for a {}-joint arm", q_arm.size(), arm_->dof()));
+  }
+  const double start = clock_s_;
+  phase_ = "moving the arm in joint space";
+  moveJoints(q_arm);
   ActionReport r;
   r.duration_s = clock_s_ - start;
   return r;

@@ -42,12 +42,19 @@ class SimulatedPr2 : public RobotInterface {
   double fingertipGap() const;
   /// Moves the arm to the retract pose, out of the camera's view of the table.
   ActionReport retract();
+  /// An unguarded joint-space move of the arm to `q_arm` (chain order: kinematics().jointNames())
+  /// at the configured joint speeds. For tools and tests: actions move through push, grasp, place.
+  ActionReport moveArmJoints(const Eigen::VectorXd& q_arm);
   /// Top-down tool orientation whose fingers close along `closing_yaw_rad`.
   static Eigen::Matrix3d topDownRotation(double closing_yaw_rad);
   /// Arrangement slots (x, y) in the order they are filled.
   std::vector<Eigen::Vector2d> arrangementSlots() const;
   int nextSlot() const { return next_slot_; }
   SceneCamera& camera() { return *camera_; }
+  /// Physics steps simulated, and steps the arm moved kinematically (see
+  /// ManipulationConfig::kinematic_free_moves), since construction.
+  long simulatedSteps() const { return simulated_steps_; }
+  long kinematicSteps() const { return kinematic_steps_; }
   const ArmKinematics& kinematics() const { return *arm_; }
 
  private:
@@ -79,7 +86,18 @@ class SimulatedPr2 : public RobotInterface {
   /// from here; false when it cannot even rise to half (the hand stays where it was).
   bool riseAsHighAsReachable();
   void setGripper(double gap, double effort);
+  /// Steps the physics for `seconds` of robot time.
   void run(double seconds);
+  /// The motors' settle time after a motion: skipped (the clock still advances) when the
+  /// arm moved kinematically onto its target and may still do so.
+  void settle();
+  /// Whether the next arm step (guarded or not) may be made kinematically: every item at rest
+  /// and the arm's links clear of every item and the table.
+  bool canMoveKinematically() const;
+  /// Puts the arm exactly on its command, at rest, and advances the clock one step without physics.
+  void moveKinematically();
+  /// Advances the world's and the robot's clocks `steps` steps without physics.
+  void skipSteps(int steps);
   Eigen::Isometry3d X_BT() const;  ///< torso_lift_link (the arm chain's base) in B
 
   Scene& scene_;
@@ -91,6 +109,9 @@ class SimulatedPr2 : public RobotInterface {
   Eigen::VectorXd q_retract_;  ///< the scenario's arm pose, out of view
   Eigen::VectorXd velocity_limits_;
   double clock_s_ = 0.0;
+  long simulated_steps_ = 0;
+  long kinematic_steps_ = 0;
+  bool arm_at_command_ = false;  ///< the last step was kinematic: the arm is on q_cmd_, at rest
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
   /// item resting against the base or the torso does not stop every move.

@@ -110,6 +110,7 @@ void validate(const ScenarioSpec& s, Problems* p) {
            fmt::format("must be within the joint limits [-0.471, 1.396] rad, got {}", s.robot.head_tilt));
   s.camera.validate(p, f, "camera");
   s.physics.validate(p, f, "physics");
+  s.manipulation.validate(p, f, "manipulation");
   s.noise.validate(p, f, "noise");
 }
 
@@ -168,6 +169,11 @@ ScenarioSpec parseScenario(const YAML::Node& root, const std::string& file, Prob
     YamlFields ph = y.child("physics");
     s.physics.load(ph);
     ph.finish();
+  }
+  {
+    YamlFields m = y.child("manipulation");
+    s.manipulation.load(m);
+    m.finish();
   }
   y.finish();
   validate(s, problems);

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "frame/camera.h"
 #include "sim/render/kinect_noise.h"
+#include "sim/robot/manipulation_config.h"
 #include "sim/world/physics_config.h"
 
 namespace singulate::sim {
@@ -91,6 +92,7 @@ struct ScenarioSpec {
   CameraIntrinsics camera;
   KinectNoiseConfig noise;  ///< synthetic Kinect noise (sim/render/kinect_noise.h)
   PhysicsConfig physics;
+  ManipulationConfig manipulation;  ///< how the simulated PR2 moves (speeds, heights, kinematic free moves)
 
   int itemCount() const;
   /// Every robot joint position the scenario sets (torso, head and `joints`).

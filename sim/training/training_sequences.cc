@@ -127,7 +127,7 @@ TrainingSequence generateTrainingSequence(const ScenarioSpec& base, const decisi
       spdlog::debug("sequence {}: pile attempt {} rejected: {}", index, attempt, e.what());
       continue;
     }
-    SimulatedPr2 robot(*scene, ManipulationConfig{}, deriveSeed(pile_seed, kNoiseStream));
+    SimulatedPr2 robot(*scene, scene->spec().manipulation, deriveSeed(pile_seed, kNoiseStream));
     RandomGenerator rng(deriveSeed(pile_seed, kPerceptionStream));
     Frame before = robot.observe();
     perception::SegmentationResult seg_before = perception::segmentScene(before, config.perception.segmentation, rng);

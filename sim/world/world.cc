@@ -73,6 +73,7 @@ struct World::Impl {
     const ItemType* type;
     btCollisionShape* shape;
     std::unique_ptr<btRigidBody> body;
+    Eigen::AlignedBox3d box_M;  ///< the mesh's tight bounding box in its own frame (Bullet's is 4 cm larger)
   };
   std::vector<Item> items;
 
@@ -133,6 +134,8 @@ int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
   Impl::Item item;
   item.type = &type;
   item.shape = makeItemShape(type).release();
+  for (const TriMesh& part : type.parts)
+    for (const auto& p : part.positions) item.box_M.extend(p.cast<double>());
   btVector3 inertia(0, 0, 0);
   item.shape->calculateLocalInertia(type.mass, inertia);
   // No motion state: poses are read from the body itself, never interpolated.
@@ -162,6 +165,53 @@ void World::step(int steps) {
     time_s_ += physics_.time_step;
     checkForBlowUp();
   }
+}
+
+void World::skipSteps(int steps) { time_s_ += steps * physics_.time_step; }
+
+bool World::itemsAtRest(double max_linear_speed, double max_angular_speed, double min_still_s) const {
+  const double v2 = max_linear_speed * max_linear_speed, w2 = max_angular_speed * max_angular_speed;
+  for (const auto& it : impl_->items) {
+    const btRigidBody& body = *it.body;
+    if (body.getActivationState() == ISLAND_SLEEPING) continue;
+    // Bullet's deactivation time: how long the body has been below the sleeping speeds.
+    if (body.getDeactivationTime() < min_still_s) return false;
+    if (body.getLinearVelocity().length2() >= v2 || body.getAngularVelocity().length2() >= w2) return false;
+  }
+  return true;
+}
+
+namespace {
+// The axis-aligned box around `box` (in frame M) placed at X_BM.
+Eigen::AlignedBox3d boxInBase(const Eigen::AlignedBox3d& box_M, const Eigen::Isometry3d& X_BM) {
+  const Eigen::Vector3d centre = X_BM * box_M.center();
+  const Eigen::Vector3d half = X_BM.linear().cwiseAbs() * (0.5 * box_M.sizes());
+  return Eigen::AlignedBox3d(centre - half, centre + half);
+}
+}  // namespace
+
+bool World::linksClear(const std::set<std::string>& links, double clearance) const {
+  if (!robot_) return true;
+  std::vector<Eigen::AlignedBox3d> obstacles;
+  obstacles.reserve(impl_->items.size() + 1);
+  for (const auto& it : impl_->items) {
+    Eigen::AlignedBox3d box = boxInBase(it.box_M, toEigen(it.body->getWorldTransform()));
+    obstacles.emplace_back(box.min().array() - (clearance + kCollisionMargin), box.max().array() + (clearance + kCollisionMargin));
+  }
+  const Eigen::Vector3d table_half(0.5 * table_.size.x(), 0.5 * table_.size.y(), 0.5 * table_.thickness);
+  const Eigen::Vector3d table_centre(table_.centre.x(), table_.centre.y(), table_.height - 0.5 * table_.thickness);
+  obstacles.emplace_back(table_centre - table_half - Eigen::Vector3d::Constant(clearance),
+                         table_centre + table_half + Eigen::Vector3d::Constant(clearance));
+  for (const btCollisionObject* collider : robot_->colliders()) {
+    if (!links.empty() && links.count(robot_->linkNameOf(collider)) == 0) continue;
+    btVector3 lo, hi;
+    collider->getCollisionShape()->getAabb(collider->getWorldTransform(), lo, hi);
+    const Eigen::AlignedBox3d link(toEigen(lo), toEigen(hi));
+    for (const Eigen::AlignedBox3d& obstacle : obstacles) {
+      if (link.intersects(obstacle)) return false;
+    }
+  }
+  return true;
 }
 
 int World::itemCount() const { return static_cast<int>(impl_->items.size()); }

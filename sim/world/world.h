@@ -47,6 +47,10 @@ class World {
 
   /// Advances `steps` physics steps. Throws SimulationError on a blow-up.
   void step(int steps = 1);
+  /// Advances the clock by `steps` physics steps without any dynamics: for moves that touch
+  /// nothing while the pile is at rest, where stepping would change nothing but the arm
+  /// (which the caller then sets kinematically).
+  void skipSteps(int steps);
   /// Simulated seconds since the world was made.
   double time() const { return time_s_; }
   const PhysicsConfig& physics() const { return physics_; }
@@ -73,6 +77,16 @@ class World {
   /// The first such contact in words ("r_gripper_l_finger_link touches item 3 (box_stripes)",
   /// "... touches the table"), or "" when there is none. For failure reasons and logs.
   std::string robotContactDescription(double min_normal_z = 0.0, const std::set<std::string>& links = {}) const;
+
+  /// True when every item is asleep, or slower than both speeds (m/s, rad/s) and below the
+  /// sleeping speeds for at least `min_still_s`: the pile is at rest. The time keeps an item
+  /// at the top of a bounce or at the balance point of a tip, slow for an instant, in motion.
+  bool itemsAtRest(double max_linear_speed, double max_angular_speed, double min_still_s) const;
+  /// True when the bounding boxes of the robot's `links` (all links when empty) are more than
+  /// `clearance` metres from every item's box and from the table: an arm move from here cannot
+  /// touch anything before it has travelled `clearance`. Items' boxes are their meshes' tight
+  /// boxes (not Bullet's broadphase boxes, which are 4 cm larger; see makeItemShape).
+  bool linksClear(const std::set<std::string>& links, double clearance) const;
 
   RobotMultibody* robot() { return robot_.get(); }
   const RobotMultibody* robot() const { return robot_.get(); }

@@ -51,7 +51,7 @@ int runPrimitive(const PrimitiveOptions& o, bool is_push) {
   prepareOutputDir(o.out, o.force);
   const std::uint64_t seed = o.seed.value_or(spec.seed);
   auto scene = sim::Scene::build(spec, seed, sim::ItemLibrary::shipped());
-  sim::SimulatedPr2 robot(*scene, sim::ManipulationConfig{}, deriveSeed(seed, 1000));
+  sim::SimulatedPr2 robot(*scene, scene->spec().manipulation, deriveSeed(seed, 1000));
   RandomGenerator rng(deriveSeed(seed, 2000));
 
   const Frame before = robot.observe();

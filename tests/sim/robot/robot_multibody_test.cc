@@ -57,6 +57,29 @@ TEST(RobotMultibody, AnItemLyingOnTheBaseTouchesTheRobotButNotTheArm) {
   EXPECT_EQ(world.robotContactDescription(0.0, arm), "");
 }
 
+// The test behind kinematic free moves: an item beside the gripper is not clear of the arm,
+// the same item half a metre away is, the table counts as an obstacle, and links the query
+// does not name are ignored.
+TEST(RobotMultibody, ArmLinksAreClearOnlyBeyondTheClearance) {
+  World world(PhysicsConfig{}, TableSpec{});
+  // Torso up and the upper arm raised: the hand is well above the table top (0.75 m).
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", {{"torso_lift_joint", 0.3}, {"r_shoulder_lift_joint", -0.5}});
+  const std::set<std::string> arm = pr2().linksMovedBy("r_shoulder_pan_joint");
+  const Eigen::Vector3d p_finger = robot.linkPose("r_gripper_l_finger_link").translation();
+  ASSERT_GT(p_finger.z(), 1.0);
+  EXPECT_TRUE(world.linksClear(arm, 0.02));  // no items: only the table, far below
+  EXPECT_FALSE(world.linksClear(arm, p_finger.z() - 0.75));  // the clearance reaches the table top
+  Eigen::Isometry3d X_BM = Eigen::Isometry3d::Identity();
+  X_BM.translation() = p_finger + Eigen::Vector3d(0.5, 0, 0);
+  const int id = world.addItem(ItemLibrary::shipped().get("box_checker"), X_BM);
+  EXPECT_TRUE(world.linksClear(arm, 0.02));
+  EXPECT_FALSE(world.linksClear(arm, 0.6));  // the clearance grows the boxes
+  X_BM.translation() = p_finger + Eigen::Vector3d(0, 0, 0.03);
+  world.setItemPose(id, X_BM);
+  EXPECT_FALSE(world.linksClear(arm, 0.02));
+  EXPECT_TRUE(world.linksClear({"l_gripper_l_finger_link"}, 0.02));  // the left hand is far away
+}
+
 TEST(RobotMultibody, MotorsHoldThePoseUnderGravity) {
   World world(PhysicsConfig{}, TableSpec{});
   const std::map<std::string, double> q = {{"torso_lift_joint", 0.2},

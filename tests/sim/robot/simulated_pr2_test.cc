@@ -247,6 +247,60 @@ TEST(SimulatedPr2, PlaceCarriesTheHeldItemToTheArrangementArea) {
   EXPECT_TRUE(lostItems(scene->world(), scene->spec()).empty());
 }
 
+// Kinematic free moves change wall time, not the robot's work: a grasp and a place put the
+// item in the same slot in about the same robot time, and the arm ends where the fully
+// simulated run leaves it. (Not exactly: a simulated arm lags its command by a few mm, a
+// kinematic one does not, so the fingers close on the item a little differently.)
+TEST(SimulatedPr2, KinematicFreeMovesEndWhereSimulatedOnesDo) {
+  struct Outcome {
+    Eigen::Vector3d p_item, p_tool;
+    double clock_s;
+    long kinematic_steps, simulated_steps;
+    std::vector<int> in_area;
+  };
+  auto run = [](bool kinematic) {
+    auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+    ManipulationConfig config;
+    config.kinematic_free_moves = kinematic;
+    SimulatedPr2 robot(*scene, config, 1);
+    EXPECT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+    EXPECT_EQ(robot.place().status, ActionStatus::kDone);
+    robot.retract();
+    return Outcome{scene->world().item(1).X_BM.translation(), robot.toolPose().translation(), robot.clockSeconds(),
+                   robot.kinematicSteps(), robot.simulatedSteps(),
+                   itemsInArea(scene->world(), robot.arrangementSlots())};
+  };
+  const Outcome simulated = run(false), kinematic = run(true);
+  EXPECT_EQ(simulated.kinematic_steps, 0);
+  // Most of a grasp and place is near the item or carrying it, but a third of it is not.
+  EXPECT_GT(kinematic.kinematic_steps, kinematic.simulated_steps / 2);
+  EXPECT_EQ(kinematic.in_area, std::vector<int>{1});
+  EXPECT_EQ(simulated.in_area, std::vector<int>{1});
+  EXPECT_LT((kinematic.p_item - simulated.p_item).norm(), 0.02);
+  EXPECT_LT((kinematic.p_tool - simulated.p_tool).norm(), 0.002);
+  EXPECT_NEAR(kinematic.clock_s, simulated.clock_s, 0.25);
+}
+
+// While an item still moves, every step is simulated: an item frozen mid-fall or mid-slide
+// would change the pile. An item dropped from rest starts with no speed, so speed alone is not
+// enough. Once it is still, a move far from it is kinematic.
+TEST(SimulatedPr2, AnItemInMotionIsSimulatedWhileTheArmMovesFarAway) {
+  auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  Eigen::VectorXd q_side = robot.kinematics().jointNames().size() == 7 ? Eigen::VectorXd::Zero(7) : Eigen::VectorXd();
+  ASSERT_EQ(q_side.size(), 7);
+  q_side << -1.2, -0.2, -1.5, -1.6, 0.0, -1.0, 0.0;  // the retract pose, 0.4 rad closer to the table
+  Eigen::Isometry3d X_BM = scene->world().item(1).X_BM;
+  X_BM.translation() += Eigen::Vector3d(0, 0.05, 0.5);  // released from rest half a metre up
+  scene->world().setItemPose(1, X_BM);
+  ASSERT_GT(robot.moveArmJoints(q_side).duration_s, 0.5);  // longer than the fall (0.32 s)
+  EXPECT_LT(scene->world().item(1).X_BM.translation().z(), scene->world().tableTop() + 0.05);
+  EXPECT_GT(robot.simulatedSteps(), 0.32 * 240);
+  scene->world().step(480);  // let it come to rest
+  robot.retract();
+  EXPECT_GT(robot.kinematicSteps(), 0);
+}
+
 TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
   // An item already in the second slot, the next placed in the first, 8 cm away. With the
   // fingers opened fully in one physics step the neighbour was struck and thrown off the

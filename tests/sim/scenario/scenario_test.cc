@@ -66,6 +66,20 @@ TEST(Scenario, BadValuesAreNamedFieldByField) {
   EXPECT_TRUE(mentions(p, "table.size[1]"));
 }
 
+TEST(Scenario, TheManipulationMapSetsHowThePr2Moves) {
+  Problems p;
+  const ScenarioSpec s = parseScenario(
+      parseYaml(std::string(kMinimal) + "manipulation: {kinematic_free_moves: false, transfer_speed: 0.1}\n", "test.yaml"),
+      "test.yaml", &p);
+  EXPECT_TRUE(p.empty());
+  EXPECT_FALSE(s.manipulation.kinematic_free_moves);
+  EXPECT_DOUBLE_EQ(s.manipulation.transfer_speed, 0.1);
+  EXPECT_TRUE(defaultScenario().manipulation.kinematic_free_moves);
+  const auto bad = problemsOf(std::string(kMinimal) + "manipulation: {kinematic_clearance_m: -1, trasnfer_speed: 1}\n");
+  EXPECT_TRUE(mentions(bad, "manipulation.kinematic_clearance_m"));
+  EXPECT_TRUE(mentions(bad, "manipulation.trasnfer_speed"));
+}
+
 TEST(Scenario, UnknownKeysAndPileOffTheTableAreProblems) {
   const auto p = problemsOf("items: [{type: box_checker}]\npile: {centre: [3.0, 0.0]}\ntabel: {}\n");
   EXPECT_TRUE(mentions(p, "pile.centre"));

@@ -81,6 +81,29 @@ TEST_F(WorldTest, AnItemSlidingSlowlyStaysAwake) {
   EXPECT_GT(s.X_BM.translation().x() - 0.5, 0.5);  // 0.56 m after 3 s with 5 %/s damping
 }
 
+TEST_F(WorldTest, ASettledItemIsAtRestAndAKickedOneIsNot) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.9));
+  EXPECT_TRUE(world_.itemsAtRest(0.01, 0.1, 0.0));   // added with no velocity, in the air...
+  EXPECT_FALSE(world_.itemsAtRest(0.01, 0.1, 0.2));  // ...but not still for any time
+  world_.step(12);
+  EXPECT_FALSE(world_.itemsAtRest(0.01, 0.1, 0.0));  // falling
+  world_.step(480);
+  EXPECT_TRUE(world_.itemsAtRest(0.01, 0.1, 0.2));
+  world_.setItemVelocity(id, Eigen::Vector3d(0.02, 0, 0), Eigen::Vector3d::Zero());
+  EXPECT_FALSE(world_.itemsAtRest(0.01, 0.1, 0.0));
+  EXPECT_TRUE(world_.itemsAtRest(0.03, 0.1, 0.0));
+  EXPECT_FALSE(world_.itemsAtRest(0.03, 0.1, 0.2));  // a kick wakes it: its still time starts again
+  world_.setItemVelocity(id, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.2));
+  EXPECT_FALSE(world_.itemsAtRest(0.01, 0.1, 0.0));
+}
+
+TEST_F(WorldTest, SkippedStepsAdvanceTheClockAndMoveNothing) {
+  const int id = world_.addItem(box(), at(0.7, -0.1, 0.9));  // in the air: stepping would drop it
+  world_.skipSteps(240);
+  EXPECT_NEAR(world_.time(), 1.0, 1e-9);
+  EXPECT_NEAR(world_.item(id).X_BM.translation().z(), 0.9, 1e-12);
+}
+
 TEST_F(WorldTest, AnItemAtRestFallsAsleep) {
   const int id = world_.addItem(box(), at(0.7, -0.1, 0.8));
   world_.step(5 * 240);
