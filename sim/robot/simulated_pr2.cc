@@ -57,9 +57,7 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
   // there from the scenario's tuck once the pile is built swept the folded forearm
   // through the near edge of the pile (paper_b seed 103), so the arm is put there
   // directly, as if it had moved before the items were placed.
-  std::map<std::string, double> q_start;
-  for (int i = 0; i < n; ++i) q_start[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_retract_[i];
-  scene_.world().robot()->resetJoints(q_start);
+  scene_.world().robot()->resetJoints(armJointMap(q_retract_));
   q_cmd_ = q_retract_;
   scene_.world().step(static_cast<int>(std::ceil(config_.settle_time_s / scene_.world().physics().time_step)));
 }
@@ -101,9 +99,7 @@ bool SimulatedPr2::canMoveKinematically() const {
 }
 
 void SimulatedPr2::moveKinematically() {
-  std::map<std::string, double> q;
-  for (int i = 0; i < arm_->dof(); ++i) q[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
-  scene_.world().robot()->resetJoints(q);
+  scene_.world().robot()->resetJoints(armJointMap(q_cmd_));
   skipSteps(1);
   arm_at_command_ = true;
 }
@@ -151,11 +147,15 @@ std::string SimulatedPr2::moveJoints(const Eigen::VectorXd& q_target) {
   return {};
 }
 
+std::map<std::string, double> SimulatedPr2::armJointMap(const Eigen::VectorXd& q) const {
+  std::map<std::string, double> named;
+  for (int i = 0; i < arm_->dof(); ++i) named[arm_->jointNames()[static_cast<std::size_t>(i)]] = q[i];
+  return named;
+}
+
 void SimulatedPr2::commandArm(const Eigen::VectorXd& q) {
   q_cmd_ = q;
-  std::map<std::string, double> targets;
-  for (int i = 0; i < arm_->dof(); ++i) targets[arm_->jointNames()[static_cast<std::size_t>(i)]] = q_cmd_[i];
-  scene_.world().robot()->setJointTargets(targets);
+  scene_.world().robot()->setJointTargets(armJointMap(q_cmd_));
 }
 
 bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Guard guard) {

@@ -5,6 +5,7 @@
 // accrues on the robot clock (simulated seconds). Nothing here reports ground
 // truth; the oracle (sim/world/oracle.h) does that for metrics and tests.
 
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -71,6 +72,8 @@ class SimulatedPr2 : public RobotInterface {
   std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, Guard guard = Guard::kNone);
   static constexpr const char* kContact = "contact";
   Eigen::VectorXd measuredArmJoints() const;
+  /// Arm joint values (chain order) keyed by joint name, as RobotMultibody takes them.
+  std::map<std::string, double> armJointMap(const Eigen::VectorXd& q) const;
   /// Sets the commanded arm joints and the motor targets.
   void commandArm(const Eigen::VectorXd& q);
   /// Steps `steps` physics steps moving the command linearly to q_target; a guarded

@@ -287,8 +287,8 @@ TEST(SimulatedPr2, KinematicFreeMovesEndWhereSimulatedOnesDo) {
 TEST(SimulatedPr2, AnItemInMotionIsSimulatedWhileTheArmMovesFarAway) {
   auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
   SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
-  Eigen::VectorXd q_side = robot.kinematics().jointNames().size() == 7 ? Eigen::VectorXd::Zero(7) : Eigen::VectorXd();
-  ASSERT_EQ(q_side.size(), 7);
+  ASSERT_EQ(robot.kinematics().dof(), 7);
+  Eigen::VectorXd q_side(7);
   q_side << -1.2, -0.2, -1.5, -1.6, 0.0, -1.0, 0.0;  // the retract pose, 0.4 rad closer to the table
   Eigen::Isometry3d X_BM = scene->world().item(1).X_BM;
   X_BM.translation() += Eigen::Vector3d(0, 0.05, 0.5);  // released from rest half a metre up
