@@ -2,7 +2,12 @@
 // PR2, and generating + settling a 12-item pile.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "common/paths.h"
+#include "sim/robot/arm_kinematics.h"
+#include "sim/robot/robot_model.h"
 #include "sim/world/scene.h"
 
 namespace singulate::sim {
@@ -48,6 +53,77 @@ void BM_GenerateAndSettlePile12(benchmark::State& state) {
   state.SetLabel("paper_a, new seed each iteration");
 }
 BENCHMARK(BM_GenerateAndSettlePile12)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// The PR2's right arm chain, as SimulatedPr2 solves it. Poses are in torso_lift_link, whose
+// axes are the base frame's; the torso link is ~0.8 m above the floor, the table top ~0.75 m.
+const ArmKinematics& pr2Arm() {
+  static const RobotModel model = RobotModel::fromFile(dataPath("assets/pr2/pr2.urdf"));
+  static const ArmKinematics arm(model, kPr2ArmBaseLink, kPr2ToolLink);
+  return arm;
+}
+
+Eigen::Isometry3d topDownInTorso(const Eigen::Vector3d& p_T, double closing_yaw_rad) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = topDownToolRotation(closing_yaw_rad);
+  X.translation() = p_T;
+  return X;
+}
+
+// One Cartesian waypoint of a move: the pose ~4 mm on from the last solution, warm-started from
+// it, along a line from a start configuration, as SimulatedPr2::moveLinear solves them.
+// Arg 0: a 20 cm line over the middle of the pile region.
+// Arg 1: a 36 cm move recorded in a paper_b episode, along which the shoulder lift sits on its
+// lower limit (-0.52 rad); a quarter of that episode's waypoints were at this limit.
+void BM_IkWaypoint4mm(benchmark::State& state) {
+  const ArmKinematics& arm = pr2Arm();
+  Eigen::VectorXd q(arm.dof());
+  Eigen::Isometry3d X_start = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d p_end;
+  if (state.range(0) == 0) {
+    X_start = topDownInTorso({0.55, -0.15, 0.05}, 0.3);
+    p_end = X_start.translation() + 0.2 * Eigen::Vector3d(1, 0.5, -0.3).normalized();
+    const IkResult first = arm.inverse(X_start, Eigen::VectorXd::Zero(arm.dof()));
+    if (!first.ok) {
+      state.SkipWithError(("start pose: " + first.reason).c_str());
+      return;
+    }
+    q = first.q;
+  } else {
+    X_start.matrix().topRows<3>() << 0.000116, 0.128187, -0.991750, 0.716767,  //
+        0.000027, -0.991750, -0.128187, -0.097235,                            //
+        -1.000000, -0.000012, -0.000118, -0.040805;
+    p_end = {0.500469, -0.383261, -0.040805};
+    q << -0.130111, -0.522371, -2.336285, -0.936616, -0.689649, -1.381458, 0.374146;
+  }
+  const Eigen::Vector3d p_start = X_start.translation();
+  const Eigen::VectorXd q_start = q;
+  const int n = static_cast<int>(std::ceil((p_end - p_start).norm() / 0.004));
+  int k = 0, failed = 0, at_limit = 0;
+  for (auto _ : state) {
+    const int step = k++ % n;  // the move again and again, from its start configuration
+    if (step == 0) q = q_start;
+    const double a = static_cast<double>(step + 1) / n;
+    Eigen::Isometry3d X = X_start;
+    X.translation() = (1 - a) * p_start + a * p_end;
+    const IkResult ik = arm.inverse(X, q);
+    if (ik.ok) q = ik.q; else ++failed;
+    at_limit += std::abs(q[1] - arm.lowerLimits()[1]) < 1e-6;
+  }
+  state.SetLabel(std::to_string(failed) + " failed, " + std::to_string(100 * at_limit / std::max(1, k)) +
+                 " % with the shoulder lift on its limit");
+}
+BENCHMARK(BM_IkWaypoint4mm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// A pose beyond the top-down reach: every seed runs until the solver gives up. The planners'
+// reach checks pay this for each push or grasp they reject.
+void BM_IkUnreachable(benchmark::State& state) {
+  const ArmKinematics& arm = pr2Arm();
+  const Eigen::VectorXd seed = Eigen::VectorXd::Zero(arm.dof());
+  int solved = 0;
+  for (auto _ : state) solved += arm.inverse(topDownInTorso(Eigen::Vector3d(0.95, -0.15, -0.03), 0.3), seed).ok;
+  state.SetLabel(std::to_string(solved) + " solved (expected 0)");
+}
+BENCHMARK(BM_IkUnreachable)->Unit(benchmark::kMillisecond)->Repetitions(3)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace singulate::sim

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 
 #include "common/error.h"
 
@@ -37,8 +39,83 @@ struct ArmKinematics::Impl {
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
   std::unique_ptr<KDL::ChainIkSolverVel_pinv> ik_vel;
-  std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> ik;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jacobian;
+  std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> nr_jl;  ///< the fallback (see inverse)
+  KDL::JntArray q_min, q_max;
+  std::vector<bool> continuous;  ///< per joint: no limits; its range is one turn either side of 0
+
+  /// Newton-Raphson to `target` from q (in place) within the joint limits; true when it converged.
+  /// Adds the iterations it took to `iterations`.
+  bool solve(const KDL::Frame& target, KDL::JntArray& q, int& iterations) const;
 };
+
+namespace {
+// A converging solve takes at most ~35 iterations (≤ 10 for 99.9 % of an episode's solves); an
+// unreachable pose runs to the limit for every seed, so the limit is what a rejection costs.
+constexpr int kMaxIterations = 100;
+constexpr int kNrJlMaxIterations = 500;  // the fallback's, as before
+constexpr double kTwistTolerance = 1e-6;      // per twist component, m and rad (as before, NR_JL's)
+constexpr double kSingularValueFloor = 1e-5;  // as KDL's ChainIkSolverVel_pinv
+
+Eigen::Matrix<double, 6, 1> toEigen(const KDL::Twist& t) {
+  Eigen::Matrix<double, 6, 1> v;
+  v << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
+  return v;
+}
+}  // namespace
+
+// KDL's ChainIkSolverPos_NR_JL with two changes; away from the limits the iteration is NR_JL's.
+// 1. NR_JL takes the full pseudo-inverse step, then clamps joints to their limits. Against a
+//    limit the part of the step it clamped away is never made up, and it converges linearly:
+//    0.4-3 ms per 4 mm waypoint instead of ~30 µs, for a quarter of a paper_b episode's
+//    waypoints (the shoulder lift on its lower limit near the robot's side of the pile). Here a
+//    joint on a limit that the step pushes further out is held, and the step is solved again for
+//    the others, so the redundant arm still closes the whole pose error.
+// 2. A continuous joint that passes its ±2 pi range turns back by one turn instead of sticking
+//    there: that range is ours (so the limited solver can handle the joint), not the robot's.
+bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, int& iterations) const {
+  const unsigned n = q.rows();
+  KDL::Frame X;
+  KDL::JntArray dq(n);
+  KDL::Jacobian J(n);
+  std::vector<bool> held(n);
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration, ++iterations) {
+    fk->JntToCart(q, X);
+    const KDL::Twist error = KDL::diff(X, target);
+    if (KDL::Equal(error, KDL::Twist::Zero(), kTwistTolerance)) return true;
+    ik_vel->CartToJnt(q, error, dq);
+    bool any_held = false;
+    for (unsigned j = 0; j < n; ++j) {
+      held[j] = !continuous[j] && ((q(j) <= q_min(j) && dq(j) < 0) || (q(j) >= q_max(j) && dq(j) > 0));
+      any_held = any_held || held[j];
+    }
+    if (any_held) {
+      jacobian->JntToJac(q, J);
+      Eigen::Matrix<double, 6, Eigen::Dynamic> J_free = J.data;
+      for (unsigned j = 0; j < n; ++j) {
+        if (held[j]) J_free.col(j).setZero();
+      }
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J_free, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      Eigen::VectorXd sigma_inv = svd.singularValues();
+      for (Eigen::Index i = 0; i < sigma_inv.size(); ++i) {
+        sigma_inv[i] = sigma_inv[i] < kSingularValueFloor ? 0.0 : 1.0 / sigma_inv[i];
+      }
+      dq.data = svd.matrixV() * sigma_inv.asDiagonal() * svd.matrixU().transpose() * toEigen(error);
+      for (unsigned j = 0; j < n; ++j) {
+        if (held[j]) dq(j) = 0.0;  // a zero column has a zero step already; this states it
+      }
+    }
+    KDL::Add(q, dq, q);
+    for (unsigned j = 0; j < n; ++j) {
+      if (!continuous[j]) {
+        q(j) = std::clamp(q(j), q_min(j), q_max(j));
+      } else if (q(j) > q_max(j) || q(j) < q_min(j)) {
+        q(j) = std::remainder(q(j), 2 * M_PI);  // a step from a far seed can be several turns
+      }
+    }
+  }
+  return false;
+}
 
 ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_link, const std::string& tip_link)
     : impl_(std::make_unique<Impl>()) {
@@ -76,15 +153,18 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
   }
   lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
   upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
-  KDL::JntArray q_min(lower.size()), q_max(upper.size());
+  impl_->q_min.resize(static_cast<unsigned>(lower.size()));
+  impl_->q_max.resize(static_cast<unsigned>(upper.size()));
   for (std::size_t i = 0; i < lower.size(); ++i) {
-    q_min(i) = lower[i];
-    q_max(i) = upper[i];
+    impl_->q_min(static_cast<unsigned>(i)) = lower[i];
+    impl_->q_max(static_cast<unsigned>(i)) = upper[i];
   }
+  impl_->continuous = continuous_;
   impl_->fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(impl_->chain);
   impl_->ik_vel = std::make_unique<KDL::ChainIkSolverVel_pinv>(impl_->chain);
-  impl_->ik = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(impl_->chain, q_min, q_max, *impl_->fk, *impl_->ik_vel,
-                                                            500, 1e-6);
+  impl_->jacobian = std::make_unique<KDL::ChainJntToJacSolver>(impl_->chain);
+  impl_->nr_jl = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(impl_->chain, impl_->q_min, impl_->q_max, *impl_->fk,
+                                                               *impl_->ik_vel, kNrJlMaxIterations, kTwistTolerance);
 }
 
 ArmKinematics::~ArmKinematics() = default;
@@ -135,10 +215,24 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen
   seeds.push_back(lower_ + 0.25 * (upper_ - lower_));
   seeds.push_back(lower_ + 0.75 * (upper_ - lower_));
   double best_error = std::numeric_limits<double>::infinity();
+  // From each seed, our solver first; where it fails, KDL's NR_JL from the same seed. Holding a
+  // joint on its limit can trap a solve from a far seed that NR_JL's clamping escapes (53 against
+  // 19 misses on a 3500-pose grid from a zero seed), so every pose NR_JL reached is still reached.
+  std::vector<std::pair<const Eigen::VectorXd*, bool>> attempts;
   for (const Eigen::VectorXd& seed : seeds) {
-    KDL::JntArray q_in(static_cast<unsigned>(dof())), q_out(static_cast<unsigned>(dof()));
-    for (int i = 0; i < dof(); ++i) q_in(static_cast<unsigned>(i)) = seed[i];
-    impl_->ik->CartToJnt(q_in, target, q_out);
+    attempts.emplace_back(&seed, false);
+    attempts.emplace_back(&seed, true);
+  }
+  for (const auto& [seed, nr_jl] : attempts) {
+    KDL::JntArray q_out(static_cast<unsigned>(dof()));
+    for (int i = 0; i < dof(); ++i) q_out(static_cast<unsigned>(i)) = (*seed)[i];
+    if (nr_jl) {
+      const KDL::JntArray q_in = q_out;
+      impl_->nr_jl->CartToJnt(q_in, target, q_out);
+      ++result.fallbacks;
+    } else {
+      impl_->solve(target, q_out, result.iterations);
+    }
     Eigen::VectorXd q(dof());
     for (int i = 0; i < dof(); ++i) q[i] = q_out(static_cast<unsigned>(i));
     const Eigen::Isometry3d X = forward(q);

@@ -29,6 +29,8 @@ struct IkResult {
   Eigen::VectorXd q;             ///< joint positions (chain order), valid when ok
   double position_error_m = 0.0;
   double rotation_error_rad = 0.0;
+  int iterations = 0;            ///< Newton iterations of our solver, over every seed tried
+  int fallbacks = 0;             ///< seeds where our solver failed and KDL's NR_JL was run
 };
 
 class ArmKinematics {
@@ -47,7 +49,8 @@ class ArmKinematics {
   Eigen::Isometry3d forward(const Eigen::VectorXd& q) const;
   /// Joint positions within limits that put the tip at X_base_tip (1 mm, 0.01 rad),
   /// starting from q_seed, then from a few fixed alternative seeds. Never throws
-  /// for an unreachable pose: the result says so.
+  /// for an unreachable pose: the result says so. Newton-Raphson on KDL's kinematics,
+  /// holding joints that sit on a limit (see Impl::solve), and KDL's NR_JL where that fails.
   IkResult inverse(const Eigen::Isometry3d& X_base_tip, const Eigen::VectorXd& q_seed) const;
 
  private:

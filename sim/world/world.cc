@@ -23,30 +23,70 @@ constexpr double kCollisionMargin = 0.001;
 constexpr double kItemLinearDamping = 0.05;   // fraction of velocity lost per second
 constexpr double kItemAngularDamping = 0.2;
 
+// How far an item's broadphase box reaches beyond its hull and collision margin. Bullet caches a
+// hull's box with the margin of the moment, and ours were cached with its 4 cm default: every
+// item's box was 8 cm too wide, items near the arm joined its always-awake island, and a physics
+// step cost ~35 % more (BENCHMARKS.md, "Item boxes and IK"). Padded by the contact-breaking
+// threshold alone (2-3 mm), the single_item golden's grasp slipped out of the fingers in transfer;
+// 5 mm and 1 cm keep it, with the same cost per step as the threshold.
+constexpr double kAabbPadding = 0.005;
+
+// An item's collision shape whose contact-breaking threshold is fixed when it is built. Bullet
+// scales that threshold (how far apart two shapes may be and still make or keep a contact) with
+// the bounding sphere of the shape's cached box, so tightening the box halved it and grasped items
+// slipped (4 item types fell below 18 of 20 lifts). The threshold is what the grasp tuning rests
+// on and the box is only for the broadphase: each item keeps the threshold of its old 4 cm box.
+template <class Shape>
+class ItemShape final : public Shape {
+ public:
+  btScalar getContactBreakingThreshold(btScalar factor) const override { return angular_motion_disc_ * factor; }
+  /// Fixes the threshold at what the cached box gives now, before the box is tightened.
+  void keepContactBreakingThreshold() { angular_motion_disc_ = Shape::getAngularMotionDisc(); }
+
+ private:
+  btScalar angular_motion_disc_ = 0;
+};
+
+// Recomputes a hull's cached box, `padding` beyond its collision margin.
+void padLocalAabb(btConvexHullShape& hull, btScalar padding) {
+  const btScalar margin = hull.getMargin();
+  hull.setMargin(margin + padding);
+  hull.recalcLocalAabb();
+  hull.setMargin(margin);
+}
+
+// Adds the points of `parts` to `hull` and sets our margin. The cached AABB is computed before
+// the margin is set, so it has Bullet's default 4 cm margin: the old, loose box.
+void buildHull(btConvexHullShape& hull, const std::vector<const TriMesh*>& parts) {
+  for (const TriMesh* part : parts)
+    for (const auto& p : part->positions) hull.addPoint(btVector3(p.x(), p.y(), p.z()), false);
+  hull.recalcLocalAabb();
+  hull.optimizeConvexHull();
+  hull.setMargin(kCollisionMargin);
+}
+
+// The collision shape of an item: one convex hull, or a compound of one hull per part, with a
+// box kAabbPadding beyond the hull and the contact-breaking threshold of the old 4 cm box.
 std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type) {
-  auto hullOf = [](const std::vector<const TriMesh*>& parts) {
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const TriMesh* part : parts)
-      for (const auto& p : part->positions) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
-    // The cached local AABB keeps the margin it was computed with: Bullet's default 4 cm, so
-    // every item's broadphase box is 4 cm a side too large. Known and kept for now: with the
-    // AABB recomputed after setMargin (tight boxes, 30% fewer broadphase pairs, 3x fewer contact
-    // manifolds, ~28% less physics time per simulated second) the relative contact-breaking
-    // thresholds halve with the bounding sphere and grasps slip (4 item types fall below 18 of
-    // 20 lifts in SimulatedPr2.GraspLiftsAndCounts...); see BENCHMARKS.md, "Physics step".
-    hull->recalcLocalAabb();
-    hull->optimizeConvexHull();
-    hull->setMargin(kCollisionMargin);
-    return hull;
-  };
   if (type.collision == ItemType::Collision::kConvexHull || type.parts.size() == 1) {
     std::vector<const TriMesh*> all;
     for (const auto& p : type.parts) all.push_back(&p);
-    return hullOf(all);
+    auto hull = std::make_unique<ItemShape<btConvexHullShape>>();
+    buildHull(*hull, all);
+    hull->keepContactBreakingThreshold();
+    padLocalAabb(*hull, kAabbPadding);
+    return hull;
   }
-  auto compound = std::make_unique<btCompoundShape>();
+  auto compound = std::make_unique<ItemShape<btCompoundShape>>();
   for (const auto& part : type.parts) {
-    compound->addChildShape(btTransform::getIdentity(), hullOf({&part}).release());
+    auto hull = std::make_unique<btConvexHullShape>();
+    buildHull(*hull, {&part});
+    compound->addChildShape(btTransform::getIdentity(), hull.release());
+  }
+  compound->keepContactBreakingThreshold();
+  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    padLocalAabb(*static_cast<btConvexHullShape*>(compound->getChildShape(i)), kAabbPadding);
+    compound->updateChildTransform(i, btTransform::getIdentity());  // refits the child's box in the tree
   }
   return compound;
 }
@@ -73,7 +113,7 @@ struct World::Impl {
     const ItemType* type;
     btCollisionShape* shape;
     std::unique_ptr<btRigidBody> body;
-    Eigen::AlignedBox3d box_M;  ///< the mesh's tight bounding box in its own frame (Bullet's is 4 cm larger)
+    Eigen::AlignedBox3d box_M;  ///< the mesh's tight bounding box in its own frame
   };
   std::vector<Item> items;
 
@@ -306,11 +346,15 @@ void World::checkForBlowUp() const {
       throw SimulationError(fmt::format("t={:.4f} s: {} left the workcell at ({:.2f}, {:.2f}, {:.2f})", t, who, p.x(),
                                         p.y(), p.z()));
     }
-    // Inside the table's footprint (shrunk by the item's size) but below its top: it went through.
+    // Inside the table's footprint (shrunk by the item's size) and in its top: it is going
+    // through. Only in the top: an item pushed off the near edge can slide on under the table,
+    // between it and the robot's base, and is lost, not a blow-up (paper_b index 4, fixed and
+    // adaptive, after 30 actions). One going through cannot cross the top in one step
+    // (max_linear_speed 5 m/s: 2 cm a step at 240 Hz, the top and item at least 5 cm).
     const Eigen::Vector2d d = (p.head<2>() - table_.centre).cwiseAbs();
     const Eigen::Vector2d inner = 0.5 * table_.size - Eigen::Vector2d::Constant(item.type->bounding_radius);
     if ((d.array() < inner.array()).all() && p.z() < table_.height - 0.002 &&
-        p.z() > table_.height - table_.thickness - 0.5) {
+        p.z() > table_.height - table_.thickness - item.type->bounding_radius) {
       throw SimulationError(fmt::format("t={:.4f} s: {} is inside or under the table at z={:.3f} (top {:.3f})", t, who,
                                         p.z(), table_.height));
     }

@@ -85,7 +85,7 @@ class World {
   /// True when the bounding boxes of the robot's `links` (all links when empty) are more than
   /// `clearance` metres from every item's box and from the table: an arm move from here cannot
   /// touch anything before it has travelled `clearance`. Items' boxes are their meshes' tight
-  /// boxes (not Bullet's broadphase boxes, which are 4 cm larger; see makeItemShape).
+  /// boxes, without the collision margin or the broadphase's contact-threshold padding.
   bool linksClear(const std::set<std::string>& links, double clearance) const;
 
   RobotMultibody* robot() { return robot_.get(); }

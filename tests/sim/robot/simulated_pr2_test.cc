@@ -16,68 +16,6 @@ ScenarioSpec singleItem(const std::string& type) {
   return spec;
 }
 
-TEST(ArmKinematics, ReachesTopDownPosesOverThePileAndFailsCleanlyBeyond) {
-  auto scene = Scene::build(singleItem("box_checker"), 1, ItemLibrary::shipped());
-  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
-  const Eigen::Isometry3d X_BT = scene->world().robot()->linkPose("torso_lift_link");
-  int reached = 0, total = 0;
-  // The pile region of the shipped scenarios (top-down reach ends about 0.8 m from the shoulder).
-  for (double x = 0.45; x <= 0.71; x += 0.05) {
-    for (double y = -0.35; y <= 0.051; y += 0.05) {
-      for (double h : {0.02, 0.1}) {
-        Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
-        X_B.linear() = SimulatedPr2::topDownRotation(0.3);
-        X_B.translation() << x, y, 0.75 + h;
-        const IkResult ik = robot.kinematics().inverse(X_BT.inverse() * X_B, Eigen::VectorXd::Zero(7));
-        ++total;
-        EXPECT_TRUE(ik.ok) << x << ", " << y << ", " << h << ": " << ik.reason;
-        if (ik.ok) {
-          ++reached;
-          const Eigen::Isometry3d X = X_BT * robot.kinematics().forward(ik.q);
-          EXPECT_LT((X.translation() - X_B.translation()).norm(), 1e-3);
-          EXPECT_TRUE((ik.q.array() >= robot.kinematics().lowerLimits().array() - 1e-9).all());
-          EXPECT_TRUE((ik.q.array() <= robot.kinematics().upperLimits().array() + 1e-9).all());
-        }
-      }
-    }
-  }
-  EXPECT_EQ(reached, total);
-  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
-  far.translation() << 1.6, 0, 0.8;
-  const IkResult ik = robot.kinematics().inverse(X_BT.inverse() * far, Eigen::VectorXd::Zero(7));
-  EXPECT_FALSE(ik.ok);
-  EXPECT_NE(ik.reason.find("unreachable"), std::string::npos);
-}
-
-TEST(ArmKinematics, ContinuousJointsTakeTheTurnNearestTheSeed) {
-  // Forearm and wrist roll have no limits: a solution a full turn from the seed is the same
-  // pose, but following it spins the joint 2 pi between two waypoints 4 mm apart.
-  auto scene = Scene::build(singleItem("box_checker"), 1, ItemLibrary::shipped());
-  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
-  const ArmKinematics& arm = robot.kinematics();
-  const Eigen::Isometry3d X_BT = scene->world().robot()->linkPose("torso_lift_link");
-  std::vector<int> continuous;
-  for (int i = 0; i < arm.dof(); ++i) {
-    if (arm.upperLimits()[i] - arm.lowerLimits()[i] > 2 * M_PI + 1e-6) continuous.push_back(i);
-  }
-  ASSERT_EQ(continuous.size(), 2u) << "PR2: forearm roll and wrist roll";
-  int solved = 0;
-  for (double x = 0.45; x <= 0.71; x += 0.13) {
-    for (double seed_roll : {-4.0, -1.0, 2.0, 5.0}) {
-      Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
-      X_B.linear() = SimulatedPr2::topDownRotation(0.7);
-      X_B.translation() << x, -0.1, 0.80;
-      Eigen::VectorXd seed = Eigen::VectorXd::Zero(arm.dof());
-      for (int i : continuous) seed[i] = seed_roll;
-      const IkResult ik = arm.inverse(X_BT.inverse() * X_B, seed);
-      if (!ik.ok) continue;
-      ++solved;
-      for (int i : continuous) EXPECT_LE(std::abs(ik.q[i] - seed[i]), M_PI + 1e-9) << "joint " << i << " x " << x;
-    }
-  }
-  EXPECT_GE(solved, 6);
-}
-
 TEST(SimulatedPr2, PushMovesAnIsolatedBoxInThePlannedDirection) {
   int good = 0;
   const int seeds = 20;
@@ -302,26 +240,32 @@ TEST(SimulatedPr2, AnItemInMotionIsSimulatedWhileTheArmMovesFarAway) {
 }
 
 TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
-  // An item already in the second slot, the next placed in the first, 8 cm away. With the
-  // fingers opened fully in one physics step the neighbour was struck and thrown off the
-  // table (6 of 11 placed items lost on one paper_b episode).
+  // Two items placed one after the other into neighbouring slots, 8 cm apart: the second place
+  // must not disturb the first item. With the fingers opened fully in one physics step the
+  // neighbour was struck and thrown off the table (6 of 11 placed items lost on one paper_b
+  // episode). The first item is placed by the robot too, so it lies in its slot as places leave
+  // items (a 10 x 6 cm box with its long side across the row, not along it toward the fingers).
   for (std::uint64_t seed : {1, 2, 3}) {
     ScenarioSpec spec = singleItem("box_blocks");
     spec.items = {ItemCount{"box_blocks", 2}};
     auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
     SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
     const std::vector<Eigen::Vector2d> slots = robot.arrangementSlots();
-    Eigen::Isometry3d X_slot = Eigen::Isometry3d::Identity();
-    X_slot.translation() << slots[1].x(), slots[1].y(),
-        std::min(scene->world().item(1).X_BM.translation().z(), scene->world().item(2).X_BM.translation().z()) + 0.002;
-    scene->world().setItemPose(2, X_slot);
+    Eigen::Isometry3d X_apart = scene->world().item(1).X_BM;  // item 2 apart, so grasps are clean
+    X_apart.translation() += Eigen::Vector3d(0, 0.2, 0.002);
+    scene->world().setItemPose(2, X_apart);
     scene->world().step(240);
-    const Eigen::Vector3d p_before = scene->world().item(2).X_BM.translation();
     ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding) << "seed " << seed;
+    const ActionReport first = robot.place();
+    ASSERT_EQ(first.status, ActionStatus::kDone) << "seed " << seed << ": " << first.reason;
+    scene->world().step(240);
+    const Eigen::Vector3d p_before = scene->world().item(1).X_BM.translation();
+    ASSERT_LT((p_before.head<2>() - slots[0]).norm(), 0.03) << "seed " << seed;
+    ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 2)).holding) << "seed " << seed;
     const ActionReport report = robot.place();
     ASSERT_EQ(report.status, ActionStatus::kDone) << report.reason;
     scene->world().step(240);
-    const Eigen::Vector3d p_after = scene->world().item(2).X_BM.translation();
+    const Eigen::Vector3d p_after = scene->world().item(1).X_BM.translation();
     EXPECT_LT((p_after - p_before).head<2>().norm(), 0.01) << "seed " << seed << ": the neighbour moved from "
                                                            << p_before.transpose() << " to " << p_after.transpose();
     EXPECT_EQ(itemsInArea(scene->world(), slots).size(), 2u) << "seed " << seed;

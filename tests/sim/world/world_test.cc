@@ -1,8 +1,15 @@
 #include "sim/world/world.h"
 
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <memory>
+#include <vector>
 
 #include "common/error.h"
 
@@ -21,6 +28,58 @@ class WorldTest : public ::testing::Test {
   const ItemType& box() { return ItemLibrary::shipped().get("box_checker"); }
   World world_;
 };
+
+// A hull of the mesh points as our items' shapes were first built: its box cached with Bullet's
+// default 4 cm margin, then a 1 mm margin set.
+std::unique_ptr<btConvexHullShape> looseHull(const TriMesh& part) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (const auto& p : part.positions) hull->addPoint(btVector3(p.x(), p.y(), p.z()), false);
+  hull->recalcLocalAabb();
+  hull->optimizeConvexHull();
+  hull->setMargin(0.001);
+  return hull;
+}
+
+TEST(WorldItemShape, TheBoxIsTightAndTheContactThresholdIsTheLooseBoxs) {
+  // One convex hull (box_checker) and a compound of one hull per part (toy_l).
+  for (const char* name : {"box_checker", "toy_l"}) {
+    SCOPED_TRACE(name);
+    World world(PhysicsConfig{}, TableSpec{});
+    const ItemType& type = ItemLibrary::shipped().get(name);
+    world.addItem(type, at(0.7, -0.1, 0.85));
+    const btCollisionShape* shape = nullptr;
+    const btCollisionObjectArray& objects = world.bullet()->getCollisionObjectArray();
+    for (int i = 0; i < objects.size(); ++i) {
+      const btRigidBody* body = btRigidBody::upcast(objects[i]);
+      if (body != nullptr && body->getInvMass() > 0) shape = body->getCollisionShape();
+    }
+    ASSERT_NE(shape, nullptr);
+    btVector3 lo, hi;
+    shape->getAabb(btTransform::getIdentity(), lo, hi);
+    for (int axis = 0; axis < 3; ++axis) {
+      // The mesh's box, plus the 1 mm margin twice and the 5 mm padding, each side; the box
+      // cached with the 4 cm margin was 41 mm a side wider than the mesh.
+      EXPECT_GE(hi[axis] - lo[axis], type.extents[axis]);
+      EXPECT_LE(hi[axis] - lo[axis], type.extents[axis] + 2 * 0.007 + 1e-9) << "axis " << axis;
+    }
+    // The contact-breaking threshold of the same shape with its loose, 4 cm-margin box.
+    double loose_threshold = 0;
+    if (type.parts.size() == 1 || type.collision == ItemType::Collision::kConvexHull) {
+      ASSERT_EQ(type.parts.size(), 1u);
+      loose_threshold = looseHull(type.parts[0])->getContactBreakingThreshold(gContactBreakingThreshold);
+    } else {
+      btCompoundShape compound;
+      std::vector<std::unique_ptr<btConvexHullShape>> parts;
+      for (const TriMesh& part : type.parts) {
+        parts.push_back(looseHull(part));
+        compound.addChildShape(btTransform::getIdentity(), parts.back().get());
+      }
+      loose_threshold = compound.getContactBreakingThreshold(gContactBreakingThreshold);
+    }
+    EXPECT_GT(loose_threshold, 0.002);
+    EXPECT_NEAR(shape->getContactBreakingThreshold(gContactBreakingThreshold), loose_threshold, 1e-12);
+  }
+}
 
 TEST_F(WorldTest, AnItemFallsOntoTheTableAndRests) {
   const int id = world_.addItem(box(), at(0.7, -0.1, 0.85));
@@ -53,6 +112,13 @@ TEST_F(WorldTest, BlowUpFiresOnAnItemPushedThroughTheTable) {
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("table"), std::string::npos);
   }
+}
+
+TEST_F(WorldTest, AnItemUnderTheTableIsNotABlowUp) {
+  // Pushed off the near edge, an item can slide on under the table top: lost, not through it.
+  const int id = world_.addItem(box(), at(0.7, -0.1, world_.tableTop() - 0.3));
+  EXPECT_NO_THROW(world_.step(24));
+  EXPECT_LT(world_.item(id).X_BM.translation().z(), world_.tableTop() - 0.3);
 }
 
 TEST_F(WorldTest, BlowUpFiresOnARunawaySpeed) {
