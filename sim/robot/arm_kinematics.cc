@@ -64,15 +64,15 @@ Eigen::Matrix<double, 6, 1> toEigen(const KDL::Twist& t) {
 }
 }  // namespace
 
-// KDL's ChainIkSolverPos_NR_JL with two changes; away from the limits the iteration is NR_JL's.
+// KDL's ChainIkSolverPos_NR_JL with two changes; away from the limits each iteration is NR_JL's.
 // 1. NR_JL takes the full pseudo-inverse step, then clamps joints to their limits. Against a
 //    limit the part of the step it clamped away is never made up, and it converges linearly:
 //    0.4-3 ms per 4 mm waypoint instead of ~30 µs, for a quarter of a paper_b episode's
 //    waypoints (the shoulder lift on its lower limit near the robot's side of the pile). Here a
 //    joint on a limit that the step pushes further out is held, and the step is solved again for
 //    the others, so the redundant arm still closes the whole pose error.
-// 2. A continuous joint that passes its ±2 pi range turns back by one turn instead of sticking
-//    there: that range is ours (so the limited solver can handle the joint), not the robot's.
+// 2. A continuous joint that leaves its ±2 pi range wraps back into (-pi, pi] instead of sticking
+//    at the end: that range is ours (so NR_JL can handle the joint), not the robot's.
 bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, int& iterations) const {
   const unsigned n = q.rows();
   KDL::Frame X;
