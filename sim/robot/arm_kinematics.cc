@@ -102,7 +102,7 @@ bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, int&
       }
       dq.data = svd.matrixV() * sigma_inv.asDiagonal() * svd.matrixU().transpose() * toEigen(error);
       for (unsigned j = 0; j < n; ++j) {
-        if (held[j]) dq(j) = 0.0;  // a zero column has a zero step already; this states it
+        if (held[j]) dq(j) = 0.0;  // exactly: the next iteration's test needs it on the limit
       }
     }
     KDL::Add(q, dq, q);
@@ -218,45 +218,42 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen
   // From each seed, our solver first; where it fails, KDL's NR_JL from the same seed. Holding a
   // joint on its limit can trap a solve from a far seed that NR_JL's clamping escapes (53 against
   // 19 misses on a 3500-pose grid from a zero seed), so every pose NR_JL reached is still reached.
-  std::vector<std::pair<const Eigen::VectorXd*, bool>> attempts;
   for (const Eigen::VectorXd& seed : seeds) {
-    attempts.emplace_back(&seed, false);
-    attempts.emplace_back(&seed, true);
-  }
-  for (const auto& [seed, nr_jl] : attempts) {
-    KDL::JntArray q_out(static_cast<unsigned>(dof()));
-    for (int i = 0; i < dof(); ++i) q_out(static_cast<unsigned>(i)) = (*seed)[i];
-    if (nr_jl) {
-      const KDL::JntArray q_in = q_out;
-      impl_->nr_jl->CartToJnt(q_in, target, q_out);
-      ++result.fallbacks;
-    } else {
-      impl_->solve(target, q_out, result.iterations);
-    }
-    Eigen::VectorXd q(dof());
-    for (int i = 0; i < dof(); ++i) q[i] = q_out(static_cast<unsigned>(i));
-    const Eigen::Isometry3d X = forward(q);
-    const double dp = (X.translation() - X_base_tip.translation()).norm();
-    const double dr = Eigen::AngleAxisd(X.linear().transpose() * X_base_tip.linear()).angle();
-    const bool within = ((q.array() >= lower_.array() - 1e-9) && (q.array() <= upper_.array() + 1e-9)).all();
-    if (within && dp < 1e-3 && dr < 1e-2) {
-      // A continuous joint takes the turn nearest the caller's seed: a solution from a fixed
-      // seed a full turn away spun the forearm 2 pi between two 4 mm waypoints (lifts of 4-8 s).
-      for (int i = 0; i < dof(); ++i) {
-        if (!continuous_[static_cast<std::size_t>(i)]) continue;
-        const double nearest = q_seed[i] + std::remainder(q[i] - q_seed[i], 2.0 * M_PI);
-        if (nearest >= lower_[i] && nearest <= upper_[i]) q[i] = nearest;
+    for (const bool nr_jl : {false, true}) {
+      KDL::JntArray q_out(static_cast<unsigned>(dof()));
+      for (int i = 0; i < dof(); ++i) q_out(static_cast<unsigned>(i)) = seed[i];
+      if (nr_jl) {
+        const KDL::JntArray q_in = q_out;
+        impl_->nr_jl->CartToJnt(q_in, target, q_out);
+        ++result.fallbacks;
+      } else {
+        impl_->solve(target, q_out, result.iterations);
       }
-      result.ok = true;
-      result.q = q;
-      result.position_error_m = dp;
-      result.rotation_error_rad = dr;
-      return result;
-    }
-    if (dp + dr < best_error) {
-      best_error = dp + dr;
-      result.position_error_m = dp;
-      result.rotation_error_rad = dr;
+      Eigen::VectorXd q(dof());
+      for (int i = 0; i < dof(); ++i) q[i] = q_out(static_cast<unsigned>(i));
+      const Eigen::Isometry3d X = forward(q);
+      const double dp = (X.translation() - X_base_tip.translation()).norm();
+      const double dr = Eigen::AngleAxisd(X.linear().transpose() * X_base_tip.linear()).angle();
+      const bool within = ((q.array() >= lower_.array() - 1e-9) && (q.array() <= upper_.array() + 1e-9)).all();
+      if (within && dp < 1e-3 && dr < 1e-2) {
+        // A continuous joint takes the turn nearest the caller's seed: a solution from a fixed
+        // seed a full turn away spun the forearm 2 pi between two 4 mm waypoints (lifts of 4-8 s).
+        for (int i = 0; i < dof(); ++i) {
+          if (!continuous_[static_cast<std::size_t>(i)]) continue;
+          const double nearest = q_seed[i] + std::remainder(q[i] - q_seed[i], 2.0 * M_PI);
+          if (nearest >= lower_[i] && nearest <= upper_[i]) q[i] = nearest;
+        }
+        result.ok = true;
+        result.q = q;
+        result.position_error_m = dp;
+        result.rotation_error_rad = dr;
+        return result;
+      }
+      if (dp + dr < best_error) {
+        best_error = dp + dr;
+        result.position_error_m = dp;
+        result.rotation_error_rad = dr;
+      }
     }
   }
   result.reason = fmt::format("unreachable: best solution misses by {:.1f} mm and {:.2f} rad",

@@ -355,7 +355,7 @@ void World::checkForBlowUp() const {
     const Eigen::Vector2d inner = 0.5 * table_.size - Eigen::Vector2d::Constant(item.type->bounding_radius);
     if ((d.array() < inner.array()).all() && p.z() < table_.height - 0.002 &&
         p.z() > table_.height - table_.thickness - item.type->bounding_radius) {
-      throw SimulationError(fmt::format("t={:.4f} s: {} is inside or under the table at z={:.3f} (top {:.3f})", t, who,
+      throw SimulationError(fmt::format("t={:.4f} s: {} is inside the table top at z={:.3f} (top {:.3f})", t, who,
                                         p.z(), table_.height));
     }
   }
