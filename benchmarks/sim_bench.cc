@@ -55,7 +55,7 @@ void BM_GenerateAndSettlePile12(benchmark::State& state) {
 BENCHMARK(BM_GenerateAndSettlePile12)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
 
 // The PR2's right arm chain, as SimulatedPr2 solves it. Poses are in torso_lift_link, whose
-// axes are the base frame's; the torso link is ~0.8 m above the floor, the table top ~0.75 m.
+// axes are the base frame's (the torso only lifts).
 const ArmKinematics& pr2Arm() {
   static const RobotModel model = RobotModel::fromFile(dataPath("assets/pr2/pr2.urdf"));
   static const ArmKinematics arm(model, kPr2ArmBaseLink, kPr2ToolLink);

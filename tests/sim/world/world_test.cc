@@ -44,6 +44,8 @@ TEST(WorldItemShape, TheBoxIsTightAndTheContactThresholdIsTheLooseBoxs) {
   // One convex hull (box_checker) and a compound of one hull per part (toy_l).
   for (const char* name : {"box_checker", "toy_l"}) {
     SCOPED_TRACE(name);
+    ASSERT_EQ(ItemLibrary::shipped().get(name).collision == ItemType::Collision::kConvexHull,
+              ItemLibrary::shipped().get(name).parts.size() == 1);
     World world(PhysicsConfig{}, TableSpec{});
     const ItemType& type = ItemLibrary::shipped().get(name);
     world.addItem(type, at(0.7, -0.1, 0.85));
@@ -64,8 +66,7 @@ TEST(WorldItemShape, TheBoxIsTightAndTheContactThresholdIsTheLooseBoxs) {
     }
     // The contact-breaking threshold of the same shape with its loose, 4 cm-margin box.
     double loose_threshold = 0;
-    if (type.parts.size() == 1 || type.collision == ItemType::Collision::kConvexHull) {
-      ASSERT_EQ(type.parts.size(), 1u);
+    if (type.parts.size() == 1) {
       loose_threshold = looseHull(type.parts[0])->getContactBreakingThreshold(gContactBreakingThreshold);
     } else {
       btCompoundShape compound;
