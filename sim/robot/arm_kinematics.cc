@@ -7,7 +7,6 @@
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 
@@ -40,22 +39,32 @@ struct ArmKinematics::Impl {
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
   std::unique_ptr<KDL::ChainIkSolverVel_pinv> ik_vel;
   std::unique_ptr<KDL::ChainJntToJacSolver> jacobian;
-  std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> nr_jl;  ///< the fallback (see inverse)
   KDL::JntArray q_min, q_max;
   std::vector<bool> continuous;  ///< per joint: no limits; its range is one turn either side of 0
 
+  /// What a step does at a joint limit (see solve).
+  enum class Limits {
+    kHold,   ///< hold a joint the step pushes further out, and re-solve the step for the others
+    kClamp,  ///< KDL's ChainIkSolverPos_NR_JL: take the whole step, then clamp to the limits
+  };
   /// Newton-Raphson to `target` from q (in place) within the joint limits; true when it converged.
   /// Adds the iterations it took to `iterations`.
-  bool solve(const KDL::Frame& target, KDL::JntArray& q, int& iterations) const;
+  bool solve(const KDL::Frame& target, KDL::JntArray& q, Limits limits, int& iterations) const;
 };
 
 namespace {
-// A converging solve takes at most ~35 iterations (≤ 10 for 99.9 % of an episode's solves); an
-// unreachable pose runs to the limit for every seed, so the limit is what a rejection costs.
+// A converging hold-limits solve takes at most ~35 iterations (≤ 10 for 99.9 % of an episode's
+// solves); the clamping one converges linearly against a limit, and took up to ~300.
 constexpr int kMaxIterations = 100;
-constexpr int kNrJlMaxIterations = 500;  // the fallback's, as before
+constexpr int kClampMaxIterations = 500;  // as NR_JL's was
 constexpr double kTwistTolerance = 1e-6;      // per twist component, m and rad (as before, NR_JL's)
 constexpr double kSingularValueFloor = 1e-5;  // as KDL's ChainIkSolverVel_pinv
+// An unreachable pose used to run every solve to its iteration limit: 2400 iterations over four
+// seeds, 28 ms per rejected pose, most of the push planner's reach checks. A solve whose error
+// has not fallen by 1 % in this many iterations has stalled: the slowest converging solves seen
+// still gain a few percent per iteration.
+constexpr int kStallIterations = 20;
+constexpr double kStallGain = 0.99;
 
 Eigen::Matrix<double, 6, 1> toEigen(const KDL::Twist& t) {
   Eigen::Matrix<double, 6, 1> v;
@@ -64,28 +73,40 @@ Eigen::Matrix<double, 6, 1> toEigen(const KDL::Twist& t) {
 }
 }  // namespace
 
-// KDL's ChainIkSolverPos_NR_JL with two changes; away from the limits each iteration is NR_JL's.
-// 1. NR_JL takes the full pseudo-inverse step, then clamps joints to their limits. Against a
-//    limit the part of the step it clamped away is never made up, and it converges linearly:
-//    0.4-3 ms per 4 mm waypoint instead of ~30 µs, for a quarter of a paper_b episode's
-//    waypoints (the shoulder lift on its lower limit near the robot's side of the pile). Here a
-//    joint on a limit that the step pushes further out is held, and the step is solved again for
-//    the others, so the redundant arm still closes the whole pose error.
-// 2. A continuous joint that leaves its ±2 pi range wraps back into (-pi, pi] instead of sticking
-//    at the end: that range is ours (so NR_JL can handle the joint), not the robot's.
-bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, int& iterations) const {
+// Newton-Raphson on KDL's forward kinematics and pseudo-inverse velocity solver, two ways:
+// - Limits::kClamp is KDL's ChainIkSolverPos_NR_JL, operation for operation: the full
+//   pseudo-inverse step, then clamping. Against a limit the part of the step it clamped away is
+//   never made up, and it converges linearly: 0.4-3 ms per 4 mm waypoint instead of ~30 µs, for
+//   a quarter of a paper_b episode's waypoints (the shoulder lift on its lower limit near the
+//   robot's side of the pile).
+// - Limits::kHold holds a joint on a limit that the step pushes further out, and solves the step
+//   again for the others, so the redundant arm still closes the whole pose error. A continuous
+//   joint that leaves its ±2 pi range wraps back into (-pi, pi] instead of sticking at the end:
+//   that range is ours (so the solver can handle the joint), not the robot's.
+// Both stop early once the error has stalled (kStallIterations).
+bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, Limits limits, int& iterations) const {
   const unsigned n = q.rows();
   KDL::Frame X;
   KDL::JntArray dq(n);
   KDL::Jacobian J(n);
   std::vector<bool> held(n);
-  for (int iteration = 0; iteration < kMaxIterations; ++iteration, ++iterations) {
+  double best_error = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  const int max_iterations = limits == Limits::kHold ? kMaxIterations : kClampMaxIterations;
+  for (int iteration = 0; iteration < max_iterations; ++iteration, ++iterations) {
     fk->JntToCart(q, X);
     const KDL::Twist error = KDL::diff(X, target);
     if (KDL::Equal(error, KDL::Twist::Zero(), kTwistTolerance)) return true;
-    ik_vel->CartToJnt(q, error, dq);
+    const double error_norm = toEigen(error).norm();
+    if (error_norm < kStallGain * best_error) {
+      best_error = error_norm;
+      since_best = 0;
+    } else if (++since_best == kStallIterations) {
+      return false;
+    }
+    if (ik_vel->CartToJnt(q, error, dq) < KDL::SolverI::E_NOERROR) return false;  // as NR_JL
     bool any_held = false;
-    for (unsigned j = 0; j < n; ++j) {
+    for (unsigned j = 0; j < n && limits == Limits::kHold; ++j) {
       held[j] = !continuous[j] && ((q(j) <= q_min(j) && dq(j) < 0) || (q(j) >= q_max(j) && dq(j) > 0));
       any_held = any_held || held[j];
     }
@@ -107,7 +128,7 @@ bool ArmKinematics::Impl::solve(const KDL::Frame& target, KDL::JntArray& q, int&
     }
     KDL::Add(q, dq, q);
     for (unsigned j = 0; j < n; ++j) {
-      if (!continuous[j]) {
+      if (limits == Limits::kClamp || !continuous[j]) {
         q(j) = std::clamp(q(j), q_min(j), q_max(j));
       } else if (q(j) > q_max(j) || q(j) < q_min(j)) {
         q(j) = std::remainder(q(j), 2 * M_PI);  // a step from a far seed can be several turns
@@ -163,8 +184,6 @@ ArmKinematics::ArmKinematics(const RobotModel& model, const std::string& base_li
   impl_->fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(impl_->chain);
   impl_->ik_vel = std::make_unique<KDL::ChainIkSolverVel_pinv>(impl_->chain);
   impl_->jacobian = std::make_unique<KDL::ChainJntToJacSolver>(impl_->chain);
-  impl_->nr_jl = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(impl_->chain, impl_->q_min, impl_->q_max, *impl_->fk,
-                                                               *impl_->ik_vel, kNrJlMaxIterations, kTwistTolerance);
 }
 
 ArmKinematics::~ArmKinematics() = default;
@@ -215,20 +234,16 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen
   seeds.push_back(lower_ + 0.25 * (upper_ - lower_));
   seeds.push_back(lower_ + 0.75 * (upper_ - lower_));
   double best_error = std::numeric_limits<double>::infinity();
-  // From each seed, our solver first; where it fails, KDL's NR_JL from the same seed. Holding a
-  // joint on its limit can trap a solve from a far seed that NR_JL's clamping escapes (53 against
-  // 19 misses on a 3500-pose grid from a zero seed), so every pose NR_JL reached is still reached.
+  // From each seed, holding limits first; where that fails, clamping from the same seed. Holding
+  // a joint on its limit can trap a solve from a far seed that clamping escapes (53 against 19
+  // misses on a 3500-pose grid from a zero seed). Replaying the 41,000 calls of an adaptive
+  // paper_b episode, the early stops lose no pose that running to the limits solved.
   for (const Eigen::VectorXd& seed : seeds) {
-    for (const bool nr_jl : {false, true}) {
+    for (const Impl::Limits limits : {Impl::Limits::kHold, Impl::Limits::kClamp}) {
       KDL::JntArray q_out(static_cast<unsigned>(dof()));
       for (int i = 0; i < dof(); ++i) q_out(static_cast<unsigned>(i)) = seed[i];
-      if (nr_jl) {
-        const KDL::JntArray q_in = q_out;
-        impl_->nr_jl->CartToJnt(q_in, target, q_out);
-        ++result.fallbacks;
-      } else {
-        impl_->solve(target, q_out, result.iterations);
-      }
+      if (limits == Impl::Limits::kClamp) ++result.fallbacks;
+      impl_->solve(target, q_out, limits, result.iterations);
       Eigen::VectorXd q(dof());
       for (int i = 0; i < dof(); ++i) q[i] = q_out(static_cast<unsigned>(i));
       const Eigen::Isometry3d X = forward(q);

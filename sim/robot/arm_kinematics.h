@@ -29,8 +29,8 @@ struct IkResult {
   Eigen::VectorXd q;             ///< joint positions (chain order), valid when ok
   double position_error_m = 0.0;
   double rotation_error_rad = 0.0;
-  int iterations = 0;            ///< Newton iterations of our solver, over every seed tried
-  int fallbacks = 0;             ///< seeds where our solver failed and KDL's NR_JL was run
+  int iterations = 0;            ///< Newton iterations, over every seed and solve tried
+  int fallbacks = 0;             ///< seeds where holding limits failed and NR_JL's clamping was tried
 };
 
 class ArmKinematics {
@@ -50,7 +50,8 @@ class ArmKinematics {
   /// Joint positions within limits that put the tip at X_base_tip (1 mm, 0.01 rad),
   /// starting from q_seed, then from a few fixed alternative seeds. Never throws
   /// for an unreachable pose: the result says so. Newton-Raphson on KDL's kinematics,
-  /// holding joints that sit on a limit (see Impl::solve), and KDL's NR_JL where that fails.
+  /// holding joints that sit on a limit (see Impl::solve), and clamping to the limits as
+  /// KDL's NR_JL does where that fails. A solve stops early once its error stalls.
   IkResult inverse(const Eigen::Isometry3d& X_base_tip, const Eigen::VectorXd& q_seed) const;
 
  private:

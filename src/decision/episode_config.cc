@@ -248,7 +248,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                     {"stationary_color_distance", e.matching.stationary_color_distance},
                     {"stationary_window_px", e.matching.stationary_window_px},
                     {"stationary_min_fraction", e.matching.stationary_min_fraction},
-                    {"max_match_distance", e.matching.max_match_distance}};
+                    {"max_match_distance", e.matching.max_match_distance},
+                    {"merged_min_fraction", e.matching.merged_min_fraction}};
   ev["sparse"] = {{"max_corners", e.sparse.max_corners},
                   {"quality_level", e.sparse.quality_level},
                   {"min_corner_distance_px", e.sparse.min_corner_distance_px},

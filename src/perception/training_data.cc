@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -166,6 +167,18 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
   }
   if (counts) *counts = c;
   return model;
+}
+
+double meanLogLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& model) {
+  double sum = 0.0;
+  int n = 0;
+  for (const TrainingPush& p : pushes) {
+    if (!p.evaluated()) continue;
+    const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
+    sum += std::log(model.probability(p.score, motion, p.label) * model.bins());
+    ++n;
+  }
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
 }
 
 std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush>& pushes,

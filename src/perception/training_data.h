@@ -79,6 +79,12 @@ struct FitCounts {
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,
                               FitCounts* counts = nullptr);
 
+/// How well a model fits rows it was not fitted on (another seed's): the mean, over the evaluated
+/// rows, of the log of the model's density at the row's score for its own label and motion class
+/// (bin probability times the bin count, so models with different bins compare). Higher is better;
+/// NaN when no row is evaluated.
+double meanLogLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& model);
+
 /// The evidence one segment (a run of pushes on one target) gives under a model.
 struct SequenceEvidence {
   int sequence = 0;

@@ -71,6 +71,29 @@ double unchangedFraction(const SpatialUnit& unit, int width, const Frame& other,
   return comparable == 0 ? 1.0 : static_cast<double>(unchanged) / comparable;
 }
 
+// The still before unit (not the target) of which the after unit holds the largest share of
+// pixels, and that share; {0, 0} when it holds none.
+std::pair<int, double> largestStillShare(const SceneState& before, int target_id, const SpatialUnit& after) {
+  const std::size_t pixels = static_cast<std::size_t>(before.width) * static_cast<std::size_t>(before.height);
+  std::vector<int> unit_at(pixels, 0);
+  for (const SpatialUnit& u : before.units) {
+    for (int pixel : u.pixel_indices) {
+      if (pixel >= 0 && static_cast<std::size_t>(pixel) < pixels) unit_at[static_cast<std::size_t>(pixel)] = u.id;
+    }
+  }
+  std::vector<int> held(before.units.size() + 1, 0);
+  for (int pixel : after.pixel_indices) {
+    if (pixel >= 0 && static_cast<std::size_t>(pixel) < pixels) ++held[static_cast<std::size_t>(unit_at[static_cast<std::size_t>(pixel)])];
+  }
+  std::pair<int, double> best{0, 0.0};
+  for (const SpatialUnit& u : before.units) {
+    if (u.id == target_id || u.size() == 0) continue;
+    const double share = static_cast<double>(held[static_cast<std::size_t>(u.id)]) / u.size();
+    if (share > best.second) best = {u.id, share};
+  }
+  return best;
+}
+
 }  // namespace
 
 double UnitMatchingConfig::nearDistance(double z_m, double fx_px) const {
@@ -95,6 +118,8 @@ void UnitMatchingConfig::validate(Problems* p, const std::string& file, const st
            fmt::format("must be in (0, 1], got {}", stationary_min_fraction));
   p->check(max_match_distance > 0, file, f("max_match_distance"),
            fmt::format("must be positive, got {}", max_match_distance));
+  p->check(merged_min_fraction > 0 && merged_min_fraction <= 1, file, f("merged_min_fraction"),
+           fmt::format("must be in (0, 1], got {}", merged_min_fraction));
 }
 
 void UnitMatchingConfig::load(YamlFields& y) {
@@ -106,6 +131,7 @@ void UnitMatchingConfig::load(YamlFields& y) {
   y.read("stationary_window_px", &stationary_window_px);
   y.read("stationary_min_fraction", &stationary_min_fraction);
   y.read("max_match_distance", &max_match_distance);
+  y.read("merged_min_fraction", &merged_min_fraction);
 }
 
 std::string toString(MatchOutcome outcome) {
@@ -170,7 +196,14 @@ UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_s
   } else {
     const SpatialUnit& after = *after_scene.find(r.moved_after_ids.front());
     const double d = (after.centroid_B - target.centroid_B).norm();
-    if (d > config.max_match_distance) {
+    // A target pushed against a still unit becomes one changed after unit with it; only the
+    // target's part moved, so the after unit's motion says nothing about the target alone.
+    const auto [still_id, share] = largestStillShare(before_scene, target_id, after);
+    if (share >= config.merged_min_fraction) {
+      r.outcome = MatchOutcome::kTopologyChange;
+      r.reason = fmt::format("the target merged with unit {}: after unit {} holds {:.0f} % of its pixels", still_id,
+                             after.id, 100 * share);
+    } else if (d > config.max_match_distance) {
       r.outcome = MatchOutcome::kTopologyChange;
       r.reason = fmt::format("the only changed after unit {} is {:.3f} m from the target, more than {} m", after.id, d,
                              config.max_match_distance);

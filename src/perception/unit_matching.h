@@ -34,6 +34,9 @@ struct UnitMatchingConfig {
   int stationary_window_px = 2;            ///< ... at a pixel within this many pixels of its own (lateral jitter ~0.8 px)
   double stationary_min_fraction = 0.95;   ///< a unit is stationary when this fraction of its points is unchanged
   double max_match_distance = 0.3;         ///< the moved after unit must have its centroid this close to the target's, m
+  /// The target merged with a still unit when the moved after unit holds this fraction of that
+  /// unit's pixels: the still unit is part of it now, so its motion is not the target's alone.
+  double merged_min_fraction = 0.5;
 
   /// Distance under which a point at camera depth z_m counts as unchanged, m.
   double nearDistance(double z_m, double fx_px) const;
@@ -45,7 +48,7 @@ struct UnitMatchingConfig {
 enum class MatchOutcome {
   kNoMotion,        ///< no unit changed
   kSingleMoved,     ///< only the target changed, into exactly one after unit: evaluate the push
-  kTopologyChange,  ///< several units changed, or the target split, merged or vanished
+  kTopologyChange,  ///< several units changed, or the target split, merged (with a moved or a still unit) or vanished
 };
 
 struct UnitMatchResult {

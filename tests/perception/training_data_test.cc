@@ -89,6 +89,18 @@ TEST(TrainingData, AccumulatedRatiosMatchHandComputedProducts) {
   EXPECT_NEAR(e[1].log_ratio_after[1], 2.0 * std::log(4.0 / 11.0), 1e-12);
 }
 
+TEST(TrainingData, MeanLogLikelihoodIsTheMeanLogDensityOfTheEvaluatedRows) {
+  const std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
+  const LikelihoodModel m = fitLikelihood(rows, LikelihoodModel(10));
+  // The four evaluated rows, densities (bin probability x 10 bins): large single at bin 9
+  // (1+1)/(1+10) -> 20/11; small single at bin 8, 2/11 -> 20/11; large multiple at bin 3, twice,
+  // (2+1)/(2+10) -> 5/2. The no-motion and topology-change rows are left out.
+  EXPECT_NEAR(meanLogLikelihood(rows, m), (2 * std::log(20.0 / 11.0) + 2 * std::log(2.5)) / 4, 1e-12);
+  // An empty model spreads every label evenly: density 1 everywhere, log 0.
+  EXPECT_NEAR(meanLogLikelihood(rows, LikelihoodModel(10)), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(meanLogLikelihood({}, m)));
+}
+
 // Expects parseTrainingCsv to throw with every fragment in the message.
 void expectParseError(const std::string& text, const std::vector<std::string>& fragments) {
   try {

@@ -133,6 +133,34 @@ TEST(UnitMatching, TargetSplitIsATopologyChange) {
   EXPECT_NE(r.reason.find("split"), std::string::npos) << r.reason;
 }
 
+TEST(UnitMatching, TargetPushedAgainstAStillUnitIsAMergeNotASingleMove) {
+  // Before: two units 4 cm apart. After: the target touches the other, which stayed where it
+  // was, and both are one unit. Only one before unit and one after unit changed, but the after
+  // unit is the target and the still unit together.
+  SyntheticScene before;
+  before.boxes.push_back(boxOnTable(0.75, -0.07, 0.0, {0.06, 0.06, 0.05}, 1));
+  before.boxes.push_back(boxOnTable(0.75, 0.04, 0.0, {0.08, 0.08, 0.05}, 2));
+  SyntheticScene after = before;
+  after.boxes[0] = movedBox(after.boxes[0], 0.0, 0.04, 0.0);
+  const Pair p = render(before, after);
+  ASSERT_EQ(p.before.units.size(), 2u);
+  ASSERT_EQ(p.after.units.size(), 1u);
+  const int target = unitIdNear(p.before, 0.75, -0.07);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(r.moved_before_ids, std::vector<int>{target});
+  EXPECT_EQ(r.moved_after_ids.size(), 1u);
+  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange) << r.reason;
+  EXPECT_NE(r.reason.find("merged with unit " + std::to_string(unitIdNear(p.before, 0.75, 0.04))), std::string::npos)
+      << r.reason;
+  // Pushed alongside the other unit without touching it, the target moved alone.
+  SyntheticScene apart = before;
+  apart.boxes[0] = movedBox(apart.boxes[0], 0.03, 0.0, 0.0);
+  const Pair q = render(before, apart);
+  ASSERT_EQ(q.after.units.size(), 2u);
+  const UnitMatchResult s = matchUnits(q.before_frame, q.before, q.after_frame, q.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(s.outcome, MatchOutcome::kSingleMoved) << s.reason;
+}
+
 TEST(UnitMatching, AnotherUnitMovingIsATopologyChange) {
   SyntheticScene after = threeBoxes();
   after.boxes[0] = movedBox(after.boxes[0], 0.03, 0.0, 0.0);

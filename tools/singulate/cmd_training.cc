@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,7 +50,11 @@ struct SequencesOptions {
 struct FitOptions {
   std::string dir;
   std::string out;
-  int bins = 10;
+  // 24, not the hand-set model's 10. On training seeds 1 and 2, each held out against the other,
+  // the held-out log-likelihood rises from 10 bins (1.85 nats per push) to a plateau from ~24 on
+  // (2.06-2.09 up to 40); 24 is the fewest bins within 1 % of the best, and its ROC AUC is as
+  // good as any (BENCHMARKS.md, "Likelihood model bins").
+  int bins = 24;
   bool force = false;
 };
 
@@ -330,9 +335,17 @@ int runRoc(const RocOptions& o) {
     fmt::print("{:>6}  {:>6}  {:>8}  {:.4f}  {:>8.3f}  {:>8.3f}\n", k, single.size(), multiple.size(), auc, at.tpr,
                at.fpr);
   }
+  // The model's fit to these rows, comparable across bin counts (choosing --bins).
+  const double log_likelihood = perception::meanLogLikelihood(pushes, model);
+  const int evaluated = static_cast<int>(
+      std::count_if(pushes.begin(), pushes.end(), [](const perception::TrainingPush& p) { return p.evaluated(); }));
+  fmt::print("mean log-likelihood of the {} evaluated pushes: {:.4f} nats per push ({} bins)\n", evaluated,
+             log_likelihood, model.bins());
   const fs::path out(o.out);
   writeText(out / "roc.csv", roc_csv);
   writeText(out / "auc.csv", auc_csv);
+  writeText(out / "likelihood.csv", fmt::format("evaluated_pushes,bins,mean_log_likelihood\n{},{},{:.6f}\n", evaluated,
+                                                model.bins(), log_likelihood));
 
   // The figure (Fig. 7 analogue) by the matplotlib script.
   const fs::path script = dataPath("tools/plot_roc.py");
@@ -343,7 +356,7 @@ int runRoc(const RocOptions& o) {
   if (std::system((plot + " >&2").c_str()) != 0) {
     spdlog::warn("could not draw roc.png (python3 with matplotlib missing?); run: {}", plot);
   } else {
-    fmt::print("-> {}/roc.csv, auc.csv, roc.png\n", o.out);
+    fmt::print("-> {}/roc.csv, auc.csv, likelihood.csv, roc.png\n", o.out);
   }
   return 0;
 }
@@ -378,7 +391,7 @@ void addTrainingCommands(CLI::App& app, Run* run) {
   CLI::App* fit = app.add_subcommand("fit-likelihood", "Fit the histogram likelihood model from a training set");
   fit->add_option("DIR", f->dir, "training folder (train-sequences --out)")->required();
   fit->add_option("--out", f->out, "model YAML to write")->required();
-  fit->add_option("--bins", f->bins, "score bins (default 10)");
+  fit->add_option("--bins", f->bins, "score bins (default 24)");
   fit->add_flag("--force", f->force, "overwrite an existing model file");
   fit->callback([run, f] { *run = [f] { return runFit(*f); }; });
 
@@ -387,7 +400,7 @@ void addTrainingCommands(CLI::App& app, Run* run) {
       "roc", "ROC curves of 'single iff accumulated ratio >= t' after 1..5 evaluated pushes (paper Fig. 7)");
   roc->add_option("DIR", r->dir, "training folder to evaluate on (held out: another seed than the model's)")->required();
   roc->add_option("--model", r->model, "likelihood model YAML")->required()->check(CLI::ExistingFile);
-  roc->add_option("--out", r->out, "output folder: roc.csv, auc.csv, roc.png")->required();
+  roc->add_option("--out", r->out, "output folder: roc.csv, auc.csv, likelihood.csv, roc.png")->required();
   roc->add_option("--max-pushes", r->max_pushes, "largest push count (default 5)");
   roc->add_option("--threshold", r->threshold, "ratio threshold marked on the curves (default 6, the paper's r)");
   roc->add_option("--python", r->python, "python interpreter with matplotlib for roc.png (default python3)");

@@ -133,9 +133,27 @@ TEST(ArmKinematics, AContinuousJointTurnsPastItsRangeInsteadOfStickingAtIt) {
   EXPECT_LT((arm.forward(ik.q).translation() - X_over.translation()).norm(), 1e-5);
 }
 
+TEST(ArmKinematics, APoseJustOutOfReachIsRejectedOnceEverySolveStalls) {
+  // 1 cm beyond the reach (0.80 m out solves from the same seed). Every seed is tried both ways,
+  // but each solve stops once its error stalls, instead of running to its iteration limit: 2400
+  // iterations and ~28 ms per rejected pose before, most of the push planner's reach checks.
+  const ArmKinematics arm = pr2RightArm();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = topDownToolRotation(0.0);
+  X.translation() << 0.80, -0.2, -0.05;
+  ASSERT_TRUE(arm.inverse(X, Eigen::VectorXd::Zero(arm.dof())).ok);
+  X.translation().x() = 0.82;
+  const IkResult ik = arm.inverse(X, Eigen::VectorXd::Zero(arm.dof()));
+  EXPECT_FALSE(ik.ok);
+  EXPECT_EQ(ik.fallbacks, 4) << "every seed is tried with clamping too";
+  EXPECT_LE(ik.iterations, 8 * 40) << "8 solves, each stopped where it stalled";
+  EXPECT_GT(ik.position_error_m, 0.005);
+  EXPECT_LT(ik.position_error_m, 0.02) << "the best solution reaches as far as the arm can";
+}
+
 TEST(ArmKinematics, WhereHoldingALimitTrapsTheSolveKdlsNrJlFromTheSameSeedSolvesIt) {
-  // From the zero seed, our solver stalls 6 mm short of this pre-grasp pose over the pile, with
-  // joints held on their limits; NR_JL's clamping gets there. (If our solver learns to escape
+  // From the zero seed, holding limits stalls 6 mm short of this pre-grasp pose over the pile,
+  // with joints held on their limits; NR_JL's clamping gets there. (If our solver learns to escape
   // this trap, the fallback needs another pose to be tested on.)
   auto scene = oneBoxScene();
   const ArmKinematics arm = pr2RightArm();

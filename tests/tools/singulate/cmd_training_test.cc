@@ -127,7 +127,7 @@ TEST(CmdTraining, TrainSequencesIsDeterministicAndLabelsFromGroundTruth) {
 TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   const fs::path dir = handMadeSet("fit");
   const fs::path model = dir / "model.yaml";
-  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string());
+  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string() + " --bins 10");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = readFile(model);
   // By hand: large single one score in bin 9, small single one in bin 8, large multiple two in bin 3.
@@ -142,13 +142,17 @@ TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   // An existing model is not overwritten without --force.
   EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 2);
   EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force").exit_code, 0);
+  // Without --bins: 24 bins (the default chosen on held-out training seeds).
+  const std::string by_default = readFile(model);
+  EXPECT_NE(by_default.find("score_bins: 24\n"), std::string::npos) << by_default;
+  EXPECT_NE(by_default.find("--bins 24"), std::string::npos) << by_default;
   fs::remove_all(dir);
 }
 
 TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   const fs::path dir = handMadeSet("roc");
   const fs::path model = dir / "model.yaml";
-  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 0);
+  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --bins 10").exit_code, 0);
   const fs::path out = dir / "roc";
   const Result r = run("roc " + dir.string() + " --model " + model.string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -164,6 +168,10 @@ TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   EXPECT_EQ(roc[0], (std::vector<std::string>{"1", "inf", "0.000000", "0.000000"}));
   EXPECT_EQ(roc[1], (std::vector<std::string>{"1", "2.18182", "1.000000", "0.000000"}));  // 24/11
   EXPECT_EQ(roc[2], (std::vector<std::string>{"1", "0.363636", "1.000000", "1.000000"}));  // 4/11
+  // Densities of the four evaluated pushes: 20/11 twice (single), 5/2 twice (multiple).
+  const auto fit = csvRows(readFile(out / "likelihood.csv"));
+  ASSERT_EQ(fit.size(), 1u);
+  EXPECT_EQ(fit[0], (std::vector<std::string>{"4", "10", "0.757064"}));
   fs::remove_all(dir);
 }
 
