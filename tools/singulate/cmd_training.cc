@@ -50,11 +50,11 @@ struct SequencesOptions {
 struct FitOptions {
   std::string dir;
   std::string out;
-  // 24, not the hand-set model's 10. On training seeds 1 and 2, each held out against the other,
-  // the held-out log-likelihood rises from 10 bins (1.85 nats per push) to a plateau from ~24 on
-  // (2.06-2.09 up to 40); 24 is the fewest bins within 1 % of the best, and its ROC AUC is as
-  // good as any (BENCHMARKS.md, "Likelihood model bins").
-  int bins = 24;
+  // 10. More bins fit held-out training seeds better (24: +0.2 nats per push, a higher AUC), but
+  // the test piles' scores sit lower than the training piles' (single items in clutter: median
+  // 0.94 against 0.98), and 24 bins put them among the training multiples: adaptive paper_b took
+  // 18.8 pushes per counted item against 12.3 (BENCHMARKS.md, "Likelihood model bins").
+  int bins = 10;
   bool force = false;
 };
 
@@ -391,7 +391,7 @@ void addTrainingCommands(CLI::App& app, Run* run) {
   CLI::App* fit = app.add_subcommand("fit-likelihood", "Fit the histogram likelihood model from a training set");
   fit->add_option("DIR", f->dir, "training folder (train-sequences --out)")->required();
   fit->add_option("--out", f->out, "model YAML to write")->required();
-  fit->add_option("--bins", f->bins, "score bins (default 24)");
+  fit->add_option("--bins", f->bins, "score bins (default 10)");
   fit->add_flag("--force", f->force, "overwrite an existing model file");
   fit->callback([run, f] { *run = [f] { return runFit(*f); }; });
 

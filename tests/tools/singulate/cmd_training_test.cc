@@ -127,7 +127,7 @@ TEST(CmdTraining, TrainSequencesIsDeterministicAndLabelsFromGroundTruth) {
 TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   const fs::path dir = handMadeSet("fit");
   const fs::path model = dir / "model.yaml";
-  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string() + " --bins 10");
+  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = readFile(model);
   // By hand: large single one score in bin 9, small single one in bin 8, large multiple two in bin 3.
@@ -142,17 +142,18 @@ TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   // An existing model is not overwritten without --force.
   EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 2);
   EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force").exit_code, 0);
-  // Without --bins: 24 bins (the default chosen on held-out training seeds).
-  const std::string by_default = readFile(model);
-  EXPECT_NE(by_default.find("score_bins: 24\n"), std::string::npos) << by_default;
-  EXPECT_NE(by_default.find("--bins 24"), std::string::npos) << by_default;
+  // --bins sets the histograms' resolution.
+  EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --bins 24 --force").exit_code, 0);
+  const std::string fine = readFile(model);
+  EXPECT_NE(fine.find("score_bins: 24\n"), std::string::npos) << fine;
+  EXPECT_NE(fine.find("--bins 24"), std::string::npos) << fine;
   fs::remove_all(dir);
 }
 
 TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   const fs::path dir = handMadeSet("roc");
   const fs::path model = dir / "model.yaml";
-  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --bins 10").exit_code, 0);
+  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 0);
   const fs::path out = dir / "roc";
   const Result r = run("roc " + dir.string() + " --model " + model.string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
