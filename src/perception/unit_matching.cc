@@ -81,9 +81,10 @@ std::pair<int, double> largestStillShare(const SceneState& before, int target_id
       if (pixel >= 0 && static_cast<std::size_t>(pixel) < pixels) unit_at[static_cast<std::size_t>(pixel)] = u.id;
     }
   }
-  std::vector<int> held(before.units.size() + 1, 0);
+  std::vector<int> held(before.units.size() + 1, 0);  // per before unit id; 0: no unit there
   for (int pixel : after.pixel_indices) {
-    if (pixel >= 0 && static_cast<std::size_t>(pixel) < pixels) ++held[static_cast<std::size_t>(unit_at[static_cast<std::size_t>(pixel)])];
+    if (pixel < 0 || static_cast<std::size_t>(pixel) >= pixels) continue;
+    ++held[static_cast<std::size_t>(unit_at[static_cast<std::size_t>(pixel)])];
   }
   std::pair<int, double> best{0, 0.0};
   for (const SpatialUnit& u : before.units) {

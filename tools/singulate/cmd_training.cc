@@ -53,7 +53,7 @@ struct FitOptions {
   // 10. More bins fit held-out training seeds better (24: +0.2 nats per push, a higher AUC), but
   // the test piles' scores sit lower than the training piles' (single items in clutter: median
   // 0.94 against 0.98), and 24 bins put them among the training multiples: adaptive paper_b took
-  // 18.8 pushes per counted item against 12.3 (BENCHMARKS.md, "Likelihood model bins").
+  // 18.8 pushes per counted item against 12.3 (BENCHMARKS.md, "The model's bins").
   int bins = 10;
   bool force = false;
 };
