@@ -54,15 +54,16 @@ struct ArmKinematics::Impl {
 
 namespace {
 // A converging hold-limits solve takes at most ~35 iterations (≤ 10 for 99.9 % of an episode's
-// solves); the clamping one converges linearly against a limit, and took up to ~300.
+// solves); the clamping one converges linearly against a limit and can take hundreds.
 constexpr int kMaxIterations = 100;
 constexpr int kClampMaxIterations = 500;  // as NR_JL's was
 constexpr double kTwistTolerance = 1e-6;      // per twist component, m and rad (as before, NR_JL's)
 constexpr double kSingularValueFloor = 1e-5;  // as KDL's ChainIkSolverVel_pinv
 // An unreachable pose used to run every solve to its iteration limit: 2400 iterations over four
 // seeds, 28 ms per rejected pose, most of the push planner's reach checks. A solve whose error
-// has not fallen by 1 % in this many iterations has stalled: the slowest converging solves seen
-// still gain a few percent per iteration.
+// has not fallen by 1 % in this many iterations has stalled. Replaying an episode's 41,000 calls,
+// this window solved every pose that running to the limits solved (40 changed fewer solutions,
+// 4 against 10, at 1.5x the time; BENCHMARKS.md, "IK: a solve stops once its error stalls").
 constexpr int kStallIterations = 20;
 constexpr double kStallGain = 0.99;
 
