@@ -60,6 +60,7 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
   scene_.world().robot()->resetJoints(armJointMap(q_retract_));
   q_cmd_ = q_retract_;
   scene_.world().step(static_cast<int>(std::ceil(config_.settle_time_s / scene_.world().physics().time_step)));
+  arm_at_command_ = true;  // put there, then held there by the motors
 }
 
 SimulatedPr2::~SimulatedPr2() = default;
@@ -320,10 +321,17 @@ void SimulatedPr2::setGripper(double gap, double effort) {
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(goal - start) / (config_.gripper_speed * dt))));
   for (int s = 1; s <= steps; ++s) {
     const double q = start + (goal - start) * (static_cast<double>(s) / steps);
+    // Clear of everything with nothing moving (in the retract pose, say), the fingers have
+    // nothing to touch: they move as commanded without a physics step, like the arm.
+    if (canMoveKinematically()) {
+      robot.resetJoints({{kLeftFinger, q}, {kRightFinger, q}});
+      skipSteps(1);
+      continue;
+    }
     robot.setJointTargets({{kLeftFinger, q}, {kRightFinger, q}});
     run(dt);
   }
-  run(config_.settle_time_s);
+  settle();
 }
 
 ActionReport SimulatedPr2::retract() {

@@ -114,7 +114,7 @@ class SimulatedPr2 : public RobotInterface {
   double clock_s_ = 0.0;
   long simulated_steps_ = 0;
   long kinematic_steps_ = 0;
-  bool arm_at_command_ = false;  ///< the last step was kinematic: the arm is on q_cmd_, at rest
+  bool arm_at_command_ = false;  ///< the arm is on q_cmd_, at rest: put there, or the last step was kinematic
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
   /// item resting against the base or the torso does not stop every move.

@@ -116,6 +116,7 @@ struct World::Impl {
     Eigen::AlignedBox3d box_M;  ///< the mesh's tight bounding box in its own frame
   };
   std::vector<Item> items;
+  btRigidBody* table = nullptr;  ///< the table slab, among static_bodies
 
   btRigidBody* addStatic(std::unique_ptr<btCollisionShape> shape, const btTransform& X, double friction) {
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
@@ -149,7 +150,7 @@ World::World(const PhysicsConfig& physics, const TableSpec& table)
   slab->setMargin(kCollisionMargin);
   const btTransform X_B_table(btQuaternion::getIdentity(),
                               btVector3(table.centre.x(), table.centre.y(), table.height - 0.5 * table.thickness));
-  impl_->addStatic(std::move(slab), X_B_table, table.friction);
+  impl_->table = impl_->addStatic(std::move(slab), X_B_table, table.friction);
 }
 
 World::~World() {
@@ -230,25 +231,52 @@ Eigen::AlignedBox3d boxInBase(const Eigen::AlignedBox3d& box_M, const Eigen::Iso
 }
 }  // namespace
 
+namespace {
+// Records whether Bullet found two shapes closer than the callback's distance threshold.
+struct CloserThan : btCollisionWorld::ContactResultCallback {
+  explicit CloserThan(double distance) { m_closestDistanceThreshold = distance; }
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    if (cp.getDistance() < m_closestDistanceThreshold) found = true;
+    return 0;
+  }
+  bool found = false;
+};
+}  // namespace
+
 bool World::linksClear(const std::set<std::string>& links, double clearance) const {
   if (!robot_) return true;
-  std::vector<Eigen::AlignedBox3d> obstacles;
+  // Boxes first, as a cheap filter; only a link whose box comes within `clearance` of an
+  // obstacle's box is measured exactly. World-aligned boxes of tilted forearm and finger
+  // links are several centimetres wider than the links, so alone they kept the arm
+  // simulated for the first ~5 cm of every rise from the pile.
+  struct Obstacle {
+    Eigen::AlignedBox3d box;
+    btCollisionObject* object;
+  };
+  std::vector<Obstacle> obstacles;
   obstacles.reserve(impl_->items.size() + 1);
   for (const auto& it : impl_->items) {
     Eigen::AlignedBox3d box = boxInBase(it.box_M, toEigen(it.body->getWorldTransform()));
-    obstacles.emplace_back(box.min().array() - (clearance + kCollisionMargin), box.max().array() + (clearance + kCollisionMargin));
+    obstacles.push_back({Eigen::AlignedBox3d(box.min().array() - (clearance + kCollisionMargin),
+                                             box.max().array() + (clearance + kCollisionMargin)),
+                         it.body.get()});
   }
   const Eigen::Vector3d table_half(0.5 * table_.size.x(), 0.5 * table_.size.y(), 0.5 * table_.thickness);
   const Eigen::Vector3d table_centre(table_.centre.x(), table_.centre.y(), table_.height - 0.5 * table_.thickness);
-  obstacles.emplace_back(table_centre - table_half - Eigen::Vector3d::Constant(clearance),
-                         table_centre + table_half + Eigen::Vector3d::Constant(clearance));
-  for (const btCollisionObject* collider : robot_->colliders()) {
+  obstacles.push_back({Eigen::AlignedBox3d(table_centre - table_half - Eigen::Vector3d::Constant(clearance),
+                                           table_centre + table_half + Eigen::Vector3d::Constant(clearance)),
+                       impl_->table});
+  for (btCollisionObject* collider : robot_->colliders()) {
     if (!links.empty() && links.count(robot_->linkNameOf(collider)) == 0) continue;
     btVector3 lo, hi;
     collider->getCollisionShape()->getAabb(collider->getWorldTransform(), lo, hi);
     const Eigen::AlignedBox3d link(toEigen(lo), toEigen(hi));
-    for (const Eigen::AlignedBox3d& obstacle : obstacles) {
-      if (link.intersects(obstacle)) return false;
+    for (const Obstacle& obstacle : obstacles) {
+      if (!link.intersects(obstacle.box)) continue;
+      CloserThan closer(clearance);
+      impl_->world.contactPairTest(collider, obstacle.object, closer);
+      if (closer.found) return false;
     }
   }
   return true;

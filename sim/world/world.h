@@ -82,10 +82,10 @@ class World {
   /// sleeping speeds for at least `min_still_s`: the pile is at rest. The time keeps an item
   /// at the top of a bounce or at the balance point of a tip, slow for an instant, in motion.
   bool itemsAtRest(double max_linear_speed, double max_angular_speed, double min_still_s) const;
-  /// True when the bounding boxes of the robot's `links` (all links when empty) are more than
-  /// `clearance` metres from every item's box and from the table: an arm move from here cannot
-  /// touch anything before it has travelled `clearance`. Items' boxes are their meshes' tight
-  /// boxes, without the collision margin or the broadphase's contact-threshold padding.
+  /// True when the collision shapes of the robot's `links` (all links when empty) are more than
+  /// `clearance` metres from every item and from the table: an arm move from here cannot touch
+  /// anything before it has travelled `clearance`. Distances are Bullet's closest points
+  /// between the shapes, margins included, measured only where the bounding boxes are closer.
   bool linksClear(const std::set<std::string>& links, double clearance) const;
 
   RobotMultibody* robot() { return robot_.get(); }

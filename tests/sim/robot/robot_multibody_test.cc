@@ -1,5 +1,7 @@
 #include "sim/robot/robot_multibody.h"
 
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionShapes/btCollisionShape.h>
 #include <gtest/gtest.h>
 
 #include "common/error.h"
@@ -78,6 +80,43 @@ TEST(RobotMultibody, ArmLinksAreClearOnlyBeyondTheClearance) {
   world.setItemPose(id, X_BM);
   EXPECT_FALSE(world.linksClear(arm, 0.02));
   EXPECT_TRUE(world.linksClear({"l_gripper_l_finger_link"}, 0.02));  // the left hand is far away
+}
+
+// Clearance is measured between the shapes, not their world-aligned boxes: an item turned
+// 45 deg about z, 3 cm beyond the arm along the diagonal, is clear at 2 cm although its box
+// comes within 2 cm of the arm's boxes (the box test kept every rise from the pile simulated
+// for its first ~5 cm).
+TEST(RobotMultibody, ArmLinksAreClearByTheDistanceBetweenShapesNotBoxes) {
+  World world(PhysicsConfig{}, TableSpec{});
+  RobotMultibody& robot = world.addRobot(pr2(), "pr2.urdf", {{"torso_lift_joint", 0.3}, {"r_shoulder_lift_joint", -0.5}});
+  const std::set<std::string> arm = pr2().linksMovedBy("r_shoulder_pan_joint");
+  std::vector<Eigen::AlignedBox3d> link_boxes;
+  for (const btCollisionObject* collider : robot.colliders()) {
+    if (!arm.count(robot.linkNameOf(collider))) continue;
+    btVector3 lo, hi;
+    collider->getCollisionShape()->getAabb(collider->getWorldTransform(), lo, hi);
+    link_boxes.emplace_back(Eigen::Vector3d(lo.x(), lo.y(), lo.z()), Eigen::Vector3d(hi.x(), hi.y(), hi.z()));
+  }
+  // The arm's box corner furthest along the diagonal u; the item's -x face (box_checker:
+  // 6 x 4 x 3 cm) faces it 3 cm further along u, so every arm point is >= 3 cm from the item.
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 1, 0).normalized();
+  Eigen::Vector3d corner = Eigen::Vector3d::Constant(-1e9);
+  for (const Eigen::AlignedBox3d& box : link_boxes) {
+    const Eigen::Vector3d c(box.max().x(), box.max().y(), box.center().z());
+    if (u.dot(c) > u.dot(corner)) corner = c;
+  }
+  Eigen::Isometry3d X_BM = Eigen::Isometry3d::Identity();
+  X_BM.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_BM.translation() = corner + (0.03 + 0.03) * u;
+  world.addItem(ItemLibrary::shipped().get("box_checker"), X_BM);
+  // Its world box reaches (3 + 2) / sqrt(2) cm along x and y: 1 cm from that arm box.
+  const Eigen::Vector3d half(0.05 / std::sqrt(2.0), 0.05 / std::sqrt(2.0), 0.015);
+  const Eigen::AlignedBox3d item_box(X_BM.translation() - half, X_BM.translation() + half);
+  double box_gap = 1e9;
+  for (const Eigen::AlignedBox3d& box : link_boxes) box_gap = std::min(box_gap, box.exteriorDistance(item_box));
+  ASSERT_LT(box_gap, 0.015);
+  EXPECT_TRUE(world.linksClear(arm, 0.02));
+  EXPECT_FALSE(world.linksClear(arm, 0.2));
 }
 
 TEST(RobotMultibody, MotorsHoldThePoseUnderGravity) {

@@ -239,6 +239,32 @@ TEST(SimulatedPr2, AnItemInMotionIsSimulatedWhileTheArmMovesFarAway) {
   EXPECT_GT(robot.kinematicSteps(), 0);
 }
 
+// The fingers open and close without physics steps too, where the arm could: beside the
+// table with the pile at rest. A grasp far beyond the reach fails before the arm leaves the
+// retract pose, so every step of it is the gripper's.
+TEST(SimulatedPr2, TheGripperMovesKinematicallyWhereTheArmWould) {
+  for (const bool kinematic : {true, false}) {
+    auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+    scene->world().step(720);  // let the item come to rest
+    ManipulationConfig config;
+    config.kinematic_free_moves = kinematic;
+    SimulatedPr2 robot(*scene, config, 1);
+    GraspPlan far;
+    far.grasp_B = Eigen::Vector3d(1.6, -0.2, 0.77);
+    far.pregrasp_height_m = 0.1;
+    far.unit_width_m = 0.03;
+    const GraspReport report = robot.grasp(far);
+    ASSERT_EQ(report.status, ActionStatus::kFailed);
+    EXPECT_NEAR(report.fingertip_gap_m, 0.03 + config.grasp_opening_margin_m, 0.002) << "kinematic " << kinematic;
+    if (kinematic) {
+      EXPECT_EQ(robot.simulatedSteps(), 0);
+      EXPECT_GT(robot.kinematicSteps(), std::lround(config.settle_time_s * 240));
+    } else {
+      EXPECT_GT(robot.simulatedSteps(), std::lround(config.settle_time_s * 240));
+    }
+  }
+}
+
 TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
   // Two items placed one after the other into neighbouring slots, 8 cm apart: the second place
   // must not disturb the first item. With the fingers opened fully in one physics step the
