@@ -229,9 +229,7 @@ Eigen::AlignedBox3d boxInBase(const Eigen::AlignedBox3d& box_M, const Eigen::Iso
   const Eigen::Vector3d half = X_BM.linear().cwiseAbs() * (0.5 * box_M.sizes());
   return Eigen::AlignedBox3d(centre - half, centre + half);
 }
-}  // namespace
 
-namespace {
 // Records whether Bullet found two shapes closer than the callback's distance threshold.
 struct CloserThan : btCollisionWorld::ContactResultCallback {
   explicit CloserThan(double distance) { m_closestDistanceThreshold = distance; }
