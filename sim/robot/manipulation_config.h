@@ -17,7 +17,10 @@ namespace singulate::sim {
 
 struct ManipulationConfig {
   double cartesian_speed = 0.08;         ///< m/s along straight-line motions (descents, pushes)
-  double push_speed = 0.04;              ///< m/s while pushing
+  /// m/s while pushing. Still quasi-static: at 8 cm/s an item sliding on the table (friction
+  /// >= 0.5) stops within 1 mm of where the fingers stop. At 4 cm/s adaptive paper_b actions
+  /// took 15 % more wall time, with no better pushes (BENCHMARKS.md, "Push speed").
+  double push_speed = 0.08;
   double joint_speed_fraction = 0.5;     ///< of each joint's URDF velocity limit for joint-space moves
   double waypoint_spacing_m = 0.004;     ///< Cartesian path resolution (IK per waypoint; 1 cm lost the path near the reach)
   double settle_time_s = 0.15;           ///< wait after each motion for the motors to converge
