@@ -267,7 +267,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                   {"min_inliers", e.ransac.min_inliers},
                   {"min_sample_spread", e.ransac.min_sample_spread}};
   ev["dense"] = {{"match_radius", e.dense.match_radius}, {"color_threshold", e.dense.color_threshold}};
-  ev["shape"] = {{"num_perturbations", e.shape.num_perturbations},
+  ev["shape"] = {{"yaw_candidates", e.shape.yaw_candidates},
+                 {"num_perturbations", e.shape.num_perturbations},
                  {"max_perturbation_deg", e.shape.max_perturbation_deg},
                  {"refine_iterations", e.shape.refine_iterations},
                  {"max_candidates", e.shape.max_candidates}};

@@ -40,6 +40,7 @@ Eigen::Matrix3d randomRotation(RandomGenerator& rng, double max_rad) {
 
 void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(yaw_candidates >= 0, file, f("yaw_candidates"), fmt::format("must not be negative, got {}", yaw_candidates));
   p->check(num_perturbations >= 0, file, f("num_perturbations"),
            fmt::format("must not be negative, got {}", num_perturbations));
   p->check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, file, f("max_perturbation_deg"),
@@ -50,6 +51,7 @@ void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, con
 }
 
 void ShapeRegistrationConfig::load(YamlFields& y) {
+  y.read("yaw_candidates", &yaw_candidates);
   y.read("num_perturbations", &num_perturbations);
   y.read("max_perturbation_deg", &max_perturbation_deg);
   y.read("refine_iterations", &refine_iterations);
@@ -74,12 +76,17 @@ std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const Spa
     return c;
   };
 
-  // Reference alignments: the principal axes are known up to sign, four proper rotations.
+  // Reference alignments: the principal axes are known up to sign, four proper rotations;
+  // and turns about the normal, for shapes without in-plane axes.
   std::vector<RigidCandidate> all;
   const double signs[4][3] = {{1, 1, 1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}};
   for (const auto& s : signs) {
     const Eigen::Matrix3d S = Eigen::Vector3d(s[0], s[1], s[2]).asDiagonal();
     all.push_back(candidate(fa.axes * S * fb.axes.transpose()));
+  }
+  for (int k = 0; k < config.yaw_candidates; ++k) {
+    const double yaw = 2 * M_PI * k / config.yaw_candidates;
+    all.push_back(candidate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix()));
   }
   const RigidCandidate reference =
       *std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.dense_score < b.dense_score; });

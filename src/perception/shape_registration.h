@@ -19,7 +19,12 @@ class YamlFields;
 namespace singulate::perception {
 
 struct ShapeRegistrationConfig {
-  int num_perturbations = 24;          ///< random rotations around the best principal-axis alignment
+  /// Turns about the table normal (B's z) through the after centroid, evenly spaced over a full
+  /// turn, tried beside the four principal-axis alignments. A shape whose in-plane variances
+  /// are equal (a cross, a square) has no in-plane principal axes: their alignment is
+  /// arbitrary in yaw, and pushed items turn mostly about the normal. 0: none.
+  int yaw_candidates = 36;
+  int num_perturbations = 24;          ///< random rotations around the best alignment
   double max_perturbation_deg = 8.0;   ///< largest perturbation angle, degrees (about the after centroid)
   int refine_iterations = 10;          ///< ICP steps on the best candidate (0 = none)
   int max_candidates = 5;              ///< best-scoring candidates returned
@@ -29,8 +34,9 @@ struct ShapeRegistrationConfig {
 };
 
 /// Candidates from shape alone, scored by `checker` (built on the same two units), best
-/// first. The four sign choices of the principal axes are tried; the best one is
-/// perturbed with random rotations drawn from `rng`; the winner is refined by ICP.
+/// first. The four sign choices of the principal axes and the yaw candidates are tried
+/// (centroids aligned); the best one is perturbed with random rotations drawn from `rng`;
+/// the winner is refined by ICP.
 /// Throws InputError for a bad config. Empty when either unit has fewer than 3 points.
 std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,
                                             const DenseChecker& checker, const ShapeRegistrationConfig& config,

@@ -25,7 +25,7 @@ segmentation:
 push_evaluation:
   sparse: {max_corners: 50}
   matching: {stationary_distance: 0.004}
-  shape: {num_perturbations: 3}
+  shape: {num_perturbations: 3, yaw_candidates: 12}
 likelihood_model: /tmp/model.yaml
 )",
                                                    "mem");
@@ -34,6 +34,7 @@ likelihood_model: /tmp/model.yaml
   EXPECT_EQ(c.push_evaluation.sparse.max_corners, 50);
   EXPECT_EQ(c.push_evaluation.matching.stationary_distance, 0.004);
   EXPECT_EQ(c.push_evaluation.shape.num_perturbations, 3);
+  EXPECT_EQ(c.push_evaluation.shape.yaw_candidates, 12);
   EXPECT_EQ(c.likelihood_model, "/tmp/model.yaml");
 }
 

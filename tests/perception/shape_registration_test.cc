@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
 #include "tests/perception/synthetic_scene.h"
 
 namespace singulate::perception {
@@ -61,6 +64,36 @@ TEST(ShapeRegistration, RecoversTheMotionOfAnUntexturedBox) {
   EXPECT_LT(centre, 0.01);
   EXPECT_LT(yaw, 5.0);
   EXPECT_GT(cands[0].dense_score, 0.8);
+}
+
+// A square box has no in-plane principal axes: its principal-axis alignment is arbitrary in
+// yaw (paper_b's toy_cross, 4-fold symmetric, scored under 0.9 in 66 % of its shape-registered
+// pushes as a single item). The yaw candidates find the turn, modulo the square's 90 degrees.
+TEST(ShapeRegistration, RecoversTheTurnOfASquareBoxWithoutPrincipalAxes) {
+  testing::SyntheticBox box = boxOnTable(0.70, 0.0, 0.1, {0.07, 0.07, 0.04}, 1);
+  box.textured = false;
+  const testing::SyntheticBox after_box = movedBox(box, 0.03, 0.01, 35 * M_PI / 180);
+  testing::SyntheticScene before_scene, after_scene;
+  before_scene.boxes = {box};
+  after_scene.boxes = {after_box};
+  const SpatialUnit before = onlyUnit(before_scene), after = onlyUnit(after_scene);
+  const DenseChecker checker(before, after, DenseCheckConfig{});
+  std::map<int, double> score, yaw_error_deg;
+  for (const int yaw_candidates : {0, 36}) {
+    ShapeRegistrationConfig config;
+    config.yaw_candidates = yaw_candidates;
+    RandomGenerator rng(2);
+    const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, config, rng);
+    ASSERT_FALSE(cands.empty());
+    score[yaw_candidates] = cands[0].dense_score;
+    const Eigen::Matrix3d d = after_box.X_BO.linear().transpose() * (cands[0].motion_B * box.X_BO).linear();
+    const double yaw = std::fmod(std::abs(std::atan2(d(1, 0), d(0, 0))) * 180 / M_PI, 90.0);
+    yaw_error_deg[yaw_candidates] = std::min(yaw, 90 - yaw);
+  }
+  // Observed: 0.79 and 27.9 deg without the yaw candidates, 1.00 and 1.1 deg with them.
+  EXPECT_LT(yaw_error_deg[36], 3.0);
+  EXPECT_GT(score[36], 0.9);
+  EXPECT_GT(score[36], score[0] + 0.1);  // what the alignment alone misses
 }
 
 TEST(ShapeRegistration, SameSeedSameCandidates) {
