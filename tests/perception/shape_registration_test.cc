@@ -15,7 +15,9 @@ using testing::boxOnTable;
 using testing::movedBox;
 using testing::renderScene;
 
-SpatialUnit onlyUnit(const testing::SyntheticScene& scene) {
+SpatialUnit onlyUnit(const testing::SyntheticBox& box) {
+  testing::SyntheticScene scene;
+  scene.boxes = {box};
   RandomGenerator rng(1);
   const SegmentationResult r = segmentScene(renderScene(scene), SegmentationConfig{}, rng);
   EXPECT_EQ(r.scene.units.size(), 1u);
@@ -48,10 +50,7 @@ TEST(ShapeRegistration, RecoversTheMotionOfAnUntexturedBox) {
   testing::SyntheticBox box = boxOnTable(0.72, -0.02, 0.2, {0.10, 0.06, 0.05}, 1);
   box.textured = false;
   const testing::SyntheticBox after_box = movedBox(box, 0.04, 0.02, 15 * M_PI / 180);
-  testing::SyntheticScene before_scene, after_scene;
-  before_scene.boxes = {box};
-  after_scene.boxes = {after_box};
-  const SpatialUnit before = onlyUnit(before_scene), after = onlyUnit(after_scene);
+  const SpatialUnit before = onlyUnit(box), after = onlyUnit(after_box);
   const DenseChecker checker(before, after, DenseCheckConfig{});
   RandomGenerator rng(2);
   const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, rng);
@@ -73,10 +72,7 @@ TEST(ShapeRegistration, RecoversTheTurnOfASquareBoxWithoutPrincipalAxes) {
   testing::SyntheticBox box = boxOnTable(0.70, 0.0, 0.1, {0.07, 0.07, 0.04}, 1);
   box.textured = false;
   const testing::SyntheticBox after_box = movedBox(box, 0.03, 0.01, 35 * M_PI / 180);
-  testing::SyntheticScene before_scene, after_scene;
-  before_scene.boxes = {box};
-  after_scene.boxes = {after_box};
-  const SpatialUnit before = onlyUnit(before_scene), after = onlyUnit(after_scene);
+  const SpatialUnit before = onlyUnit(box), after = onlyUnit(after_box);
   const DenseChecker checker(before, after, DenseCheckConfig{});
   std::map<int, double> score, yaw_error_deg;
   for (const int yaw_candidates : {0, 36}) {
@@ -99,10 +95,7 @@ TEST(ShapeRegistration, RecoversTheTurnOfASquareBoxWithoutPrincipalAxes) {
 TEST(ShapeRegistration, SameSeedSameCandidates) {
   testing::SyntheticBox box = boxOnTable(0.72, 0.0, 0.0, {0.08, 0.05, 0.05}, 1);
   box.textured = false;
-  testing::SyntheticScene a, b;
-  a.boxes = {box};
-  b.boxes = {movedBox(box, 0.03, 0.0, 0.1)};
-  const SpatialUnit before = onlyUnit(a), after = onlyUnit(b);
+  const SpatialUnit before = onlyUnit(box), after = onlyUnit(movedBox(box, 0.03, 0.0, 0.1));
   const DenseChecker checker(before, after, DenseCheckConfig{});
   RandomGenerator r1(5), r2(5);
   const auto c1 = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, r1);
