@@ -247,6 +247,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     // Robot-time steps the arm spent simulated and kinematic (ManipulationConfig::kinematic_free_moves).
     timing["physics_steps"] = pr2.simulatedSteps();
     timing["kinematic_steps"] = pr2.kinematicSteps();
+    timing["physics_steps_by_phase"] = pr2.simulatedStepsByPhase();
     writeText(out / "timing.json", timing.dump(2) + "\n");
   }
   run.wall = timer.times();

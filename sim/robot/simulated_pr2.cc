@@ -127,6 +127,8 @@ void SimulatedPr2::run(double seconds) {
   try {
     scene_.world().step(steps);
     simulated_steps_ += steps;
+    // "descending to the push start (try 2)" counts with the first try.
+    simulated_steps_by_phase_[phase_.substr(0, phase_.find(" (try"))] += steps;
     arm_at_command_ = false;
   } catch (const SimulationError& e) {
     // Say what the robot was doing: most blow-ups start at the gripper.
@@ -562,6 +564,7 @@ PlaceReport SimulatedPr2::place() {
   // The fingers closed on nothing: the item slipped out on the way (back onto the table).
   PlaceReport r;
   r.delivered = fingertipGap() > config_.empty_gap_m;
+  phase_ = "releasing in a slot";
   setGripper(std::min(maxGripperOpening(), fingertipGap() + config_.release_opening_margin_m), kFingerEffortMax);
   retract();
   setGripper(0.0, kFingerEffortMax);

@@ -56,6 +56,9 @@ class SimulatedPr2 : public RobotInterface {
   /// ManipulationConfig::kinematic_free_moves), since construction.
   long simulatedSteps() const { return simulated_steps_; }
   long kinematicSteps() const { return kinematic_steps_; }
+  /// simulatedSteps() split by what the arm was doing ("pushing", "lifting after a push", ...;
+  /// retries share their phase), to find where an episode's physics goes.
+  const std::map<std::string, long>& simulatedStepsByPhase() const { return simulated_steps_by_phase_; }
   const ArmKinematics& kinematics() const { return *arm_; }
 
  private:
@@ -114,6 +117,7 @@ class SimulatedPr2 : public RobotInterface {
   double clock_s_ = 0.0;
   long simulated_steps_ = 0;
   long kinematic_steps_ = 0;
+  std::map<std::string, long> simulated_steps_by_phase_;
   bool arm_at_command_ = false;  ///< the arm is on q_cmd_, at rest: put there, or the last step was kinematic
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an

@@ -15,6 +15,7 @@ void PhysicsConfig::load(YamlFields& y) {
   y.read("workspace_radius", &workspace_radius);
   y.read("sleep_linear_speed", &sleep_linear_speed);
   y.read("sleep_angular_speed", &sleep_angular_speed);
+  y.read("friction_anchors", &friction_anchors);
   y.read("motor_kp", &motor_kp);
   y.read("motor_kd", &motor_kd);
 }

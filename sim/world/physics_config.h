@@ -23,6 +23,12 @@ struct PhysicsConfig {
   /// and 1 rad/s resting piles never sleep, as the solver's jitter at rest reaches ~0.05 m/s.
   double sleep_linear_speed = 0.1;   ///< m/s
   double sleep_angular_speed = 1.0;  ///< rad/s
+  /// Friction anchors on every item (Bullet's CF_HAS_FRICTION_ANCHOR): a contact within the
+  /// friction cone keeps its point and pulls back to it, so static friction holds. Without
+  /// them a settled pile creeps each time it is woken (a push anywhere wakes all of it): on
+  /// paper_b piles, items leaning on others slid 4-33 mm over six wake-ups, and the camera saw
+  /// units the push never touched change (BENCHMARKS.md, "Friction anchors").
+  bool friction_anchors = true;
   double motor_kp = 1.0;            ///< position gain of the joint motors (Bullet's velocity-level units)
   double motor_kd = 1.0;            ///< velocity gain of the joint motors
 

@@ -2,6 +2,7 @@
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
@@ -10,6 +11,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <fmt/format.h>
 
 #include "common/error.h"
@@ -91,6 +93,16 @@ std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type) {
   return compound;
 }
 
+// Friction anchors between items and with the table only: the finger contacts are what the grasp
+// and release tuning rests on, and anchored fingers dragged a released item into its neighbour.
+// Bullet calls this for every new contact point of an item (CF_CUSTOM_MATERIAL_CALLBACK).
+bool unanchorRobotContacts(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                           const btCollisionObjectWrapper* b, int, int) {
+  if (btMultiBodyLinkCollider::upcast(a->getCollisionObject()) || btMultiBodyLinkCollider::upcast(b->getCollisionObject()))
+    cp.m_contactPointFlags &= ~BT_CONTACT_FLAG_FRICTION_ANCHOR;
+  return false;  // the point's friction and restitution are unchanged
+}
+
 void deleteShape(btCollisionShape* shape) {
   if (auto* compound = dynamic_cast<btCompoundShape*>(shape)) {
     for (int i = 0; i < compound->getNumChildShapes(); ++i) delete compound->getChildShape(i);
@@ -144,6 +156,7 @@ World::World(const PhysicsConfig& physics, const TableSpec& table)
   auto& w = impl_->world;
   w.setGravity(btVector3(0, 0, -physics_.gravity));
   w.getSolverInfo().m_numIterations = physics_.solver_iterations;
+  gContactAddedCallback = unanchorRobotContacts;  // process-wide, and the same for every world
   // Floor (lost items land here) and the table slab.
   impl_->addStatic(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0), btTransform::getIdentity(), 0.8);
   auto slab = std::make_unique<btBoxShape>(btVector3(0.5 * table.size.x(), 0.5 * table.size.y(), 0.5 * table.thickness));
@@ -193,6 +206,11 @@ int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
   info.m_linearSleepingThreshold = physics_.sleep_linear_speed;
   info.m_angularSleepingThreshold = physics_.sleep_angular_speed;
   item.body = std::make_unique<btRigidBody>(info);
+  // Static friction that holds: without anchors, Bullet's contacts at rest creep sideways, and a
+  // pile woken by a push elsewhere moved by up to 33 mm over six wake-ups (see PhysicsConfig).
+  if (physics_.friction_anchors)
+    item.body->setCollisionFlags(item.body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR |
+                                 btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
   impl_->world.addRigidBody(item.body.get());
   impl_->items.push_back(std::move(item));
   return static_cast<int>(impl_->items.size());

@@ -219,6 +219,22 @@ TEST(SimulatedPr2, KinematicFreeMovesEndWhereSimulatedOnesDo) {
   EXPECT_NEAR(kinematic.clock_s, simulated.clock_s, 0.25);
 }
 
+// timing.json's split of the physics steps: every simulated step is counted under the phase
+// the arm was in, and a grasp and place spends some in each of its simulated phases.
+TEST(SimulatedPr2, SimulatedStepsAreSplitByPhase) {
+  auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  ASSERT_EQ(robot.place().status, ActionStatus::kDone);
+  long sum = 0;
+  for (const auto& [phase, steps] : robot.simulatedStepsByPhase()) sum += steps;
+  EXPECT_EQ(sum, robot.simulatedSteps());
+  for (const char* phase : {"descending to grasp", "closing the gripper on the target", "lifting the grasp",
+                            "placing in the arrangement area", "releasing in a slot"}) {
+    EXPECT_GT(robot.simulatedStepsByPhase().count(phase) ? robot.simulatedStepsByPhase().at(phase) : 0, 0) << phase;
+  }
+}
+
 // While an item still moves, every step is simulated: an item frozen mid-fall or mid-slide
 // would change the pile. An item dropped from rest starts with no speed, so speed alone is not
 // enough. Once it is still, a move far from it is kinematic.

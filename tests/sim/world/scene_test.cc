@@ -151,5 +151,30 @@ TEST(Scene, AnUnreachablePileCentreFailsNamingTheReach) {
   }
 }
 
+// A push anywhere in a pile wakes all of it. Woken six times, 5 s apart, a settled paper_b pile
+// must stay where it settled: a real pile does not creep. Without friction anchors Bullet's
+// resting contacts let items leaning on others slide (32.8 mm on seed 6).
+TEST(Scene, AWokenPileStaysWhereItSettled) {
+  auto creep_m = [](bool anchors) {
+    ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));
+    spec.physics.friction_anchors = anchors;
+    double worst = 0;
+    for (std::uint64_t seed : {5, 6}) {
+      auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
+      World& world = scene->world();
+      const std::vector<ItemState> settled = world.items();
+      for (int wake = 0; wake < 6; ++wake) {
+        for (const ItemState& s : world.items()) world.setItemPose(s.id, s.X_BM);  // wakes the item
+        world.step(5 * 240);
+      }
+      for (const ItemState& s : world.items())
+        worst = std::max(worst, (s.X_BM.translation() - settled[s.id - 1].X_BM.translation()).norm());
+    }
+    return worst;
+  };
+  EXPECT_LT(creep_m(true), 0.003);
+  EXPECT_GT(creep_m(false), 0.01);  // the test can tell
+}
+
 }  // namespace
 }  // namespace singulate::sim
