@@ -17,6 +17,7 @@ add_library(singulate_sim
   robot/robot_multibody.cc
   robot/simulated_pr2.cc
   scenario/scenario.cc
+  world/contact_islands.cc
   world/physics_config.cc
   world/oracle.cc
   world/scene.cc

@@ -201,6 +201,9 @@ RobotMultibody::RobotMultibody(const RobotModel& model, btMultiBodyDynamicsWorld
     collider->setRestitution(0.0);
     if (link_index < 0) {
       collider->setWorldTransform(multibody_->getBaseWorldTransform());
+      // The base is fixed: static, it joins no island (with the unused joints locked it holds
+      // the torso, head and left arm, and its box covers the pile).
+      collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
       multibody_->setBaseCollider(collider);
     } else {
       collider->setWorldTransform(multibody_->getLink(link_index).m_cachedWorldTransform);

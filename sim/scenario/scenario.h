@@ -65,11 +65,12 @@ struct RobotPoseSpec {
   double torso_lift = 0.2;  ///< metres
   double head_pan = 0.0;    ///< rad
   double head_tilt = 1.0;   ///< rad, positive looks down
-  /// Build every joint but the right arm's and its fingers rigid at its scenario
-  /// position. Off by default: it halves an awake physics step (389 -> 211 us) but,
-  /// for a reason not yet found, the pile's items then never fall asleep, so a
-  /// settled step costs ~190 us instead of 63 us.
-  bool lock_unused_joints = false;
+  /// Build every joint but the right arm's and its fingers rigid at its scenario position:
+  /// the torso, head and left arm never move in an episode, and their 10 motor-held joints
+  /// were 40 % of the cost of a physics step (paper_b adaptive: 179 -> 110 ms of physics per
+  /// action; BENCHMARKS.md, "Islands by contact"). Before islands were joined by contact,
+  /// the rigid base's large box kept the whole pile in the arm's island, awake.
+  bool lock_unused_joints = true;
   /// Further joint positions by name; a scenario's `joints` override these. The
   /// defaults are the PR2's usual tuck, which keeps both arms out of the camera's view.
   std::map<std::string, double> joints = {

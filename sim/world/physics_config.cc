@@ -16,6 +16,7 @@ void PhysicsConfig::load(YamlFields& y) {
   y.read("sleep_linear_speed", &sleep_linear_speed);
   y.read("sleep_angular_speed", &sleep_angular_speed);
   y.read("friction_anchors", &friction_anchors);
+  y.read("islands_by_contact", &islands_by_contact);
   y.read("motor_kp", &motor_kp);
   y.read("motor_kd", &motor_kd);
 }

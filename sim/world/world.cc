@@ -16,6 +16,7 @@
 
 #include "common/error.h"
 #include "sim/world/bullet_eigen.h"
+#include "sim/world/contact_islands.h"
 
 namespace singulate::sim {
 namespace {
@@ -117,7 +118,10 @@ struct World::Impl {
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  ContactIslandWorld world;
+
+  explicit Impl(bool islands_by_contact)
+      : world(&dispatcher, &broadphase, &solver, &collision_config, islands_by_contact) {}
 
   std::vector<std::unique_ptr<btCollisionShape>> static_shapes;
   std::vector<std::unique_ptr<btRigidBody>> static_bodies;
@@ -152,7 +156,7 @@ struct World::Impl {
 };
 
 World::World(const PhysicsConfig& physics, const TableSpec& table)
-    : impl_(std::make_unique<Impl>()), physics_(physics), table_(table) {
+    : impl_(std::make_unique<Impl>(physics.islands_by_contact)), physics_(physics), table_(table) {
   auto& w = impl_->world;
   w.setGravity(btVector3(0, 0, -physics_.gravity));
   w.getSolverInfo().m_numIterations = physics_.solver_iterations;

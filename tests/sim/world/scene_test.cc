@@ -151,29 +151,48 @@ TEST(Scene, AnUnreachablePileCentreFailsNamingTheReach) {
   }
 }
 
-// A push anywhere in a pile wakes all of it. Woken six times, 5 s apart, a settled paper_b pile
-// must stay where it settled: a real pile does not creep. Without friction anchors Bullet's
-// resting contacts let items leaning on others slide (32.8 mm on seed 6).
-TEST(Scene, AWokenPileStaysWhereItSettled) {
+// Items kept awake (sleeping off) on settled paper_b piles for 15 s: with friction anchors static
+// friction holds them; without, items leaning on others slide. Over seeds 1-10 the largest creep
+// was 0-5.1 mm with anchors and 3.1-119 mm without (BENCHMARKS.md, "Islands by contact").
+TEST(Scene, AnAwakePileHoldsStillWithFrictionAnchors) {
   auto creep_m = [](bool anchors) {
     ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));
     spec.physics.friction_anchors = anchors;
+    spec.physics.sleep_linear_speed = 0.0;  // never asleep, as while the arm touches the pile
+    spec.physics.sleep_angular_speed = 0.0;
     double worst = 0;
-    for (std::uint64_t seed : {5, 6}) {
+    for (std::uint64_t seed : {6, 8}) {
       auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
       World& world = scene->world();
       const std::vector<ItemState> settled = world.items();
-      for (int wake = 0; wake < 6; ++wake) {
-        for (const ItemState& s : world.items()) world.setItemPose(s.id, s.X_BM);  // wakes the item
-        world.step(5 * 240);
-      }
+      world.step(15 * 240);
       for (const ItemState& s : world.items())
         worst = std::max(worst, (s.X_BM.translation() - settled[s.id - 1].X_BM.translation()).norm());
     }
     return worst;
   };
-  EXPECT_LT(creep_m(true), 0.003);
-  EXPECT_GT(creep_m(false), 0.01);  // the test can tell
+  EXPECT_LT(creep_m(true), 0.001);
+  EXPECT_GT(creep_m(false), 0.004);  // the test can tell
+}
+
+// paper_b seed 5 settles 4-5 cm from the tucked right arm. Bullet joined the items to the arm's
+// always-awake island while their broadphase boxes (padded 5 cm) overlapped, so none ever slept.
+TEST(Scene, ASettledPileBesideTheArmFallsAsleep) {
+  auto asleep = [](bool islands_by_contact, bool lock_unused_joints) {
+    ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));
+    spec.physics.islands_by_contact = islands_by_contact;
+    spec.robot.lock_unused_joints = lock_unused_joints;
+    auto scene = Scene::build(spec, 5, ItemLibrary::shipped());
+    World& world = scene->world();
+    for (const ItemState& s : world.items()) world.setItemPose(s.id, s.X_BM);  // wakes the item
+    world.step(5 * 240);
+    int n = 0;
+    for (const ItemState& s : world.items()) n += s.sleeping;
+    return n;
+  };
+  EXPECT_EQ(asleep(true, false), 12);
+  EXPECT_EQ(asleep(true, true), 12);
+  EXPECT_EQ(asleep(false, false), 0);  // the test can tell
 }
 
 }  // namespace

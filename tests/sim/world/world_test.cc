@@ -177,5 +177,36 @@ TEST_F(WorldTest, AnItemAtRestFallsAsleep) {
   EXPECT_TRUE(world_.item(id).sleeping);
 }
 
+// Two boxes 3 cm apart: their broadphase boxes, which Bullet's tree pads by 5 cm, overlap, but
+// the boxes do not touch. Sliding one must not wake the other, and pushing one into the other must.
+class ContactIslands : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ContactIslands, AnItemWakesOnlyWhenTouched) {
+  const bool islands_by_contact = GetParam();
+  PhysicsConfig physics;
+  physics.islands_by_contact = islands_by_contact;
+  World world(physics, TableSpec{});
+  const ItemType& box = ItemLibrary::shipped().get("box_checker");  // 6 x 4 x 3 cm
+  const int a = world.addItem(box, at(0.60, -0.1, 0.77));
+  const int b = world.addItem(box, at(0.69, -0.1, 0.77));
+  world.step(5 * 240);
+  ASSERT_TRUE(world.item(a).sleeping && world.item(b).sleeping);
+
+  world.setItemVelocity(a, Eigen::Vector3d(-0.3, 0, 0), Eigen::Vector3d::Zero());  // away from b
+  world.step(24);
+  EXPECT_FALSE(world.item(a).sleeping);
+  EXPECT_EQ(world.item(b).sleeping, islands_by_contact);
+
+  world.step(5 * 240);
+  ASSERT_TRUE(world.item(a).sleeping && world.item(b).sleeping);
+  const double x_b = world.item(b).X_BM.translation().x();
+  world.setItemVelocity(a, Eigen::Vector3d(1.0, 0, 0), Eigen::Vector3d::Zero());  // into b
+  world.step(120);
+  EXPECT_GT(world.item(b).X_BM.translation().x() - x_b, 0.005);
+}
+
+INSTANTIATE_TEST_SUITE_P(ByContactAndByBroadphase, ContactIslands, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "ByContact" : "ByBroadphase"; });
+
 }  // namespace
 }  // namespace singulate::sim
