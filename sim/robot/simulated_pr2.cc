@@ -543,6 +543,7 @@ PlaceReport SimulatedPr2::place() {
   if (!why.empty()) {
     // Never release over the table: the item would fall back into the pile and be
     // counted again. Take it out of the workcell beside the table instead.
+    spdlog::debug("place: {}; taking the item off beside the table", why);
     phase_ = "taking an item that could not be placed off the table";
     const TableSpec& table = scene_.world().table();
     // 12 cm beyond the table's near edge, level with the staging point; never in a straight
@@ -551,7 +552,14 @@ PlaceReport SimulatedPr2::place() {
     Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
     X.translation().head<2>() =
         Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
-    if (!high || !moveLinear(X, config_.transfer_speed).empty()) retract();
+    // Far out over the pile the arm may not rise to the transfer height where it is, but it
+    // can on the way in. Level at 12 cm, the held item was dragged through the pile and a
+    // finger pressed an item into the table (paper_b adaptive index 5; BENCHMARKS.md).
+    Eigen::Isometry3d X_rising = X;
+    X_rising.translation().z() = std::max(X.translation().z(), scene_.world().tableTop() + config_.transfer_height_m);
+    const bool away = high && (moveLinear(X_rising, config_.transfer_speed).empty() ||
+                               moveLinear(X, config_.transfer_speed).empty());
+    if (!away) retract();
     const bool delivered = fingertipGap() > config_.empty_gap_m;
     setGripper(maxGripperOpening(), kFingerEffortMax);
     retract();

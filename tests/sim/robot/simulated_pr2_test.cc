@@ -332,6 +332,44 @@ TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
   EXPECT_FALSE(over_table && p.z() > table.height) << "item at " << p.transpose();
 }
 
+// Far out over the table the arm cannot rise to the transfer height where it grasped. Taking the
+// item off beside the table must not drag it level through what lies between: in paper_b adaptive
+// index 5 a finger then pressed an item into the table (a blow-up). A 14 cm tower of boxes stands
+// on the way to the near edge, above the held can's bottom (11.5 cm at the height reached here).
+// Level, the can knocked it over (items moved 5-26 cm).
+TEST(SimulatedPr2, AnItemTakenOffFromFarOutRisesOverWhatLiesOnTheWay) {
+  auto scene = Scene::build(singleItem("can_checker"), 2, ItemLibrary::shipped());
+  World& world = scene->world();
+  ItemLibrary& library = ItemLibrary::shipped();
+  auto at = [](double x, double y, double z) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(x, y, z);
+    return X;
+  };
+  world.setItemPose(1, at(0.75, -0.04, 0.785));  // the can, standing far out
+  const Eigen::Vector2d edge(0.75 - 0.4 - 0.12, ManipulationConfig{}.staging_B.y());
+  const Eigen::Vector2d p_tower = Eigen::Vector2d(0.75, -0.04) + 0.35 * (edge - Eigen::Vector2d(0.75, -0.04));
+  const std::vector<int> tower = {world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.771)),
+                                   world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.812)),
+                                   world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.853)),
+                                   world.addItem(library.get("box_flat"), at(p_tower.x(), p_tower.y(), 0.884))};
+  world.step(480);
+  std::vector<Eigen::Vector3d> p_tower_items;
+  for (int id : tower) p_tower_items.push_back(world.item(id).X_BM.translation());
+  ASSERT_GT(p_tower_items.back().z(), 0.875);  // the tower stands, its top 14 cm above the table
+
+  ManipulationConfig config;
+  config.arrangement_origin_B = Eigen::Vector2d(1.6, -1.2);  // no slot in reach: take it off
+  config.transfer_height_m = 0.30;  // out of reach here; 0.225 too, 0.15 not
+  SimulatedPr2 robot(*scene, config, 1);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  const ActionReport report = robot.place();
+  EXPECT_NE(report.reason.find("released beside the table"), std::string::npos) << report.reason;
+  world.step(240);
+  for (std::size_t i = 0; i < tower.size(); ++i)
+    EXPECT_LT((world.item(tower[i]).X_BM.translation() - p_tower_items[i]).norm(), 0.005) << "tower item " << i;
+}
+
 TEST(SimulatedPr2, PushDescentThatTouchesTheTargetBacksOffAndPushes) {
   // A start 5 mm behind the box's near face: the 2 cm deep fingers land on the box, so
   // the first descent touches it; a retry further back must still push the box.
