@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/main}
 bin=build/release/tools/singulate
-# 2 episodes x 3 strategies, capped at 60 actions each: about 5 minutes on 2 cores.
-"$bin" batch --scenarios scenarios/default.yaml --strategies grasp-only fixed adaptive --episodes 2 \
+# 6 episodes x 3 strategies, capped at 60 actions each: about a minute on 2 cores.
+"$bin" batch --scenarios scenarios/default.yaml --strategies grasp-only fixed adaptive --episodes 6 \
   --set max_actions=60 --out "$out" --resume
 "$bin" report "$out" --out "$out/report" --force
