@@ -210,8 +210,8 @@ int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
   info.m_linearSleepingThreshold = physics_.sleep_linear_speed;
   info.m_angularSleepingThreshold = physics_.sleep_angular_speed;
   item.body = std::make_unique<btRigidBody>(info);
-  // Static friction that holds: without anchors, Bullet's contacts at rest creep sideways, and a
-  // pile woken by a push elsewhere moved by up to 33 mm over six wake-ups (see PhysicsConfig).
+  // Static friction that holds: without anchors, Bullet's contacts at rest creep sideways, and
+  // items leaning on others in an awake pile slid by up to 119 mm in 15 s (see PhysicsConfig).
   if (physics_.friction_anchors)
     item.body->setCollisionFlags(item.body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR |
                                  btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
