@@ -102,38 +102,53 @@ void BM_ShapeRegistration(benchmark::State& state) {
   for (auto _ : state) {
     RandomGenerator rng(2);
     const DenseChecker checker(b, a, DenseCheckConfig{});
-    benchmark::DoNotOptimize(shapeCandidates(b, a, checker, ShapeRegistrationConfig{}, rng));
+    const MotionRefiner refiner(b, a, MotionRefinementConfig{});
+    benchmark::DoNotOptimize(shapeCandidates(b, a, checker, refiner, ShapeRegistrationConfig{}, rng));
   }
 }
 BENCHMARK(BM_ShapeRegistration)->Unit(benchmark::kMillisecond);
 
+// The paper's cascade alone: no ICP, no turn scan, no search for a second motion. Beside the
+// default, it prices what the motion model and the split evidence add (arg 1: paper only).
+PushEvaluationConfig evaluationConfig(bool paper_only) {
+  PushEvaluationConfig c;
+  if (paper_only) {
+    c.refinement.refine_top = 0;
+    c.refinement.yaw_scan_deg = 0;
+    c.split.min_residual_points = 1000000;
+  }
+  return c;
+}
+
 // evaluatePush alone, on segmented scenes.
 void BM_EvaluatePushOnScenes(benchmark::State& state) {
   const Fixture& f = fixture();
+  const PushEvaluationConfig config = evaluationConfig(state.range(0) != 0);
   for (auto _ : state) {
     RandomGenerator rng(3);
     const PushEvaluation e =
-        evaluatePush(f.before, f.before_scene, f.after, f.after_scene, f.target, PushEvaluationConfig{}, f.model, rng);
+        evaluatePush(f.before, f.before_scene, f.after, f.after_scene, f.target, config, f.model, rng);
     if (e.outcome != PushOutcome::kEvaluated) state.SkipWithError("push not evaluated");
     benchmark::DoNotOptimize(e);
   }
 }
-BENCHMARK(BM_EvaluatePushOnScenes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluatePushOnScenes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The target: segment both frames, then evaluate the push.
 void BM_EvaluatePushFull(benchmark::State& state) {
   const Fixture& f = fixture();
+  const PushEvaluationConfig config = evaluationConfig(state.range(0) != 0);
   for (auto _ : state) {
     RandomGenerator rng_a(1), rng_b(2), rng(3);
     const SegmentationResult a = segmentScene(f.before, SegmentationConfig{}, rng_a);
     const SegmentationResult b = segmentScene(f.after, SegmentationConfig{}, rng_b);
     const PushEvaluation e =
-        evaluatePush(f.before, a.scene, f.after, b.scene, f.target, PushEvaluationConfig{}, f.model, rng);
+        evaluatePush(f.before, a.scene, f.after, b.scene, f.target, config, f.model, rng);
     if (e.outcome != PushOutcome::kEvaluated) state.SkipWithError("push not evaluated");
     benchmark::DoNotOptimize(e);
   }
 }
-BENCHMARK(BM_EvaluatePushFull)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluatePushFull)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace singulate::perception

@@ -218,6 +218,8 @@ void pushSequence(Scene& scene_ref, SimulatedPr2& robot, RandomGenerator& rng, F
         row.translation_m = e.translation_m;
         row.rotation_deg = e.rotation_deg;
         row.score = e.best_score;
+        row.tight_score = e.tight_score;
+        row.split_gain = e.split_gain;
         row.motion_class = perception::toString(model.classify(e.translation_m, e.rotation_deg));
       }
       seq.pushes.push_back(row);

@@ -260,21 +260,30 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                   {"lk_pyramid_levels", e.sparse.lk_pyramid_levels},
                   {"lk_max_iterations", e.sparse.lk_max_iterations},
                   {"lk_epsilon", e.sparse.lk_epsilon},
-                  {"forward_backward_max_px", e.sparse.forward_backward_max_px}};
+                  {"forward_backward_max_px", e.sparse.forward_backward_max_px},
+                  {"flow_from_centroid_shift", e.sparse.flow_from_centroid_shift}};
   ev["ransac"] = {{"max_candidates", e.ransac.max_candidates},
                   {"iterations", e.ransac.iterations},
                   {"inlier_threshold", e.ransac.inlier_threshold},
                   {"min_inliers", e.ransac.min_inliers},
-                  {"min_sample_spread", e.ransac.min_sample_spread}};
+                  {"min_sample_spread", e.ransac.min_sample_spread},
+                  {"planar_hypotheses", e.ransac.planar_hypotheses}};
   ev["dense"] = {{"match_radius", e.dense.match_radius}, {"color_threshold", e.dense.color_threshold}};
   ev["shape"] = {{"yaw_candidates", e.shape.yaw_candidates},
                  {"num_perturbations", e.shape.num_perturbations},
                  {"max_perturbation_deg", e.shape.max_perturbation_deg},
-                 {"refine_iterations", e.shape.refine_iterations},
                  {"max_candidates", e.shape.max_candidates}};
   ev["registration"] = perception::toString(e.registration);
   ev["min_sparse_pairs"] = e.min_sparse_pairs;
-  ev["refine_iterations"] = e.refine_iterations;
+  ev["split"] = {{"tight_radius", e.split.tight_radius}, {"min_residual_points", e.split.min_residual_points}};
+  ev["refinement"] = {{"max_tilt_deg", e.refinement.max_tilt_deg},
+                      {"icp_iterations", e.refinement.icp_iterations},
+                      {"max_correspondence_m", e.refinement.max_correspondence_m},
+                      {"voxel_m", e.refinement.voxel_m},
+                      {"refine_top", e.refinement.refine_top},
+                      {"yaw_scan_deg", e.refinement.yaw_scan_deg},
+                      {"yaw_scan_step_deg", e.refinement.yaw_scan_step_deg},
+                      {"yaw_scan_min_gain", e.refinement.yaw_scan_min_gain}};
   j["perception"] = {{"segmentation", seg}, {"push_evaluation", ev}};
   return j;
 }

@@ -4,12 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "common/yaml_fields.h"
 #include "perception/color.h"
-#include "perception/rigid_ransac.h"
 
 namespace singulate::perception {
 
@@ -38,6 +36,26 @@ struct DenseChecker::Impl {
   std::vector<int> order;       // after point indices sorted by cell
 
   int cellIndex(int ix, int iy, int iz) const { return (iz * ny + iy) * nx + ix; }
+
+  // Calls on_match(i) for every before point i that, moved by motion_B, has an after point
+  // within `radius` (at most config.match_radius, which the grid is built for) of similar colour.
+  template <typename OnMatch>
+  void forEachMatch(const Eigen::Isometry3d& motion_B, double radius, OnMatch on_match) const {
+    const Eigen::Matrix3f R = motion_B.linear().cast<float>();
+    const Eigen::Vector3f t = motion_B.translation().cast<float>();
+    const auto r2 = static_cast<float>(radius * radius);
+    const auto c_thr = static_cast<float>(config.color_threshold);
+    for (std::size_t i = 0; i < before_points.size(); ++i) {
+      const Eigen::Vector3f p = R * before_points[i] + t;
+      const Eigen::Vector3f& lab = before_lab[i];
+      if (forNeighbours(p, [&](int j) {
+            return (after_points[static_cast<std::size_t>(j)] - p).squaredNorm() <= r2 &&
+                   deltaE(after_lab[static_cast<std::size_t>(j)], lab) <= c_thr;
+          })) {
+        on_match(i);
+      }
+    }
+  }
 
   // Calls visit(j) for every after point j that may lie within the radius of p; stops when visit returns true.
   template <typename Visit>
@@ -118,61 +136,23 @@ DenseChecker::DenseChecker(const SpatialUnit& before, const SpatialUnit& after, 
 DenseChecker::~DenseChecker() = default;
 
 double DenseChecker::score(const Eigen::Isometry3d& motion_B) const {
+  return score(motion_B, impl_->config.match_radius);
+}
+
+double DenseChecker::score(const Eigen::Isometry3d& motion_B, double radius) const {
   const Impl& m = *impl_;
   if (m.before_points.empty() || m.after_points.empty()) return 0.0;
-  const Eigen::Matrix3f R = motion_B.linear().cast<float>();
-  const Eigen::Vector3f t = motion_B.translation().cast<float>();
-  const float r2 = static_cast<float>(m.config.match_radius * m.config.match_radius);
-  const float c_thr = static_cast<float>(m.config.color_threshold);
   int matched = 0;
-  for (std::size_t i = 0; i < m.before_points.size(); ++i) {
-    const Eigen::Vector3f p = R * m.before_points[i] + t;
-    const Eigen::Vector3f& lab = m.before_lab[i];
-    if (m.forNeighbours(p, [&](int j) {
-          return (m.after_points[static_cast<std::size_t>(j)] - p).squaredNorm() <= r2 &&
-                 deltaE(m.after_lab[static_cast<std::size_t>(j)], lab) <= c_thr;
-        })) {
-      ++matched;
-    }
-  }
+  m.forEachMatch(motion_B, std::min(radius, m.config.match_radius), [&](std::size_t) { ++matched; });
   return static_cast<double>(matched) / static_cast<double>(m.before_points.size());
 }
 
-Eigen::Isometry3d DenseChecker::refine(const Eigen::Isometry3d& motion_B, int iterations) const {
+std::vector<std::uint8_t> DenseChecker::matched(const Eigen::Isometry3d& motion_B) const {
   const Impl& m = *impl_;
-  Eigen::Isometry3d X = motion_B;
-  const float r2 = static_cast<float>(m.config.match_radius * m.config.match_radius);
-  const float c_thr = static_cast<float>(m.config.color_threshold);
-  for (int it = 0; it < iterations; ++it) {
-    // Nearest compatible neighbour of each moved before point.
-    const Eigen::Matrix3f R = X.linear().cast<float>();
-    const Eigen::Vector3f t = X.translation().cast<float>();
-    std::vector<Eigen::Vector3d> from, to;
-    for (std::size_t i = 0; i < m.before_points.size(); ++i) {
-      const Eigen::Vector3f p = R * m.before_points[i] + t;
-      int best = -1;
-      float best_d2 = std::numeric_limits<float>::max();
-      m.forNeighbours(p, [&](int j) {
-        const float d2 = (m.after_points[static_cast<std::size_t>(j)] - p).squaredNorm();
-        if (d2 <= r2 && d2 < best_d2 && deltaE(m.after_lab[static_cast<std::size_t>(j)], m.before_lab[i]) <= c_thr) {
-          best_d2 = d2;
-          best = j;
-        }
-        return false;
-      });
-      if (best < 0) continue;
-      from.push_back(m.before_points[i].cast<double>());
-      to.push_back(m.after_points[static_cast<std::size_t>(best)].cast<double>());
-    }
-    if (from.size() < 10) break;
-    Eigen::Matrix<double, Eigen::Dynamic, 3> a(static_cast<Eigen::Index>(from.size()), 3), b(a.rows(), 3);
-    for (std::size_t k = 0; k < from.size(); ++k) {
-      a.row(static_cast<Eigen::Index>(k)) = from[k].transpose();
-      b.row(static_cast<Eigen::Index>(k)) = to[k].transpose();
-    }
-    X = fitRigid(a, b);
-  }
-  return X;
+  std::vector<std::uint8_t> out(m.before_points.size(), 0);
+  if (m.after_points.empty()) return out;
+  m.forEachMatch(motion_B, m.config.match_radius, [&](std::size_t i) { out[i] = 1; });
+  return out;
 }
 
 }  // namespace singulate::perception

@@ -6,7 +6,9 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "perception/segmentation.h"
@@ -37,11 +39,10 @@ class DenseChecker {
 
   /// Fraction of before points that, moved by motion_B (base frame), find a similar after point.
   double score(const Eigen::Isometry3d& motion_B) const;
-
-  /// A few ICP steps from motion_B: pair each moved before point with its nearest
-  /// colour-compatible after point within match_radius and refit (Umeyama). Returns the
-  /// refined motion, or motion_B when too few pairs are found.
-  Eigen::Isometry3d refine(const Eigen::Isometry3d& motion_B, int iterations) const;
+  /// The same with another neighbourhood radius, at most the configured match_radius.
+  double score(const Eigen::Isometry3d& motion_B, double radius) const;
+  /// Per before point (in the unit's order), 1 when it matches under motion_B, else 0.
+  std::vector<std::uint8_t> matched(const Eigen::Isometry3d& motion_B) const;
 
  private:
   struct Impl;

@@ -34,6 +34,12 @@ int LikelihoodModel::bin(double score) const {
   return std::min(b, bins_ - 1);
 }
 
+double LikelihoodModel::featureValue(double dense_score, double split_gain) const {
+  if (feature == EvidenceFeature::kDenseScore) return dense_score;
+  const double unexplained = std::clamp(1.0 - dense_score + split_gain, 0.0, 1.0);
+  return 1.0 - std::min(unexplained / unexplained_scale, 1.0);
+}
+
 MotionClass LikelihoodModel::classify(double translation_m, double rotation_deg) const {
   return translation_m >= split_translation_m || rotation_deg >= split_rotation_deg ? MotionClass::kLarge
                                                                                      : MotionClass::kSmall;
@@ -75,6 +81,8 @@ void LikelihoodModel::validate(Problems* p, const std::string& file) const {
            fmt::format("must be positive, got {}", split_rotation_deg));
   p->check(smoothing > 0, file, "smoothing",
            fmt::format("must be positive (a zero count would give a zero or infinite ratio), got {}", smoothing));
+  p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
+           fmt::format("must be in (0, 1], got {}", unexplained_scale));
 }
 
 std::string LikelihoodModel::toYaml(const std::string& header) const {
@@ -88,6 +96,9 @@ std::string LikelihoodModel::toYaml(const std::string& header) const {
       if (end == std::string::npos) break;
       start = end + 1;
     }
+  }
+  if (feature != EvidenceFeature::kDenseScore) {
+    out += fmt::format("feature: {}\nunexplained_scale: {}\n", toString(feature), unexplained_scale);
   }
   out += fmt::format("score_bins: {}\nsmoothing: {}\nmotion_split:\n  translation_m: {}\n  rotation_deg: {}\n", bins_,
                      smoothing, split_translation_m, split_rotation_deg);
@@ -111,6 +122,16 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
     bins = 10;
   }
   LikelihoodModel model(bins);
+  std::string feature;
+  y.read("feature", &feature);
+  if (!feature.empty()) {
+    if (const auto f = parseEvidenceFeature(feature)) {
+      model.feature = *f;
+    } else {
+      problems.add(source, "feature", fmt::format("expected 'dense_score' or 'single_motion', got '{}'", feature));
+    }
+  }
+  y.read("unexplained_scale", &model.unexplained_scale);
   y.read("smoothing", &model.smoothing);
   YamlFields split = y.child("motion_split");
   split.read("translation_m", &model.split_translation_m);
@@ -173,5 +194,15 @@ void LikelihoodAccumulator::reset() {
 double LikelihoodAccumulator::ratio() const { return std::exp(log_sum_); }
 
 std::string toString(MotionClass motion) { return motion == MotionClass::kSmall ? "small" : "large"; }
+
+std::string toString(EvidenceFeature feature) {
+  return feature == EvidenceFeature::kDenseScore ? "dense_score" : "single_motion";
+}
+
+std::optional<EvidenceFeature> parseEvidenceFeature(const std::string& text) {
+  if (text == "dense_score") return EvidenceFeature::kDenseScore;
+  if (text == "single_motion") return EvidenceFeature::kSingleMotion;
+  return std::nullopt;
+}
 
 }  // namespace singulate::perception

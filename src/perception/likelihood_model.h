@@ -1,11 +1,15 @@
 #pragma once
 // Singulation evidence from one push (paper Sec. V-D): the likelihood ratio
-//   P(score | motion class, single item) / P(score | motion class, multiple items)
-// from smoothed histograms of the dense score, one pair per motion class (small or
+//   P(feature | motion class, single item) / P(feature | motion class, multiple items)
+// from smoothed histograms of a feature in [0, 1], one pair per motion class (small or
 // large motion of the best transform), and its accumulation over the pushes of one
-// target as a sum of logs.
+// target as a sum of logs. The feature is the paper's dense score of the best motion,
+// or the single-motion score (EvidenceFeature::kSingleMotion), which also counts what a
+// second motion explains (split_evidence.h) and spreads the few per cent a single item
+// leaves unexplained over the bins.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +18,14 @@
 namespace singulate::perception {
 
 enum class MotionClass { kSmall, kLarge };
+/// What the histograms count (YAML key `feature`).
+enum class EvidenceFeature {
+  kDenseScore,    ///< `dense_score`: the best motion's dense score (paper Sec. V-D)
+  /// `single_motion`: 1 - min(u / unexplained_scale, 1), where u = (1 - dense score) + split
+  /// gain is the fraction of the unit one rigid motion leaves unexplained. Single items'
+  /// dense scores sit in [0.94, 1]: on the dense score one bin of ten holds most of both labels.
+  kSingleMotion,
+};
 /// Histogram counts per label.
 enum class PileLabel { kSingle, kMultiple };
 
@@ -25,6 +37,12 @@ class LikelihoodModel {
   double split_translation_m = 0.02;  ///< motions with translation at or above this are large
   double split_rotation_deg = 10.0;   ///< ... or with rotation at or above this
   double smoothing = 1.0;             ///< additive (Laplace) pseudo-count per bin
+  /// The feature; a file without the key holds the paper's dense-score histograms.
+  EvidenceFeature feature = EvidenceFeature::kDenseScore;
+  double unexplained_scale = 0.1;     ///< kSingleMotion: the unexplained fraction that maps to 0
+
+  /// The feature of one push from its best motion's dense score and its split gain.
+  double featureValue(double dense_score, double split_gain) const;
 
   int bins() const { return bins_; }
   /// Bin of a dense score in [0, 1] (clamped).
@@ -77,5 +95,8 @@ class LikelihoodAccumulator {
 };
 
 std::string toString(MotionClass motion);
+std::string toString(EvidenceFeature feature);
+/// Parses `dense_score` or `single_motion`; nullopt for anything else.
+std::optional<EvidenceFeature> parseEvidenceFeature(const std::string& text);
 
 }  // namespace singulate::perception

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "perception/motion_refinement.h"
+
 namespace singulate::perception {
 namespace {
 
@@ -33,6 +35,7 @@ nlohmann::ordered_json motionToJson(const Eigen::Isometry3d& motion_B, const Eig
   j["rpy_deg"] = vec(Eigen::Vector3d(roll, pitch, yaw) * deg, 1e-3);
   j["translation_m"] = round((motion_B * p_B - p_B).norm(), 1e-4);
   j["rotation_deg"] = round(rotationAngleDeg(motion_B), 1e-3);
+  j["tilt_deg"] = round(tiltDeg(motion_B), 1e-3);
   return j;
 }
 
@@ -79,13 +82,18 @@ nlohmann::ordered_json toJson(const PushEvaluation& e) {
     nlohmann::ordered_json jc = motionToJson(c.motion_B, e.target_centroid_B);
     jc["source"] = toString(c.source);
     jc["num_inliers"] = c.num_inliers;
+    jc["refined"] = c.refined;
     jc["dense_score"] = round(c.dense_score, 1e-4);
+    jc["tight_score"] = round(c.tight_score, 1e-4);
     j["candidates"].push_back(jc);
   }
   j["best_candidate"] = e.best_candidate;
   if (e.best_candidate >= 0) {
     j["best_motion"] = motionToJson(e.best_motion_B, e.target_centroid_B);
     j["best_score"] = round(e.best_score, 1e-4);
+    j["tight_score"] = round(e.tight_score, 1e-4);
+    j["split_gain"] = round(e.split_gain, 1e-4);
+    j["feature_value"] = round(e.feature_value, 1e-4);
     j["translation_m"] = round(e.translation_m, 1e-4);
     j["rotation_deg"] = round(e.rotation_deg, 1e-3);
     j["motion_class"] = toString(e.motion_class);

@@ -1,8 +1,10 @@
 #pragma once
 // Evaluation of one push (paper Sec. V-B to V-D, VI-D): match the target across the
 // before and after frames, find candidate rigid motions (sparse corners + cascaded
-// RANSAC, or shape-based registration), keep the one the dense check likes best, and
-// turn its score and motion into a per-push likelihood ratio. Base frame throughout.
+// RANSAC, or shape-based registration), bring each within the motion model of an item
+// on the table, refine the best ones on the dense points (ICP), keep the one the dense
+// check likes best, and turn its score and motion into a per-push likelihood ratio.
+// Base frame throughout.
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -14,10 +16,12 @@
 #include "frame/frame.h"
 #include "perception/dense_check.h"
 #include "perception/likelihood_model.h"
+#include "perception/motion_refinement.h"
 #include "perception/rigid_ransac.h"
 #include "perception/segmentation.h"
 #include "perception/shape_registration.h"
 #include "perception/sparse_correspondences.h"
+#include "perception/split_evidence.h"
 #include "perception/unit_matching.h"
 
 namespace singulate {
@@ -39,9 +43,10 @@ struct PushEvaluationConfig {
   RigidRansacConfig ransac;
   DenseCheckConfig dense;
   ShapeRegistrationConfig shape;
+  MotionRefinementConfig refinement;  ///< the motion model and ICP on the best candidates
+  SplitEvidenceConfig split;          ///< what the best motion leaves unexplained
   RegistrationMethod registration = RegistrationMethod::kSparseThenShape;
   int min_sparse_pairs = 8;   ///< fewer pairs than this counts as "textureless"
-  int refine_iterations = 0;  ///< ICP steps on the best sparse candidate (0 = none: the inlier refit is already sub-mm)
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
   void load(YamlFields& fields);
@@ -72,6 +77,9 @@ struct PushEvaluation {
   int best_candidate = -1;                 ///< index into candidates, -1 when none
   Eigen::Isometry3d best_motion_B = Eigen::Isometry3d::Identity();  ///< before -> after, base frame
   double best_score = 0.0;
+  double tight_score = 0.0;  ///< the best motion's dense score at split.tight_radius (split_evidence.h)
+  double split_gain = 0.0;   ///< before points a second motion explains and the best does not, fraction
+  double feature_value = 0.0;  ///< what the model's histograms count (LikelihoodModel::featureValue)
   Eigen::Vector3d target_centroid_B = Eigen::Vector3d::Zero();  ///< before centroid, where motions are measured
   double translation_m = 0.0;  ///< displacement of the target's before centroid under the best motion, m
   double rotation_deg = 0.0;   ///< rotation angle of the best motion, degrees

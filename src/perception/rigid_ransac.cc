@@ -27,12 +27,22 @@ void RigidRansacConfig::load(YamlFields& y) {
   y.read("inlier_threshold", &inlier_threshold);
   y.read("min_inliers", &min_inliers);
   y.read("min_sample_spread", &min_sample_spread);
+  y.read("planar_hypotheses", &planar_hypotheses);
 }
 
 Eigen::Isometry3d fitRigid(const Points& from, const Points& to) {
   const Eigen::Matrix4d T = Eigen::umeyama(from.transpose(), to.transpose(), /*with_scaling=*/false);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.matrix() = T;
+  return X;
+}
+
+Eigen::Isometry3d fitPlanar(const Points& from, const Points& to) {
+  const Eigen::Matrix3d T2 = Eigen::umeyama(from.leftCols<2>().transpose(), to.leftCols<2>().transpose(),
+                                            /*with_scaling=*/false);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().topLeftCorner<2, 2>() = T2.topLeftCorner<2, 2>();
+  X.translation() << T2(0, 2), T2(1, 2), (to.col(2) - from.col(2)).mean();
   return X;
 }
 
@@ -95,7 +105,8 @@ std::vector<RigidCandidate> cascadedRansac(const Points& p_before_B, const Point
       if (i == j || j == k || i == k) continue;
       if (spread(p_before_B, i, j, k) < config.min_sample_spread) continue;
       const std::vector<int> sample{i, j, k};
-      const Eigen::Isometry3d X = fitRigid(rows(p_before_B, sample), rows(p_after_B, sample));
+      const Points from = rows(p_before_B, sample), to = rows(p_after_B, sample);
+      const Eigen::Isometry3d X = config.planar_hypotheses ? fitPlanar(from, to) : fitRigid(from, to);
       std::vector<int> in = inliersOf(X, p_before_B, p_after_B, pool, thr2);
       if (in.size() > best_inliers.size()) best_inliers = std::move(in);
     }

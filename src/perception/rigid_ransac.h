@@ -26,7 +26,9 @@ struct RigidCandidate {
   Eigen::Isometry3d motion_B = Eigen::Isometry3d::Identity();
   int num_inliers = 0;       ///< sparse pairs it explains (0 for shape candidates)
   double dense_score = -1;   ///< fraction of before points matched by the dense check; -1 until checked
+  double tight_score = -1;   ///< the same at the split evidence's tight radius; -1 until checked
   CandidateSource source = CandidateSource::kSparse;
+  bool refined = false;      ///< ICP on the dense points moved it (and the dense check liked that at least as well)
 };
 
 struct RigidRansacConfig {
@@ -35,6 +37,10 @@ struct RigidRansacConfig {
   double inlier_threshold = 0.008;///< pair residual |motion * p_before - p_after| for an inlier, m
   int min_inliers = 5;            ///< a round needs this many inliers (and stops the cascade otherwise)
   double min_sample_spread = 0.005;  ///< minimal samples whose points span less than this are skipped, m
+  /// Hypotheses are planar motions (a turn about base z and a translation, fitPlanar), as a
+  /// pushed item on the table makes; a full rigid fit of three nearly coplanar pairs tilts
+  /// wildly with a pixel of tracking error. The refit on all inliers is rigid either way.
+  bool planar_hypotheses = true;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
   void load(YamlFields& fields);
@@ -44,6 +50,11 @@ struct RigidRansacConfig {
 /// rows of `to`; both (n x 3) with n >= 3.
 Eigen::Isometry3d fitRigid(const Eigen::Matrix<double, Eigen::Dynamic, 3>& from,
                            const Eigen::Matrix<double, Eigen::Dynamic, 3>& to);
+
+/// Least-squares planar motion taking rows of `from` onto rows of `to`: a turn about z
+/// through the origin (2-D Umeyama on x, y) and a translation whose z is the mean z shift.
+Eigen::Isometry3d fitPlanar(const Eigen::Matrix<double, Eigen::Dynamic, 3>& from,
+                            const Eigen::Matrix<double, Eigen::Dynamic, 3>& to);
 
 /// Cascaded RANSAC on pairs (row i of p_before_B with row i of p_after_B, metres, base
 /// frame). Returns up to max_candidates candidates, strongest first, each refitted on

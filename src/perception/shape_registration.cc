@@ -45,8 +45,6 @@ void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, con
            fmt::format("must not be negative, got {}", num_perturbations));
   p->check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, file, f("max_perturbation_deg"),
            fmt::format("must be in [0, 90], got {}", max_perturbation_deg));
-  p->check(refine_iterations >= 0, file, f("refine_iterations"),
-           fmt::format("must not be negative, got {}", refine_iterations));
   p->check(max_candidates >= 1, file, f("max_candidates"), fmt::format("must be at least 1, got {}", max_candidates));
 }
 
@@ -54,13 +52,12 @@ void ShapeRegistrationConfig::load(YamlFields& y) {
   y.read("yaw_candidates", &yaw_candidates);
   y.read("num_perturbations", &num_perturbations);
   y.read("max_perturbation_deg", &max_perturbation_deg);
-  y.read("refine_iterations", &refine_iterations);
   y.read("max_candidates", &max_candidates);
 }
 
 std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,
-                                            const DenseChecker& checker, const ShapeRegistrationConfig& config,
-                                            RandomGenerator& rng) {
+                                            const DenseChecker& checker, const MotionRefiner& refiner,
+                                            const ShapeRegistrationConfig& config, RandomGenerator& rng) {
   Problems problems;
   config.validate(&problems, "<config>", "shape");
   problems.throwIfAny();
@@ -72,6 +69,7 @@ std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const Spa
     c.source = CandidateSource::kShape;
     c.motion_B.linear() = R;
     c.motion_B.translation() = fa.centroid - R * fb.centroid;
+    c.motion_B = refiner.constrain(c.motion_B);
     c.dense_score = checker.score(c.motion_B);
     return c;
   };
@@ -97,14 +95,6 @@ std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const Spa
     all.push_back(candidate(randomRotation(rng, max_rad) * reference.motion_B.linear()));
   }
   std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.dense_score > b.dense_score; });
-
-  // ICP on the winner corrects the centroid bias of partial views.
-  if (config.refine_iterations > 0) {
-    RigidCandidate refined = all.front();
-    refined.motion_B = checker.refine(refined.motion_B, config.refine_iterations);
-    refined.dense_score = checker.score(refined.motion_B);
-    if (refined.dense_score >= all.front().dense_score) all.insert(all.begin(), refined);
-  }
   if (static_cast<int>(all.size()) > config.max_candidates) all.resize(static_cast<std::size_t>(config.max_candidates));
   return all;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Shape-based registration for textureless units (paper Sec. VI-D): align the
 // centroids and principal axes of the before and after clouds, perturb that alignment
-// with small random rotations, and score every candidate with the dense check.
+// with small random rotations, and score every candidate with the dense check. Every
+// candidate is brought within the motion model's tilt (motion_refinement.h) first.
 
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "common/error.h"
 #include "common/random.h"
 #include "perception/dense_check.h"
+#include "perception/motion_refinement.h"
 #include "perception/rigid_ransac.h"
 #include "perception/segmentation.h"
 
@@ -26,7 +28,6 @@ struct ShapeRegistrationConfig {
   int yaw_candidates = 36;
   int num_perturbations = 24;          ///< random rotations around the best alignment
   double max_perturbation_deg = 8.0;   ///< largest perturbation angle, degrees (about the after centroid)
-  int refine_iterations = 10;          ///< ICP steps on the best candidate (0 = none)
   int max_candidates = 5;              ///< best-scoring candidates returned
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
@@ -35,11 +36,12 @@ struct ShapeRegistrationConfig {
 
 /// Candidates from shape alone, scored by `checker` (built on the same two units), best
 /// first. The four sign choices of the principal axes and the yaw candidates are tried
-/// (centroids aligned); the best one is perturbed with random rotations drawn from `rng`;
-/// the winner is refined by ICP.
-/// Throws InputError for a bad config. Empty when either unit has fewer than 3 points.
+/// (centroids aligned); the best one is perturbed with random rotations drawn from `rng`.
+/// Each candidate is constrained by `refiner` (built on the same units) before it is
+/// scored; the caller refines the winners. Throws InputError for a bad config. Empty
+/// when either unit has fewer than 3 points.
 std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,
-                                            const DenseChecker& checker, const ShapeRegistrationConfig& config,
-                                            RandomGenerator& rng);
+                                            const DenseChecker& checker, const MotionRefiner& refiner,
+                                            const ShapeRegistrationConfig& config, RandomGenerator& rng);
 
 }  // namespace singulate::perception

@@ -29,6 +29,17 @@ bool lift(const Frame& frame, const cv::Point2f& uv, Eigen::Vector3d* p_B) {
   return true;
 }
 
+// Mean pixel position of a pixel set (v * width + u indices), not empty.
+cv::Point2f pixelCentroid(const std::vector<int>& pixels, int width) {
+  double su = 0, sv = 0;
+  for (int p : pixels) {
+    su += p % width;
+    sv += p / width;
+  }
+  const auto n = static_cast<double>(pixels.size());
+  return {static_cast<float>(su / n), static_cast<float>(sv / n)};
+}
+
 }  // namespace
 
 void SparseCorrespondenceConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -65,6 +76,7 @@ void SparseCorrespondenceConfig::load(YamlFields& y) {
   y.read("lk_max_iterations", &lk_max_iterations);
   y.read("lk_epsilon", &lk_epsilon);
   y.read("forward_backward_max_px", &forward_backward_max_px);
+  y.read("flow_from_centroid_shift", &flow_from_centroid_shift);
 }
 
 SparseCorrespondences findSparseCorrespondences(const Frame& before, const Frame& after,
@@ -122,11 +134,21 @@ SparseCorrespondences findSparseCorrespondences(const Frame& before, const Frame
   std::vector<cv::Point2f> tracked, back;
   std::vector<std::uint8_t> status, status_back;
   std::vector<float> error;
+  int flags = 0;
+  if (config.flow_from_centroid_shift && !after_pixels.empty()) {
+    const cv::Point2f shift = pixelCentroid(after_pixels, width) - pixelCentroid(before_pixels, width);
+    tracked = corners;
+    for (auto& t : tracked) t += shift;
+    flags = cv::OPTFLOW_USE_INITIAL_FLOW;
+  }
   cv::calcOpticalFlowPyrLK(gray_before, gray_after, corners, tracked, status, error, window, config.lk_pyramid_levels,
-                           criteria);
+                           criteria, flags);
   if (config.forward_backward_max_px > 0) {
+    // Back from where each track ended, started at its own corner: a track that aliased
+    // forward must alias back by the same period to pass.
+    back = corners;
     cv::calcOpticalFlowPyrLK(gray_after, gray_before, tracked, back, status_back, error, window,
-                             config.lk_pyramid_levels, criteria);
+                             config.lk_pyramid_levels, criteria, flags);
   }
   // Back to full-image pixel coordinates.
   for (auto& c : corners) c += origin;

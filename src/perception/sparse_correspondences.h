@@ -28,6 +28,10 @@ struct SparseCorrespondenceConfig {
   int lk_max_iterations = 30;       ///< per level
   double lk_epsilon = 0.01;         ///< stop when the update is smaller, pixels
   double forward_backward_max_px = 1.0;  ///< drop tracks that do not return this close; 0 disables the check
+  /// Start every track at the shift of the unit's pixel centroid instead of at no motion.
+  /// On a repetitive texture (a checker) LK from no motion settles on the nearest period,
+  /// forward and back alike; from the centroid shift it starts within a fraction of one.
+  bool flow_from_centroid_shift = true;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
   void load(YamlFields& fields);

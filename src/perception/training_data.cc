@@ -15,9 +15,11 @@
 namespace singulate::perception {
 namespace {
 
-constexpr std::array<const char*, 13> kColumns = {"sequence", "segment", "label",         "items",        "item_types",
-                                                  "push",     "outcome",       "perceived",    "true_units",
-                                                  "translation_m", "rotation_deg", "score",    "motion_class"};
+constexpr std::array<const char*, 15> kColumns = {
+    "sequence",   "segment",       "label",        "items", "item_types",   "push",        "outcome",   "perceived",
+    "true_units", "translation_m", "rotation_deg", "score", "motion_class", "tight_score", "split_gain"};
+// The header of files written before tight_score and split_gain: its first columns.
+constexpr std::size_t kOldColumnCount = 13;
 
 const std::vector<std::string>& outcomeNames() {
   static const std::vector<std::string> names = {"evaluated", "topology_change", "no_motion", "no_transform"};
@@ -85,10 +87,16 @@ std::string trainingCsvHeader() {
   return fmt::format("{}", fmt::join(kColumns, ","));
 }
 
+namespace {
+std::string oldTrainingCsvHeader() {
+  return fmt::format("{}", fmt::join(kColumns.begin(), kColumns.begin() + kOldColumnCount, ","));
+}
+}  // namespace
+
 std::string toCsvLine(const TrainingPush& p) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{:.6f},{:.4f},{:.6f},{}", p.sequence, p.segment, toString(p.label), p.items,
-                     p.item_types, p.push, p.outcome, p.perceived, p.true_units, p.translation_m, p.rotation_deg,
-                     p.score, p.motion_class);
+  return fmt::format("{},{},{},{},{},{},{},{},{},{:.6f},{:.4f},{:.6f},{},{:.6f},{:.6f}", p.sequence, p.segment,
+                     toString(p.label), p.items, p.item_types, p.push, p.outcome, p.perceived, p.true_units,
+                     p.translation_m, p.rotation_deg, p.score, p.motion_class, p.tight_score, p.split_gain);
 }
 
 std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::string& source) {
@@ -97,12 +105,15 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
   int number = 0;
   std::vector<TrainingPush> rows;
   bool header_seen = false;
+  std::size_t columns = kColumns.size();
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (!header_seen) {
-      if (line != trainingCsvHeader()) {
+      if (line == oldTrainingCsvHeader()) {
+        columns = kOldColumnCount;
+      } else if (line != trainingCsvHeader()) {
         throw InputError(source, fmt::format("line {}", number),
                          fmt::format("expected the header '{}', got '{}'", trainingCsvHeader(), line));
       }
@@ -110,9 +121,9 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
       continue;
     }
     const std::vector<std::string> fields = splitCsv(line);
-    if (fields.size() != kColumns.size()) {
+    if (fields.size() != columns) {
       throw InputError(source, fmt::format("line {}", number),
-                       fmt::format("expected {} columns, got {}", kColumns.size(), fields.size()));
+                       fmt::format("expected {} columns, got {}", columns, fields.size()));
     }
     const RowReader r(source, number, fields);
     TrainingPush p;
@@ -130,6 +141,12 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
     p.score = r.number(11);
     if (p.score < 0.0 || p.score > 1.0) r.fail(11, fmt::format("must be in [0, 1], got {}", p.score));
     p.motion_class = r.oneOf(12, {"small", "large"});
+    if (columns == kColumns.size()) {
+      p.tight_score = r.number(13);
+      if (p.tight_score < 0.0 || p.tight_score > 1.0) r.fail(13, fmt::format("must be in [0, 1], got {}", p.tight_score));
+      p.split_gain = r.number(14);
+      if (p.split_gain < 0.0 || p.split_gain > 1.0) r.fail(14, fmt::format("must be in [0, 1], got {}", p.split_gain));
+    }
     if (p.label == PileLabel::kSingle && p.items != 1) r.fail(3, fmt::format("a single pile has 1 item, got {}", p.items));
     if (p.label == PileLabel::kMultiple && p.items < 2) {
       r.fail(3, fmt::format("a multiple pile has at least 2 items, got {}", p.items));
@@ -151,6 +168,8 @@ std::vector<TrainingPush> loadTrainingCsv(const std::string& path) {
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,
                               FitCounts* counts) {
   LikelihoodModel model(prototype.bins());
+  model.feature = prototype.feature;
+  model.unexplained_scale = prototype.unexplained_scale;
   model.split_translation_m = prototype.split_translation_m;
   model.split_rotation_deg = prototype.split_rotation_deg;
   model.smoothing = prototype.smoothing;
@@ -162,7 +181,7 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
     if (!p.evaluated()) continue;
     // The class comes from the model's own split, as at run time (evaluatePush).
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
-    model.addExample(p.score, motion, p.label);
+    model.addExample(model.featureValue(p.score, p.split_gain), motion, p.label);
     ++c.used[static_cast<std::size_t>(motion)][static_cast<std::size_t>(p.label)];
   }
   if (counts) *counts = c;
@@ -175,10 +194,27 @@ double meanLogLikelihood(const std::vector<TrainingPush>& pushes, const Likeliho
   for (const TrainingPush& p : pushes) {
     if (!p.evaluated()) continue;
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
-    sum += std::log(model.probability(p.score, motion, p.label) * model.bins());
+    sum += std::log(model.probability(model.featureValue(p.score, p.split_gain), motion, p.label) * model.bins());
     ++n;
   }
   return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
+}
+
+double PushEvidenceRates::fractionAboveOne(PileLabel label) const {
+  const auto i = static_cast<std::size_t>(label);
+  return evaluated[i] == 0 ? std::numeric_limits<double>::quiet_NaN()
+                           : static_cast<double>(ratio_above_one[i]) / evaluated[i];
+}
+
+PushEvidenceRates pushEvidenceRates(const std::vector<TrainingPush>& pushes, const LikelihoodModel& model) {
+  PushEvidenceRates rates;
+  for (const TrainingPush& p : pushes) {
+    if (!p.evaluated()) continue;
+    const auto i = static_cast<std::size_t>(p.label);
+    ++rates.evaluated[i];
+    if (model.ratio(model.featureValue(p.score, p.split_gain), model.classify(p.translation_m, p.rotation_deg)) > 1.0) ++rates.ratio_above_one[i];
+  }
+  return rates;
 }
 
 std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush>& pushes,
@@ -199,7 +235,7 @@ std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush
     }
     if (!p.evaluated()) continue;
     LikelihoodAccumulator& acc = accumulators[it->second];
-    acc.add(model.ratio(p.score, model.classify(p.translation_m, p.rotation_deg)));
+    acc.add(model.ratio(model.featureValue(p.score, p.split_gain), model.classify(p.translation_m, p.rotation_deg)));
     s.log_ratio_after.push_back(acc.logRatio());
   }
   return out;

@@ -22,6 +22,9 @@
 //   rotation_deg  rotation angle of the best transform, degrees
 //   score         dense score of the best transform in [0, 1]
 //   motion_class  small | large (the generating model's split)
+//   tight_score   the best transform's dense score at the tight radius (split_evidence.h)
+//   split_gain    before points a second motion explains and the best does not, fraction
+// Files written before the last two columns existed (13 columns) are read with both 0.
 // Numbers are 0 when outcome has no transform. Only outcome == evaluated rows enter the
 // histograms; topology changes are recorded but kept out.
 
@@ -47,6 +50,8 @@ struct TrainingPush {
   double rotation_deg = 0.0;
   double score = 0.0;
   std::string motion_class = "small";
+  double tight_score = 0.0;
+  double split_gain = 0.0;
 
   /// Whether the row enters the histograms and the accumulated ratios.
   bool evaluated() const { return outcome == "evaluated"; }
@@ -73,9 +78,10 @@ struct FitCounts {
   int no_transform = 0;     ///< rows kept out: no candidate motion
 };
 
-/// Fits the histogram model: every evaluated row adds its score to the histogram of its
-/// label and of the motion class the model's split gives its translation and rotation.
-/// `prototype` supplies bins, split and smoothing (its counts are ignored).
+/// Fits the histogram model: every evaluated row adds its feature (the prototype's, from
+/// the row's score and split gain) to the histogram of its label and of the motion class
+/// the model's split gives its translation and rotation. `prototype` supplies the feature,
+/// bins, split and smoothing (its counts are ignored).
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,
                               FitCounts* counts = nullptr);
 
@@ -84,6 +90,16 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
 /// (bin probability times the bin count, so models with different bins compare). Higher is better;
 /// NaN when no row is evaluated.
 double meanLogLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& model);
+
+/// How often one push's own evidence points the right way: per label, the evaluated pushes
+/// and those whose per-push ratio under the model is above 1 (evidence for "single").
+struct PushEvidenceRates {
+  std::array<int, 2> evaluated{};       ///< per PileLabel
+  std::array<int, 2> ratio_above_one{};  ///< per PileLabel
+  /// ratio_above_one / evaluated of a label; NaN when it has no evaluated push.
+  double fractionAboveOne(PileLabel label) const;
+};
+PushEvidenceRates pushEvidenceRates(const std::vector<TrainingPush>& pushes, const LikelihoodModel& model);
 
 /// The evidence one segment (a run of pushes on one target) gives under a model.
 struct SequenceEvidence {

@@ -107,29 +107,6 @@ TEST(DenseCheck, TwoObjectsMovingDifferentlyScoreClearlyLower) {
   EXPECT_GT(s1, 0.4);
 }
 
-TEST(DenseCheck, RefineImprovesANearbyMotion) {
-  const Eigen::Vector3d c(0.75, 0.0, 0.8);
-  const SpatialUnit before = boxSurface(c, {0.08, 0.06, 0.05}, 3);
-  const Eigen::Isometry3d truth = planar(0.03, 0.0, 8, c);
-  const SpatialUnit after = moved(before, truth);
-  DenseCheckConfig config;
-  config.color_threshold = 1000;  // geometry only, to isolate the ICP step
-  const DenseChecker checker(before, after, config);
-  // Start 5 mm and 4 degrees off, measured at the object.
-  const Eigen::Vector3d c_after = truth * c;
-  const Eigen::Isometry3d start = Eigen::Translation3d(c_after) *
-                                  Eigen::AngleAxisd(4 * M_PI / 180, Eigen::Vector3d(0.3, 0.2, 1).normalized()) *
-                                  Eigen::Translation3d(-c_after) * Eigen::Translation3d(0.004, -0.003, 0.0) * truth;
-  const Eigen::Isometry3d refined = checker.refine(start, 10);
-  auto rotError = [&](const Eigen::Isometry3d& X) {
-    return Eigen::AngleAxisd(X.linear().transpose() * truth.linear()).angle() * 180 / M_PI;
-  };
-  // Point-to-point ICP slides slowly along planes: observed 4.0 -> 1.5 deg and 5.0 -> 4.3 mm.
-  EXPECT_LT(rotError(refined), 0.6 * rotError(start));
-  EXPECT_LT((refined * c - truth * c).norm(), (start * c - truth * c).norm());
-  EXPECT_GE(checker.score(refined), checker.score(start));
-}
-
 TEST(DenseCheck, EmptyUnitsScoreZero) {
   const DenseChecker checker(SpatialUnit{}, SpatialUnit{}, DenseCheckConfig{});
   EXPECT_EQ(checker.score(Eigen::Isometry3d::Identity()), 0.0);

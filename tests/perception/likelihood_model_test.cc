@@ -66,6 +66,25 @@ TEST(LikelihoodModel, YamlRoundTripIsExact) {
   std::filesystem::remove(path);
 }
 
+TEST(LikelihoodModel, TheSingleMotionFeatureSpreadsWhatOneMotionLeavesUnexplained) {
+  LikelihoodModel m(10);
+  EXPECT_EQ(m.feature, EvidenceFeature::kDenseScore);  // the paper's, and a file without the key
+  EXPECT_EQ(m.featureValue(0.93, 0.2), 0.93);
+  m.feature = EvidenceFeature::kSingleMotion;
+  m.unexplained_scale = 0.1;
+  EXPECT_DOUBLE_EQ(m.featureValue(1.0, 0.0), 1.0);
+  EXPECT_NEAR(m.featureValue(0.97, 0.0), 0.7, 1e-12);   // 3 % unexplained
+  EXPECT_NEAR(m.featureValue(0.97, 0.02), 0.5, 1e-12);  // and 2 % that a second motion explains
+  EXPECT_EQ(m.featureValue(0.5, 0.0), 0.0);             // beyond the scale
+  m.addExample(0.97, MotionClass::kLarge, PileLabel::kSingle);
+  const LikelihoodModel back = LikelihoodModel::fromYaml(m.toYaml(), "mem");
+  EXPECT_EQ(back.feature, EvidenceFeature::kSingleMotion);
+  EXPECT_EQ(back.unexplained_scale, 0.1);
+  EXPECT_EQ(back.toYaml(), m.toYaml());
+  EXPECT_NE(m.toYaml().find("feature: single_motion\n"), std::string::npos);
+  EXPECT_EQ(LikelihoodModel(10).toYaml().find("feature:"), std::string::npos);  // dense-score files stay as they were
+}
+
 TEST(LikelihoodModel, BadYamlNamesTheField) {
   const std::string good = sampleModel().toYaml();
   auto expectProblem = [](const std::string& text, const std::string& field) {
@@ -84,6 +103,8 @@ TEST(LikelihoodModel, BadYamlNamesTheField) {
   negative.replace(negative.find("smoothing: 0.5"), 14, "smoothing: -1");
   expectProblem(negative, "smoothing");
   expectProblem("score_bins: 5\n", "large_motion.multiple");
+  expectProblem("feature: magic\n" + good, "feature");
+  expectProblem("unexplained_scale: 0\n" + good, "unexplained_scale");
   EXPECT_THROW(LikelihoodModel::load("/nonexistent/model.yaml"), InputError);
 }
 

@@ -109,6 +109,49 @@ TEST(PushEvaluation, SingleTexturedBoxIsEvidenceForOneItem) {
   EXPECT_NEAR(e.translation_m, std::hypot(0.04, 0.01), 0.01);
 }
 
+// Three boxes, the middle one with a regular checker of 7.5 mm cells: a 1.5 cm push moves
+// the texture by exactly one period, so inside the box every corner looks as if nothing
+// moved, and only the outline and the motion model tell the true motion. Frames ray cast
+// here, not by the project's renderer.
+struct CheckerPush {
+  SyntheticBox left, checker, right;
+};
+
+CheckerPush checkerScene() {
+  CheckerPush s{boxOnTable(0.70, 0.17, 0.2, {0.07, 0.06, 0.05}, 11), boxOnTable(0.72, 0.0, 0.0, {0.09, 0.07, 0.05}, 12),
+                boxOnTable(0.70, -0.17, -0.3, {0.06, 0.06, 0.06}, 13)};
+  s.checker.checker_cell_m = 0.0075;
+  s.checker.color_bgr = cv::Vec3b(30, 30, 30);
+  return s;
+}
+
+void expectRecovered(const SyntheticBox& before, const SyntheticBox& after, double dx, double dy, double dyaw_deg) {
+  const CheckerPush s = checkerScene();
+  const Push p = makePush(scene({s.left, before, s.right}), scene({s.left, after, s.right}), 0.72, 0.0);
+  const PushEvaluation e = evaluate(p);
+  ASSERT_EQ(e.outcome, PushOutcome::kEvaluated) << e.reason;
+  EXPECT_EQ(e.registration_used, "sparse");
+  double m = 0, deg = 0;
+  error(e.best_motion_B, before, after, &m, &deg);
+  EXPECT_LT(m, 0.002) << "push " << dx << ", " << dy << " m, " << dyaw_deg << " deg";
+  EXPECT_LT(deg, 1.0);
+  EXPECT_LT(tiltDeg(e.best_motion_B), 1.0);
+  EXPECT_NEAR(e.rotation_deg, dyaw_deg, 1.0);
+  EXPECT_GE(e.best_score, 0.95);
+  ASSERT_TRUE(e.likelihood_ratio.has_value());
+  EXPECT_GT(*e.likelihood_ratio, 1.0);
+}
+
+TEST(PushEvaluation, ACheckerBoxPushedStraightIsNotAliased) {
+  const SyntheticBox box = checkerScene().checker;
+  expectRecovered(box, movedBox(box, 0.015, 0.0, 0.0), 0.015, 0.0, 0.0);
+}
+
+TEST(PushEvaluation, ACheckerBoxPushedAndTurnedStaysFlat) {
+  const SyntheticBox box = checkerScene().checker;
+  expectRecovered(box, movedBox(box, 0.03, 0.0, 10 * M_PI / 180), 0.03, 0.0, 10.0);
+}
+
 TEST(PushEvaluation, TwoItemsMovingDifferentlyScoreLower) {
   // Two touching boxes, one unit; the push slides one and turns the other; they still touch.
   const SyntheticBox a = boxOnTable(0.74, -0.04, 0.0, {0.08, 0.08, 0.05}, 1);

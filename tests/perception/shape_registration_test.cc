@@ -13,16 +13,7 @@ namespace {
 
 using testing::boxOnTable;
 using testing::movedBox;
-using testing::renderScene;
-
-SpatialUnit onlyUnit(const testing::SyntheticBox& box) {
-  testing::SyntheticScene scene;
-  scene.boxes = {box};
-  RandomGenerator rng(1);
-  const SegmentationResult r = segmentScene(renderScene(scene), SegmentationConfig{}, rng);
-  EXPECT_EQ(r.scene.units.size(), 1u);
-  return r.scene.units.at(0);
-}
+using testing::onlyUnit;
 
 // Error of a motion against the truth for a box, modulo the box's 180-degree symmetry
 // about its vertical axis: distance of the predicted box centre, and yaw difference.
@@ -52,8 +43,9 @@ TEST(ShapeRegistration, RecoversTheMotionOfAnUntexturedBox) {
   const testing::SyntheticBox after_box = movedBox(box, 0.04, 0.02, 15 * M_PI / 180);
   const SpatialUnit before = onlyUnit(box), after = onlyUnit(after_box);
   const DenseChecker checker(before, after, DenseCheckConfig{});
+  const MotionRefiner refiner(before, after, MotionRefinementConfig{});
   RandomGenerator rng(2);
-  const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, rng);
+  const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, refiner, ShapeRegistrationConfig{}, rng);
   ASSERT_FALSE(cands.empty());
   EXPECT_EQ(cands[0].source, CandidateSource::kShape);
   for (std::size_t i = 1; i < cands.size(); ++i) EXPECT_GE(cands[0].dense_score, cands[i].dense_score);
@@ -74,12 +66,13 @@ TEST(ShapeRegistration, RecoversTheTurnOfASquareBoxWithoutPrincipalAxes) {
   const testing::SyntheticBox after_box = movedBox(box, 0.03, 0.01, 35 * M_PI / 180);
   const SpatialUnit before = onlyUnit(box), after = onlyUnit(after_box);
   const DenseChecker checker(before, after, DenseCheckConfig{});
+  const MotionRefiner refiner(before, after, MotionRefinementConfig{});
   std::map<int, double> score, yaw_error_deg;
   for (const int yaw_candidates : {0, 36}) {
     ShapeRegistrationConfig config;
     config.yaw_candidates = yaw_candidates;
     RandomGenerator rng(2);
-    const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, config, rng);
+    const std::vector<RigidCandidate> cands = shapeCandidates(before, after, checker, refiner, config, rng);
     ASSERT_FALSE(cands.empty());
     score[yaw_candidates] = cands[0].dense_score;
     const Eigen::Matrix3d d = after_box.X_BO.linear().transpose() * (cands[0].motion_B * box.X_BO).linear();
@@ -97,17 +90,19 @@ TEST(ShapeRegistration, SameSeedSameCandidates) {
   box.textured = false;
   const SpatialUnit before = onlyUnit(box), after = onlyUnit(movedBox(box, 0.03, 0.0, 0.1));
   const DenseChecker checker(before, after, DenseCheckConfig{});
+  const MotionRefiner refiner(before, after, MotionRefinementConfig{});
   RandomGenerator r1(5), r2(5);
-  const auto c1 = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, r1);
-  const auto c2 = shapeCandidates(before, after, checker, ShapeRegistrationConfig{}, r2);
+  const auto c1 = shapeCandidates(before, after, checker, refiner, ShapeRegistrationConfig{}, r1);
+  const auto c2 = shapeCandidates(before, after, checker, refiner, ShapeRegistrationConfig{}, r2);
   ASSERT_EQ(c1.size(), c2.size());
   for (std::size_t i = 0; i < c1.size(); ++i) EXPECT_EQ(c1[i].motion_B.matrix(), c2[i].motion_B.matrix());
 }
 
 TEST(ShapeRegistration, TooFewPointsGiveNoCandidate) {
   const DenseChecker checker(SpatialUnit{}, SpatialUnit{}, DenseCheckConfig{});
+  const MotionRefiner refiner(SpatialUnit{}, SpatialUnit{}, MotionRefinementConfig{});
   RandomGenerator rng(1);
-  EXPECT_TRUE(shapeCandidates(SpatialUnit{}, SpatialUnit{}, checker, ShapeRegistrationConfig{}, rng).empty());
+  EXPECT_TRUE(shapeCandidates(SpatialUnit{}, SpatialUnit{}, checker, refiner, ShapeRegistrationConfig{}, rng).empty());
 }
 
 }  // namespace

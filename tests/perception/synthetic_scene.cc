@@ -46,7 +46,12 @@ cv::Vec3b boxColor(const SyntheticBox& box, const Eigen::Vector3d& p_O, int axis
   // Top face lit fully, sides a little darker (in the box frame, so colours move with it).
   const double shade = axis == 2 ? 1.0 : (axis == 0 ? 0.85 : 0.75);
   cv::Vec3b c = box.color_bgr;
-  if (box.textured) {
+  if (box.checker_cell_m > 0) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    const auto ia = static_cast<std::int64_t>(std::floor(p_O[a] / box.checker_cell_m));
+    const auto ib = static_cast<std::int64_t>(std::floor(p_O[b] / box.checker_cell_m));
+    if ((ia + ib) % 2 != 0) c = box.checker_bgr;
+  } else if (box.textured) {
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
     const double cell = 0.008;
     const auto ia = static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(p_O[a] / cell)) + 1000);
@@ -177,6 +182,17 @@ perception::SceneState segmentOrDie(const Frame& frame) {
   perception::SegmentationResult r = perception::segmentScene(frame, perception::SegmentationConfig{}, rng);
   if (r.status != perception::SegmentationStatus::kOk) throw std::runtime_error("segmentation failed: " + r.reason);
   return std::move(r.scene);
+}
+
+perception::SpatialUnit onlyUnit(const SyntheticBox& box) {
+  SyntheticScene scene;
+  scene.boxes = {box};
+  RandomGenerator rng(1);
+  perception::SegmentationResult r = perception::segmentScene(renderScene(scene), perception::SegmentationConfig{}, rng);
+  if (r.scene.units.size() != 1) {
+    throw std::runtime_error("expected one unit, got " + std::to_string(r.scene.units.size()));
+  }
+  return std::move(r.scene.units.front());
 }
 
 }  // namespace singulate::testing

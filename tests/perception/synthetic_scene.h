@@ -19,6 +19,10 @@ struct SyntheticBox {
   cv::Vec3b color_bgr{40, 120, 200};                       ///< base colour
   bool textured = true;        ///< random-coloured 8 mm checker cells stuck to the box faces
   std::uint32_t texture_seed = 1;
+  /// A regular two-colour checker of this cell size instead (m; 0: none): every corner looks
+  /// like its neighbours one period away, which is what aliases a tracker.
+  double checker_cell_m = 0.0;
+  cv::Vec3b checker_bgr{240, 240, 240};  ///< the checker's second colour (the first is color_bgr)
 };
 
 struct SyntheticScene {
@@ -53,5 +57,9 @@ int unitIdNear(const perception::SceneState& scene, double x, double y);
 
 /// Segments a frame with the default config and a fixed seed.
 perception::SceneState segmentOrDie(const Frame& frame);
+
+/// The one unit of a scene holding only `box`, rendered and segmented with the default
+/// config (plane RANSAC seed 1); throws when the frame does not segment into exactly one unit.
+perception::SpatialUnit onlyUnit(const SyntheticBox& box);
 
 }  // namespace singulate::testing

@@ -4,6 +4,7 @@ singulate_test(test_perception
   perception/color_test.cc
   perception/dense_check_test.cc
   perception/likelihood_model_test.cc
+  perception/motion_refinement_test.cc
   perception/perception_config_test.cc
   perception/perception_json_test.cc
   perception/overlay_test.cc

@@ -9,9 +9,14 @@
 namespace singulate::perception {
 namespace {
 
+// The header of files written before tight_score and split_gain; such files still load.
+const std::string kOldHeader =
+    "sequence,segment,label,items,item_types,push,outcome,perceived,true_units,translation_m,rotation_deg,score,"
+    "motion_class";
+
 // A hand-made training set: two sequences, one push of each kept-out kind.
 const std::string kCsv =
-    trainingCsvHeader() +
+    kOldHeader +
     "\n"
     "0,0,single,1,toy_t,1,evaluated,evaluated,1,0.030000,5.0000,0.950000,large\n"     // large (t >= 2 cm), bin 9
     "0,0,single,1,toy_t,2,evaluated,evaluated,1,0.005000,2.0000,0.850000,small\n"     // small, bin 8
@@ -40,12 +45,24 @@ TEST(TrainingData, CsvLineRoundTrips) {
   p.rotation_deg = 7.25;
   p.score = 0.5;
   p.motion_class = "large";
+  p.tight_score = 0.25;
+  p.split_gain = 0.125;
   const std::vector<TrainingPush> rows = parseTrainingCsv(trainingCsvHeader() + "\n" + toCsvLine(p) + "\n", "<test>");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(toCsvLine(rows[0]), toCsvLine(p));
   EXPECT_EQ(rows[0].label, PileLabel::kMultiple);
   EXPECT_NEAR(rows[0].translation_m, 0.012346, 1e-12);  // 6 decimals written
   EXPECT_FALSE(rows[0].evaluated());
+  EXPECT_EQ(rows[0].tight_score, 0.25);
+  EXPECT_EQ(rows[0].split_gain, 0.125);
+}
+
+TEST(TrainingData, FilesWithoutTheSplitColumnsReadThemAsZero) {
+  const std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[0].score, 0.95);
+  EXPECT_EQ(rows[0].tight_score, 0.0);
+  EXPECT_EQ(rows[0].split_gain, 0.0);
 }
 
 TEST(TrainingData, FitGivesHandComputedCounts) {
@@ -114,7 +131,13 @@ void expectParseError(const std::string& text, const std::vector<std::string>& f
 }
 
 TEST(TrainingData, MalformedCsvNamesFileLineAndColumn) {
-  const std::string h = trainingCsvHeader() + "\n";
+  const std::string h = kOldHeader + "\n";
+  const std::string h_new = trainingCsvHeader() + "\n";
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small\n", {"line 2", "15 columns, got 13"});
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,1.2,0\n",
+                   {"column tight_score", "[0, 1]"});
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,0.5,nan\n",
+                   {"column split_gain", "'nan'"});
   expectParseError("", {"empty file"});
   expectParseError("sequence,label\n", {"line 1", "header"});
   expectParseError(h + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5\n", {"line 2", "13 columns, got 12"});
@@ -129,7 +152,7 @@ TEST(TrainingData, MalformedCsvNamesFileLineAndColumn) {
 
 TEST(TrainingData, EachSegmentAccumulatesFromOne) {
   // A topology change ends segment 0; segment 1 starts its own product.
-  const std::string text = trainingCsvHeader() +
+  const std::string text = kOldHeader +
                            "\n0,0,multiple,2,a+b,1,evaluated,evaluated,1,0.03,2,0.9,large\n"
                            "0,0,multiple,2,a+b,2,topology_change,topology_change,2,0,0,0,small\n"
                            "0,1,single,1,a,3,evaluated,evaluated,1,0.03,2,0.9,large\n";
@@ -149,7 +172,7 @@ TEST(TrainingData, EachSegmentAccumulatesFromOne) {
 }
 
 TEST(TrainingData, SequenceWithTwoLabelsIsAnInputError) {
-  const std::string text = trainingCsvHeader() +
+  const std::string text = kOldHeader +
                            "\n0,0,single,1,a,1,evaluated,evaluated,1,0.03,2,0.9,large\n"
                            "0,0,multiple,2,a+b,2,evaluated,evaluated,1,0.03,2,0.9,large\n";
   EXPECT_THROW(accumulateSequences(parseTrainingCsv(text, "<test>"), LikelihoodModel(10)), InputError);

@@ -6,7 +6,6 @@
 // tools/plot_report.py with matplotlib, when a python3 with matplotlib is found).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +20,7 @@
 #include "metrics/report.h"
 #include "metrics/report_output.h"
 #include "tools/singulate/commands.h"
+#include "tools/singulate/python_figures.h"
 
 namespace singulate::cli {
 namespace {
@@ -40,29 +40,6 @@ void writeText(const fs::path& file, const std::string& text) {
   out << text;
   out.close();
   if (!out) throw std::runtime_error("cannot write " + file.string());
-}
-
-// A single-quoted shell word.
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Exit status of a shell command, or -1 when it did not exit normally.
-int runShell(const std::string& command) {
-  const int status = std::system(command.c_str());
-  if (status == -1 || !WIFEXITED(status)) return -1;
-  return WEXITSTATUS(status);
-}
-
-// The first interpreter that imports matplotlib, or nullopt.
-std::optional<std::string> findPython(const std::string& requested) {
-  const std::vector<std::string> candidates =
-      requested.empty() ? std::vector<std::string>{"python3", "/usr/bin/python3"} : std::vector<std::string>{requested};
-  for (const std::string& py : candidates)
-    if (runShell(shellQuote(py) + " -c 'import matplotlib' >/dev/null 2>&1") == 0) return py;
-  return std::nullopt;
 }
 
 int reportCommand(const ReportOptions& o) {
@@ -89,7 +66,7 @@ int reportCommand(const ReportOptions& o) {
   if (o.no_figures) return 0;
   const fs::path script = dataPath("tools/plot_report.py");
   const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());
-  const std::optional<std::string> python = findPython(o.python);
+  const std::optional<std::string> python = findPythonWithMatplotlib(o.python);
   if (!python) {
     spdlog::warn("figures not drawn: no {} with matplotlib found (Debian: apt-get install python3-matplotlib); "
                  "CSVs are written. Draw them later with:\n  python3 {}",

@@ -27,6 +27,7 @@
 #include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
 #include "tools/singulate/commands.h"
+#include "tools/singulate/python_figures.h"
 
 namespace singulate::cli {
 namespace {
@@ -205,28 +206,12 @@ void writeFile(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-/// The first of python3 (PATH) and /usr/bin/python3 (Debian's, where
-/// python3-matplotlib lives) that imports matplotlib, if any.
-std::optional<std::string> pythonWithMatplotlib() {
-  for (const std::string python : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = shellQuote(python) + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) return python;
-  }
-  return std::nullopt;
-}
-
 /// Draws sweep.png with tools/plot_sweep.py when a python3 with matplotlib is there; else says how.
 void plot(const fs::path& csv, const fs::path& png, std::size_t param_count) {
   const fs::path script = dataPath("tools/plot_sweep.py");
   const std::string args = fmt::format("{} {} {} --params {}", shellQuote(script.string()), shellQuote(csv.string()),
                                        shellQuote(png.string()), param_count);
-  const std::optional<std::string> python = fs::exists(script) ? pythonWithMatplotlib() : std::nullopt;
+  const std::optional<std::string> python = fs::exists(script) ? findPythonWithMatplotlib() : std::nullopt;
   if (!python) {
     fmt::print("figure not drawn: no {} or no python3 with matplotlib (Debian: apt-get install python3-matplotlib); "
                "draw it with:\n  python3 {}\n",

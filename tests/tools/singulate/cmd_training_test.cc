@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -88,7 +89,7 @@ TEST(CmdTraining, TrainSequencesIsDeterministicAndLabelsFromGroundTruth) {
   ASSERT_GE(pushes.size(), 2u);
   bool seen[2] = {false, false};
   for (const auto& row : pushes) {
-    ASSERT_EQ(row.size(), 13u);
+    ASSERT_EQ(row.size(), 15u);
     if (row[1] != "0" || row[5] != "1") continue;  // segment 0, push 1
     if (row[0] == "0") {
       seen[0] = true;
@@ -127,7 +128,7 @@ TEST(CmdTraining, TrainSequencesIsDeterministicAndLabelsFromGroundTruth) {
 TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   const fs::path dir = handMadeSet("fit");
   const fs::path model = dir / "model.yaml";
-  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string());
+  const Result r = run("fit-likelihood " + dir.string() + " --out " + model.string() + " --feature dense_score");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = readFile(model);
   // By hand: large single one score in bin 9, small single one in bin 8, large multiple two in bin 3.
@@ -147,13 +148,29 @@ TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
   const std::string fine = readFile(model);
   EXPECT_NE(fine.find("score_bins: 24\n"), std::string::npos) << fine;
   EXPECT_NE(fine.find("--bins 24"), std::string::npos) << fine;
+  // The other feature, the single-motion score 1 - min((1 - score + split gain) / 0.1, 1):
+  // 0.95 -> 0.4999... (bin 4: in doubles 1 - 0.95 is a hair over 0.05), 0.85 -> 0 (bin 0),
+  // the pair's 0.35 and 0.31 -> 0 (bin 0).
+  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force --feature single_motion")
+                .exit_code,
+            0);
+  const std::string single_motion = readFile(model);
+  EXPECT_NE(single_motion.find("feature: single_motion\nunexplained_scale: 0.1\n"), std::string::npos) << single_motion;
+  EXPECT_NE(single_motion.find(
+                "large_motion:\n  single: [0, 0, 0, 0, 1, 0, 0, 0, 0, 0]\n  multiple: [2, 0, 0, 0, 0, 0, 0, 0, 0, 0]"),
+            std::string::npos)
+      << single_motion;
+  EXPECT_NE(single_motion.find("small_motion:\n  single: [1, 0, 0, 0, 0, 0, 0, 0, 0, 0]"), std::string::npos)
+      << single_motion;
+  EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force --feature magic").exit_code,
+            2);
   fs::remove_all(dir);
 }
 
 TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   const fs::path dir = handMadeSet("roc");
   const fs::path model = dir / "model.yaml";
-  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 0);
+  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --feature dense_score").exit_code, 0);
   const fs::path out = dir / "roc";
   const Result r = run("roc " + dir.string() + " --model " + model.string() + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -173,6 +190,39 @@ TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   const auto fit = csvRows(readFile(out / "likelihood.csv"));
   ASSERT_EQ(fit.size(), 1u);
   EXPECT_EQ(fit[0], (std::vector<std::string>{"4", "10", "0.757064"}));
+  // Per push: the single item's two ratios (24/11, 20/11) are above 1, the pair's two below.
+  const auto evidence = csvRows(readFile(out / "evidence.csv"));
+  ASSERT_EQ(evidence.size(), 2u);
+  EXPECT_EQ(evidence[0], (std::vector<std::string>{"single", "2", "2", "1.0000"}));
+  EXPECT_EQ(evidence[1], (std::vector<std::string>{"multiple", "2", "0", "0.0000"}));
+  fs::remove_all(dir);
+}
+
+// `roc` finds matplotlib as `report` does: where the PATH's python3 lacks it (a
+// virtualenv's), Debian's /usr/bin/python3 draws the figure.
+TEST(CmdTraining, RocDrawsItsFigureWithDebiansPythonWhenThePathsPythonLacksMatplotlib) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (Debian: python3-matplotlib)";
+  }
+  const fs::path dir = handMadeSet("roc_python");
+  const fs::path model = dir / "model.yaml";
+  ASSERT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string()).exit_code, 0);
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "python3") << "#!/bin/sh\nexit 1\n";
+  fs::permissions(bin / "python3", fs::perms::owner_all);
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  setenv("PATH", (bin.string() + ":" + saved_path).c_str(), 1);
+  const Result r = run("roc " + dir.string() + " --model " + model.string() + " --out " + (dir / "roc").string());
+  setenv("PATH", saved_path.c_str(), 1);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "roc" / "roc.png")) << r.output;
+  // An interpreter named with --python is the only one tried.
+  const Result named = run("roc " + dir.string() + " --model " + model.string() + " --out " +
+                           (dir / "roc_named").string() + " --python " + (bin / "python3").string());
+  ASSERT_EQ(named.exit_code, 0) << named.output;
+  EXPECT_FALSE(fs::exists(dir / "roc_named" / "roc.png"));
+  EXPECT_NE(named.output.find("roc.png not drawn"), std::string::npos) << named.output;
   fs::remove_all(dir);
 }
 
