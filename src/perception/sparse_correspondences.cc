@@ -144,8 +144,9 @@ SparseCorrespondences findSparseCorrespondences(const Frame& before, const Frame
   cv::calcOpticalFlowPyrLK(gray_before, gray_after, corners, tracked, status, error, window, config.lk_pyramid_levels,
                            criteria, flags);
   if (config.forward_backward_max_px > 0) {
-    // Back from where each track ended, started at its own corner: a track that aliased
-    // forward must alias back by the same period to pass.
+    // Back from where each track ended, started at its own corner: a track that does not
+    // lead back there (lost, occluded) is dropped. A track aliased by a whole period leads
+    // back too; keeping tracks off the wrong period is the forward start's job.
     back = corners;
     cv::calcOpticalFlowPyrLK(gray_after, gray_before, tracked, back, status_back, error, window,
                              config.lk_pyramid_levels, criteria, flags);
