@@ -14,6 +14,7 @@ singulate_test(test_perception
   perception/segmentation_test.cc
   perception/shape_registration_test.cc
   perception/sparse_correspondences_test.cc
+  perception/split_evidence_test.cc
   perception/training_data_test.cc
   perception/unit_matching_test.cc
   LIBS singulate_core)
