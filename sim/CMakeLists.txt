@@ -16,8 +16,10 @@ add_library(singulate_sim
   robot/manipulation_config.cc
   robot/robot_multibody.cc
   robot/simulated_pr2.cc
+  robot/grasp_trial.cc
   scenario/scenario.cc
   world/contact_islands.cc
+  world/item_placement.cc
   world/physics_config.cc
   world/oracle.cc
   world/scene.cc

@@ -440,15 +440,20 @@ ActionReport SimulatedPr2::push(const PushPlan& plan) {
   return r;
 }
 
+double SimulatedPr2::graspOpening(const GraspPlan& plan) const {
+  if (plan.opening_m > 0) return std::min(maxGripperOpening(), plan.opening_m);
+  if (plan.unit_width_m > 0) return std::min(maxGripperOpening(), plan.unit_width_m + config_.grasp_opening_margin_m);
+  return maxGripperOpening();
+}
+
 GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   const double start = clock_s_;
   GraspReport report;
+  grasp_landings_.clear();
   phase_ = "opening the gripper for a grasp";
   // Open only as wide as the unit needs: fully open, the fingers landed on the
   // neighbours of a small unit in a pile (most empty grasps on paper_b).
-  const double opening =
-      plan.unit_width_m > 0 ? std::min(maxGripperOpening(), plan.unit_width_m + config_.grasp_opening_margin_m)
-                            : maxGripperOpening();
+  const double opening = graspOpening(plan);
   setGripper(opening, kFingerEffortMax);
   phase_ = "moving above the grasp";
   std::string why = moveAbove(plan.grasp_B, plan.closing_yaw_rad, plan.pregrasp_height_m);
@@ -469,6 +474,7 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
       why = moveLinear(X, config_.cartesian_speed, Guard::kPressing);
       if (why != kContact) break;
       spdlog::debug("grasp descent stopped: {}", last_contact_);
+      grasp_landings_.push_back(last_contact_);
       const bool left = last_contact_.find("_l_finger") != std::string::npos;
       const bool right = last_contact_.find("_r_finger") != std::string::npos;
       if (left == right) break;  // the palm, or both: shifting will not help

@@ -37,6 +37,12 @@ class SimulatedPr2 : public RobotInterface {
   std::string whyUnreachable(const PushPlan& plan) const override;
   std::string whyUnreachable(const GraspPlan& plan) const override;
 
+  /// The gap the gripper opens to for `plan`: the plan's opening, else the unit's width plus
+  /// grasp_opening_margin_m, else fully; never wider than the gripper.
+  double graspOpening(const GraspPlan& plan) const;
+  /// What stopped each descent of the last grasp, pressing down ("r_gripper_l_finger_tip_link
+  /// touches item 3 (box_checker)"); empty when every descent reached the grasp pose.
+  const std::vector<std::string>& lastGraspLandings() const { return grasp_landings_; }
   /// The tool frame's pose in the base frame, from the simulated arm.
   Eigen::Isometry3d toolPose() const;
   /// Fingertip gap now (sum of the two finger joints), metres.
@@ -120,6 +126,7 @@ class SimulatedPr2 : public RobotInterface {
   std::map<std::string, long> simulated_steps_by_phase_;
   bool arm_at_command_ = false;  ///< the arm is on q_cmd_, at rest: put there, or the last step was kinematic
   std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
+  std::vector<std::string> grasp_landings_;  ///< see lastGraspLandings()
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
   /// item resting against the base or the torso does not stop every move.
   std::set<std::string> arm_links_;

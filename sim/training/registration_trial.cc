@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/random.h"
+#include "sim/world/item_placement.h"
 #include "sim/world/oracle.h"
 #include "sim/world/scene.h"
 #include "sim/world/scene_camera.h"
@@ -24,62 +25,6 @@ constexpr std::uint64_t kSegmentationStream = 3;
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Every vertex of an item type's parts, mesh frame M, metres.
-std::vector<Eigen::Vector3d> meshVertices(const ItemType& type) {
-  std::vector<Eigen::Vector3d> out;
-  for (const TriMesh& part : type.parts)
-    for (const auto& p : part.positions) out.push_back(p.cast<double>());
-  return out;
-}
-
-// Farthest extent of the vertices v_M, posed at X_BM, along the unit direction d_B.
-double maxAlong(const std::vector<Eigen::Vector3d>& v_M, const Eigen::Isometry3d& X_BM, const Eigen::Vector3d& d_B) {
-  double out = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& v : v_M) out = std::max(out, d_B.dot(X_BM * v));
-  return out;
-}
-
-// The neighbour's pose: flat on its largest face on the table top, its longest side across
-// the bearing d_B (broad side to the item), centred on the item's centre of mass across d_B,
-// and `gap` beyond the item's farthest point along d_B in either pose.
-Eigen::Isometry3d neighbourPose(const ItemType& neighbour, const std::vector<Eigen::Vector3d>& item_M,
-                                const Eigen::Isometry3d& X_BM_before, const Eigen::Isometry3d& X_BM_after,
-                                const Eigen::Vector3d& d_B, double gap, double table_top) {
-  const std::vector<Eigen::Vector3d> v_M = meshVertices(neighbour);
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (const Eigen::Vector3d& v : v_M) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const Eigen::Vector3d extent = hi - lo;
-
-  // The mesh axes by extent: the smallest goes up, the longest across the bearing.
-  int axes[3] = {0, 1, 2};
-  std::sort(axes, axes + 3, [&](int a, int b) { return extent[a] < extent[b]; });
-  const Eigen::Vector3d z_B = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d across_B = z_B.cross(d_B);
-  Eigen::Matrix3d R_BN;
-  R_BN.col(axes[0]) = z_B;
-  R_BN.col(axes[1]) = d_B;
-  R_BN.col(axes[2]) = across_B;
-  if (R_BN.determinant() < 0) R_BN.col(axes[1]) = -d_B;
-
-  // The position along the bearing, across it and up, each from the rotated vertices' span.
-  double min_d = std::numeric_limits<double>::infinity(), min_z = min_d, min_a = min_d, max_a = -min_d;
-  for (const Eigen::Vector3d& v : v_M) {
-    const Eigen::Vector3d r = R_BN * v;
-    min_d = std::min(min_d, d_B.dot(r));
-    min_z = std::min(min_z, r.z());
-    min_a = std::min(min_a, across_B.dot(r));
-    max_a = std::max(max_a, across_B.dot(r));
-  }
-  const double reach = std::max(maxAlong(item_M, X_BM_before, d_B), maxAlong(item_M, X_BM_after, d_B));
-  const Eigen::Vector3d p_B = X_BM_before.translation();
-  Eigen::Isometry3d X_BN = Eigen::Isometry3d::Identity();
-  X_BN.linear() = R_BN;
-  X_BN.translation() =
-      (reach + gap - min_d) * d_B + (across_B.dot(p_B) - 0.5 * (min_a + max_a)) * across_B + (table_top - min_z) * z_B;
-  return X_BN;
 }
 
 // The unit of `scene` holding the most pixels labelled `item`, with that count (0, 0 when none).
@@ -169,9 +114,12 @@ RegistrationTrial makeRegistrationTrial(const ScenarioSpec& base, const Registra
     const Eigen::Vector2d away = t.norm() > 0 ? Eigen::Vector2d(-t / t.norm()) : Eigen::Vector2d(-1.0, 0.0);
     const Eigen::Vector2d d = Eigen::Rotation2Dd(spec.neighbour_offset_rad) * away;
     const ItemType& type = library.get(neighbourType(spec));
+    // Beyond the item's farthest point on that side in either of its poses.
+    const Eigen::Vector3d d_B(d.x(), d.y(), 0.0);
+    const std::vector<Eigen::Vector3d> item_M = meshVertices(world.itemType(trial.item_id));
+    const double reach = std::max(maxAlong(item_M, trial.X_BM_before, d_B), maxAlong(item_M, X_BM_planned, d_B));
     const Eigen::Isometry3d X_BN =
-        neighbourPose(type, meshVertices(world.itemType(trial.item_id)), trial.X_BM_before, X_BM_planned,
-                      Eigen::Vector3d(d.x(), d.y(), 0.0), spec.neighbour_gap_m, world.tableTop());
+        besidePose(type, reach, trial.X_BM_before.translation(), d_B, spec.neighbour_gap_m, world.tableTop());
     trial.neighbour_id = world.addItem(type, X_BN);
     trial.X_BN_before = world.item(trial.neighbour_id).X_BM;
   }

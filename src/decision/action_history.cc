@@ -30,12 +30,15 @@ nlohmann::ordered_json toJson(const PushPlan& p) {
 }
 
 nlohmann::ordered_json toJson(const GraspPlan& g) {
-  return {{"target_unit", g.target_unit},
+  nlohmann::ordered_json j = {{"target_unit", g.target_unit},
           {"grasp_B", mm(g.grasp_B)},
           {"closing_yaw_rad", round(g.closing_yaw_rad, 1e-6)},
           {"pregrasp_height_m", round(g.pregrasp_height_m, 1e-4)},
           {"unit_width_m", round(g.unit_width_m, 1e-4)},
-          {"wider_than_gripper", g.wider_than_gripper}};
+          {"wider_than_gripper", g.wider_than_gripper},
+          {"opening_m", round(g.opening_m, 1e-4)}};
+  if (!g.why_not_clear.empty()) j["why_not_clear"] = g.why_not_clear;
+  return j;
 }
 
 }  // namespace
@@ -63,6 +66,7 @@ nlohmann::ordered_json toJson(const TargetState& t) {
   j["pushes_since_last_grasp"] = t.pushes_since_last_grasp;
   j["grasps_on_target"] = t.grasps_on_target;
   j["evaluated_pushes"] = t.evaluated_pushes;
+  j["freeing_pushes"] = t.freeing_pushes;
   j["log_ratio"] = round(t.log_ratio, 1e-6);
   j["ratio"] = round(t.ratio, 1e-6);
   j["last_action"] = t.last_action ? toString(*t.last_action) : "";

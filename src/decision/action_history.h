@@ -36,6 +36,7 @@ struct TargetState {
   int pushes_since_last_grasp = 0;        ///< push actions since its last grasp (or since selection)
   int grasps_on_target = 0;               ///< grasp actions on this target (all failed: it is still there)
   int evaluated_pushes = 0;               ///< pushes whose evaluation gave a likelihood ratio
+  int freeing_pushes = 0;                 ///< pushes that replaced a grasp with no clear plan
   double log_ratio = 0.0;                 ///< accumulated log likelihood ratio (sum of logs)
   double ratio = 1.0;                     ///< exp(log_ratio)
   std::optional<ActionKind> last_action;  ///< last action on this target, none right after selection
@@ -53,6 +54,7 @@ struct ActionRecord {
   int target_points = 0;   ///< the target's point count
   double target_footprint_area_m2 = 0.0;
   Eigen::Vector3d target_centroid_B = Eigen::Vector3d::Zero();
+  bool freeing_push = false;  ///< a push replacing a confident grasp with no clear plan
   int observation_before = 0;  ///< index of the observation the action was planned on
   int observation_after = 0;   ///< index of the observation after it
 

@@ -65,6 +65,7 @@ void InteractionConfig::load(YamlFields& y) {
   y.read("max_failed_actions_at_spot", &max_failed_actions_at_spot);
   y.read("failed_spot_radius_m", &failed_spot_radius_m);
   y.read("max_give_ups_at_spot", &max_give_ups_at_spot);
+  y.read("max_freeing_pushes", &max_freeing_pushes);
   y.read("max_actions", &max_actions);
   y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
   y.read("likelihood_model", &likelihood_model);
@@ -88,6 +89,8 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
            fmt::format("must not be negative, got {}", min_pushes_adaptive));
   p->check(max_failed_actions_at_spot >= 1, file, "max_failed_actions_at_spot",
            fmt::format("must be at least 1, got {}", max_failed_actions_at_spot));
+  p->check(max_freeing_pushes >= 0 && max_freeing_pushes <= 10, file, "max_freeing_pushes",
+           fmt::format("must be in [0, 10], got {}", max_freeing_pushes));
   p->check(max_give_ups_at_spot >= 1, file, "max_give_ups_at_spot",
            fmt::format("must be at least 1, got {}", max_give_ups_at_spot));
   p->check(failed_spot_radius_m >= 0, file, "failed_spot_radius_m",
@@ -205,6 +208,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["max_failed_actions_at_spot"] = c.max_failed_actions_at_spot;
   j["failed_spot_radius_m"] = c.failed_spot_radius_m;
   j["max_give_ups_at_spot"] = c.max_give_ups_at_spot;
+  j["max_freeing_pushes"] = c.max_freeing_pushes;
   j["max_actions"] = c.max_actions;
   j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
   j["likelihood_model"] = c.likelihood_model;
@@ -223,7 +227,29 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},
                         {"min_grasp_height_m", gp.min_grasp_height_m},
                         {"max_grasp_height_m", gp.max_grasp_height_m},
-                        {"avoid_neighbours", gp.avoid_neighbours}};
+                        {"method", gp.method}};
+  const planning::SeenPointsGraspParams& sp = gp.seen_points;
+  j["grasp_planner"]["seen_points"] = {{"yaw_steps", sp.yaw_steps},
+                                       {"offset_step_m", sp.offset_step_m},
+                                       {"core_half_width_m", sp.core_half_width_m},
+                                       {"min_core_points", sp.min_core_points},
+                                       {"contact_depth_m", sp.contact_depth_m},
+                                       {"max_contact_offset_m", sp.max_contact_offset_m},
+                                       {"min_contact_width_m", sp.min_contact_width_m},
+                                       {"contact_cost_per_m", sp.contact_cost_per_m},
+                                       {"unseen_landing_cost", sp.unseen_landing_cost},
+                                       {"max_unseen_landing_fraction", sp.max_unseen_landing_fraction},
+                                       {"visibility_cell_rad", sp.visibility_cell_rad},
+                                       {"occlusion_margin_m", sp.occlusion_margin_m},
+                                       {"unseen_neighbour_radius_m", sp.unseen_neighbour_radius_m},
+                                       {"preferred_margin_m", sp.preferred_margin_m},
+                                       {"min_margin_m", sp.min_margin_m},
+                                       {"pad_clearance_m", sp.pad_clearance_m},
+                                       {"max_blocking_points", sp.max_blocking_points},
+                                       {"centroid_cost_per_m", sp.centroid_cost_per_m},
+                                       {"width_cost", sp.width_cost},
+                                       {"turn_cost", sp.turn_cost},
+                                       {"margin_cost_per_m", sp.margin_cost_per_m}};
 
   const perception::SegmentationConfig& s = c.perception.segmentation;
   nlohmann::ordered_json seg = {{"workspace_min_B", vec(s.workspace_min_B)},

@@ -7,6 +7,7 @@
 //   ratio_threshold: 6.0            # adaptive: r
 //   min_pushes_adaptive: 2
 //   max_pushes_per_target: 10
+//   max_freeing_pushes: 2
 //   max_actions: 400
 //   perception_time_per_observation_s: 2.0
 //   likelihood_model: assets/models/likelihood_trained.yaml
@@ -63,6 +64,14 @@ struct InteractionConfig {
   /// given up on this many times (the robot cannot act on any of them; before this rule
   /// an unreachable last unit took every action up to the cap: 314 of 400 on paper_b).
   int max_give_ups_at_spot = 2;
+  /// Testing strategies (fixed, adaptive): a grasp the strategy is confident of, whose
+  /// planner finds no plan with both pads clear of what the camera saw (GraspPlan::
+  /// why_not_clear: a pad over a neighbour, or landing where the camera could not see), is
+  /// replaced by a push, planned as any test push, which moves the unit away from its
+  /// neighbours: at most this many times per target, and while it has had fewer than
+  /// max_pushes_per_target pushes; then it is grasped as planned. 0: never. Blocked grasps
+  /// were most of the empty ones. Grasp-only grasps regardless: it never pushes.
+  int max_freeing_pushes = 2;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -191,6 +191,23 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
       rec.reason = "no feasible push (" + plan.reason + "), grasping instead";
     }
   }
+  // A confident grasp with no clear plan: push the unit away from its neighbours first.
+  if (action == ActionKind::kGrasp) {
+    rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
+    if (!rec.grasp_plan->why_not_clear.empty() && strategy_.continuesTesting() &&
+        history_.target.freeing_pushes < config_.max_freeing_pushes &&
+        history_.target.pushes_on_target < config_.max_pushes_per_target) {
+      planning::PushPlanResult plan =
+          planning::planPush(scene_, target_id, config_.push, avoid_directions_B_, &robot_);
+      if (plan.status == planning::PlanStatus::kOk) {
+        rec.kind = ActionKind::kPush;
+        rec.freeing_push = true;
+        rec.reason = "the grasp is not clear (" + rec.grasp_plan->why_not_clear + "); pushing to free the unit";
+        rec.push_plan = plan.plan;
+        rec.grasp_plan.reset();
+      }
+    }
+  }
 
   Frame frame_after;
   perception::SegmentationResult after;
@@ -228,7 +245,9 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
   } else {
     // Grasp; whatever the hand holds is counted and placed in the arrangement area.
-    rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
+    if (!rec.grasp_plan) {
+      rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
+    }
     if (observer_) observer_->onActionPlanned(rec);
     const GraspReport report = robot_.grasp(*rec.grasp_plan);
     rec.grasp_report = report;
@@ -278,6 +297,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   if (rec.kind == ActionKind::kPush) {
     ++t.pushes_on_target;
     ++t.pushes_since_last_grasp;
+    t.freeing_pushes += rec.freeing_push;
     if (rec.push_evaluation) {
       perception::accumulate(*rec.push_evaluation, &accumulator_);
       if (rec.push_evaluation->likelihood_ratio) ++t.evaluated_pushes;

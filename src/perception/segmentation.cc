@@ -294,6 +294,7 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
   result.scene.height = frame.intrinsics.height;
   result.scene.workspace_min_B = config.workspace_min_B.head<2>();
   result.scene.workspace_max_B = config.workspace_max_B.head<2>();
+  result.scene.camera_B = frame.X_BC.translation();
   const CloudXYZRGB::Ptr cloud = organizedCloud(frame);
 
   // Crop to the workspace box above the table.

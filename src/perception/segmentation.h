@@ -86,6 +86,9 @@ struct SceneState {
   /// out of view. Unbounded for hand-built scenes.
   Eigen::Vector2d workspace_min_B = Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector2d workspace_max_B = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  /// Where the camera saw the scene from (the frame's X_BC origin), metres; NaN for
+  /// hand-built scenes. What lies behind a unit's points from here is unseen.
+  Eigen::Vector3d camera_B = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 
   /// The unit with this id, or nullptr.
   const SpatialUnit* find(int id) const;

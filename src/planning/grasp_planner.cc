@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "common/yaml_fields.h"
+#include "planning/gripper_geometry.h"
 
 namespace singulate::planning {
 namespace {
@@ -53,14 +54,13 @@ NarrowAxis narrowAxis(const std::vector<Eigen::Vector2d>& hull) {
   return best;
 }
 
-// Where the open fingers come down, as the executor opens them (PR2 gripper, URDF
-// finger boxes): each pad is 1 cm thick along the closing axis and 2 cm wide across
-// it, reaches 1 cm below the tool frame, and its inner face stops 1.5 cm beyond the
-// unit's extent (the executor opens to the unit's width + 3 cm, at most fully).
+// Where the open fingers come down, as the executor opens them (gripper_geometry.h): the
+// pads' inner faces stop 1.5 cm beyond the unit's extent (the executor opens to the unit's
+// width + 3 cm, at most fully).
 constexpr double kFingerMarginM = 0.015;
-constexpr double kFingerThicknessM = 0.01;
-constexpr double kFingerWidthM = 0.02;
-constexpr double kFingerReachM = 0.01;
+constexpr double kFingerThicknessM = kPadThicknessM;
+constexpr double kFingerWidthM = kPadWidthM;
+constexpr double kFingerReachM = kFingertipReachM;
 // Points this close to a pad count as under it (depth noise, the hand's tracking error).
 constexpr double kPadClearanceM = 0.005;
 // Closing directions tried: the narrow axis, then turned by +-15, +-30, ... 90 deg.
@@ -119,7 +119,30 @@ void GraspPlannerConfig::load(YamlFields& y) {
   y.read("grasp_depth_fraction", &grasp_depth_fraction);
   y.read("min_grasp_height_m", &min_grasp_height_m);
   y.read("max_grasp_height_m", &max_grasp_height_m);
-  y.read("avoid_neighbours", &avoid_neighbours);
+  y.read("method", &method);
+  YamlFields sp = y.child("seen_points");
+  sp.read("yaw_steps", &seen_points.yaw_steps);
+  sp.read("offset_step_m", &seen_points.offset_step_m);
+  sp.read("core_half_width_m", &seen_points.core_half_width_m);
+  sp.read("min_core_points", &seen_points.min_core_points);
+  sp.read("contact_depth_m", &seen_points.contact_depth_m);
+  sp.read("max_contact_offset_m", &seen_points.max_contact_offset_m);
+  sp.read("min_contact_width_m", &seen_points.min_contact_width_m);
+  sp.read("contact_cost_per_m", &seen_points.contact_cost_per_m);
+  sp.read("unseen_landing_cost", &seen_points.unseen_landing_cost);
+  sp.read("max_unseen_landing_fraction", &seen_points.max_unseen_landing_fraction);
+  sp.read("visibility_cell_rad", &seen_points.visibility_cell_rad);
+  sp.read("occlusion_margin_m", &seen_points.occlusion_margin_m);
+  sp.read("unseen_neighbour_radius_m", &seen_points.unseen_neighbour_radius_m);
+  sp.read("preferred_margin_m", &seen_points.preferred_margin_m);
+  sp.read("min_margin_m", &seen_points.min_margin_m);
+  sp.read("pad_clearance_m", &seen_points.pad_clearance_m);
+  sp.read("max_blocking_points", &seen_points.max_blocking_points);
+  sp.read("centroid_cost_per_m", &seen_points.centroid_cost_per_m);
+  sp.read("width_cost", &seen_points.width_cost);
+  sp.read("turn_cost", &seen_points.turn_cost);
+  sp.read("margin_cost_per_m", &seen_points.margin_cost_per_m);
+  sp.finish();
 }
 
 void GraspPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -132,6 +155,52 @@ void GraspPlannerConfig::validate(Problems* p, const std::string& file, const st
            fmt::format("must not be negative, got {}", min_grasp_height_m));
   p->check(max_grasp_height_m >= min_grasp_height_m, file, f("max_grasp_height_m"),
            fmt::format("must be at least min_grasp_height_m ({}), got {}", min_grasp_height_m, max_grasp_height_m));
+  p->check(method == "seen_points" || method == "footprint" || method == "centroid", file, f("method"),
+           fmt::format("must be seen_points, footprint or centroid, got '{}'", method));
+  const SeenPointsGraspParams& s = seen_points;
+  auto g = [&](const char* name) { return f("seen_points") + "." + name; };
+  // The search's ranges bound its work: at most 72 directions x 500 offsets per unit.
+  p->check(s.yaw_steps >= 1 && s.yaw_steps <= 72, file, g("yaw_steps"),
+           fmt::format("must be in [1, 72], got {}", s.yaw_steps));
+  p->check(s.offset_step_m >= 0.001 && s.offset_step_m <= 0.05, file, g("offset_step_m"),
+           fmt::format("must be in [0.001, 0.05] m, got {}", s.offset_step_m));
+  p->check(s.core_half_width_m > 0 && s.core_half_width_m <= 0.02, file, g("core_half_width_m"),
+           fmt::format("must be in (0, 0.02] m, got {}", s.core_half_width_m));
+  p->check(s.min_core_points >= 1 && s.min_core_points <= 1000, file, g("min_core_points"),
+           fmt::format("must be in [1, 1000], got {}", s.min_core_points));
+  p->check(s.contact_depth_m > 0 && s.contact_depth_m <= 0.02, file, g("contact_depth_m"),
+           fmt::format("must be in (0, 0.02] m, got {}", s.contact_depth_m));
+  p->check(s.max_contact_offset_m >= 0 && s.max_contact_offset_m <= 0.02, file, g("max_contact_offset_m"),
+           fmt::format("must be in [0, 0.02] m, got {}", s.max_contact_offset_m));
+  p->check(s.min_contact_width_m >= 0 && s.min_contact_width_m <= kPadWidthM, file, g("min_contact_width_m"),
+           fmt::format("must be in [0, {}] m (the pad's width), got {}", kPadWidthM, s.min_contact_width_m));
+  p->check(s.max_unseen_landing_fraction >= 0 && s.max_unseen_landing_fraction <= 1, file,
+           g("max_unseen_landing_fraction"),
+           fmt::format("must be in [0, 1], got {}", s.max_unseen_landing_fraction));
+  p->check(s.visibility_cell_rad >= 0.001 && s.visibility_cell_rad <= 0.05, file, g("visibility_cell_rad"),
+           fmt::format("must be in [0.001, 0.05] rad, got {}", s.visibility_cell_rad));
+  p->check(s.occlusion_margin_m >= 0 && s.occlusion_margin_m <= 0.1, file, g("occlusion_margin_m"),
+           fmt::format("must be in [0, 0.1] m, got {}", s.occlusion_margin_m));
+  p->check(s.unseen_neighbour_radius_m >= 0.002 && s.unseen_neighbour_radius_m <= 0.05, file,
+           g("unseen_neighbour_radius_m"),
+           fmt::format("must be in [0.002, 0.05] m, got {}", s.unseen_neighbour_radius_m));
+  p->check(s.min_margin_m > 0 && s.min_margin_m <= 0.03, file, g("min_margin_m"),
+           fmt::format("must be in (0, 0.03] m, got {}", s.min_margin_m));
+  p->check(s.preferred_margin_m >= s.min_margin_m && s.preferred_margin_m <= 0.04, file, g("preferred_margin_m"),
+           fmt::format("must be in [min_margin_m ({}), 0.04] m, got {}", s.min_margin_m, s.preferred_margin_m));
+  p->check(s.pad_clearance_m >= 0 && s.pad_clearance_m < s.min_margin_m, file, g("pad_clearance_m"),
+           fmt::format("must be in [0, min_margin_m ({})) m, so a pad never counts the unit it closes on, got {}",
+                       s.min_margin_m, s.pad_clearance_m));
+  p->check(s.max_blocking_points >= 0 && s.max_blocking_points <= 1000, file, g("max_blocking_points"),
+           fmt::format("must be in [0, 1000], got {}", s.max_blocking_points));
+  for (const auto& [name, v] : {std::pair<const char*, double>{"centroid_cost_per_m", s.centroid_cost_per_m},
+                                {"width_cost", s.width_cost},
+                                {"turn_cost", s.turn_cost},
+                                {"margin_cost_per_m", s.margin_cost_per_m},
+                                {"contact_cost_per_m", s.contact_cost_per_m},
+                                {"unseen_landing_cost", s.unseen_landing_cost}}) {
+    p->check(v >= 0 && v <= 1e4, file, g(name), fmt::format("must be in [0, 1e4], got {}", v));
+  }
 }
 
 GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerConfig& config, double max_opening_m) {
@@ -161,6 +230,30 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   plan.target_unit = target_id;
   plan.pregrasp_height_m = config.pregrasp_height_m;
 
+  if (config.method == "seen_points" && target->size() > 0) {
+    SeenPointsGraspParams params = config.seen_points;
+    params.grasp_depth_fraction = config.grasp_depth_fraction;
+    params.min_grasp_height_m = config.min_grasp_height_m;
+    params.max_grasp_height_m = config.max_grasp_height_m;
+    const SeenPointsGrasp g = planSeenPointsGrasp(scene, *target, params, max_opening_m);
+    spdlog::debug("grasp plan for unit {} from its {} seen points: {} of {} candidates; centre ({:.3f}, {:.3f}), "
+                  "yaw {:.0f} deg, width {:.1f} mm, opening {:.1f} mm, tool {:.1f} mm above the table, {} points "
+                  "under the pads, {:.0f} % of their landing unseen, cost {:.3f}{}",
+                  target_id, target->size(), g.feasible ? "the best" : "none clear", g.candidates, g.centre_xy.x(),
+                  g.centre_xy.y(), g.closing_yaw_rad * 180 / M_PI, 1000 * g.width_m, 1000 * g.opening_m,
+                  1000 * g.tool_above_table_m, g.blocking_points, 100 * g.unseen_landing_fraction, g.cost, g.why_not.empty() ? "" : ": " + g.why_not);
+    if (g.candidates > 0 && (g.feasible || g.blocking_points > 0)) {
+      plan.grasp_B << g.centre_xy, tableZ(scene.table, g.centre_xy) + g.tool_above_table_m;
+      plan.closing_yaw_rad = g.closing_yaw_rad;
+      plan.unit_width_m = g.width_m;
+      plan.opening_m = std::min(g.opening_m, max_opening_m);
+      plan.why_not_clear = g.why_not;
+      return plan;
+    }
+    // Every candidate too wide or off the material: the footprint plan, flagged.
+    plan.why_not_clear = g.why_not;
+  }
+
   // Depth: set by the unit's height, clamped.
   const double above = std::clamp(config.grasp_depth_fraction * target->height_m, config.min_grasp_height_m,
                                   config.max_grasp_height_m);
@@ -178,7 +271,8 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   FingerPlacement best;
   bool have_best = false;
   int narrow_blocked = 0, turned_deg = 0;
-  const int yaw_steps = config.avoid_neighbours ? kYawSteps : 1;
+  const bool avoid_neighbours = config.method != "centroid";
+  const int yaw_steps = avoid_neighbours ? kYawSteps : 1;
   for (int k = 0; k < yaw_steps; ++k) {
     // 0, +15, -15, +30, -30, ..., +90 deg (the sign of a direction does not matter).
     const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
@@ -201,7 +295,7 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   }
   // Position: above the middle of the unit's extent along the closing axis, level with the
   // centroid across it, so both fingers clear the seen extent by the same margin.
-  if (!config.avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
+  if (!avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
   plan.grasp_B << best.centre_xy, tableZ(scene.table, best.centre_xy) + above;
   // Yaw folded into [-pi/2, pi/2) since the two fingers make the direction's sign irrelevant.
   double yaw = std::atan2(best.direction.y(), best.direction.x());

@@ -1,11 +1,19 @@
 #pragma once
-// Grasp planning (paper Sec. IV): a top-down grasp over the unit, the fingers
-// closing across the footprint's narrow axis, from a pre-grasp pose above; the
-// descent depth comes from the unit's height. Where a finger would come down on
-// another unit's seen points there, the closing axis is turned (steps of 15 deg)
-// until both fingers land clear. The grasp is centred on the footprint's extent
-// along the closing axis. A unit wider than the open gripper is still planned
-// (the grasp-only strategy attempts it) and flagged.
+// Grasp planning (paper Sec. IV): a top-down grasp of a spatial unit from a pre-grasp
+// pose above it. Three methods (GraspPlannerConfig::method):
+//   seen_points (default): the grasp point, closing axis and depth are chosen from the
+//     unit's own seen points, with both pads clear of every seen point
+//     (planning/seen_points_grasp.h). It is the default because the footprint's centre of
+//     an L, T or cross can lie off the material, and its footprint's extent says nothing of
+//     where the fingers meet material or land.
+//   footprint: across the footprint's narrow axis, centred on the footprint's extent along
+//     it, the depth from the unit's height; where a pad would come down on another unit's
+//     seen points the axis turns in 15 deg steps until both land clear.
+//   centroid: the paper-style plan, at the centroid across the narrow axis, nothing
+//     checked (the paper does not describe its "common grasping action planner"); for
+//     fidelity runs.
+// seen_points falls back to footprint for a unit without points. A unit wider than the open
+// gripper is still planned (the grasp-only strategy attempts it) and flagged.
 //
 // Frames: base frame B, metres.
 
@@ -13,6 +21,7 @@
 
 #include "common/error.h"
 #include "perception/segmentation.h"
+#include "planning/seen_points_grasp.h"
 #include "robot/robot_interface.h"
 
 namespace singulate {
@@ -26,10 +35,10 @@ struct GraspPlannerConfig {
   double grasp_depth_fraction = 0.5;     ///< tool frame descends to this fraction of the unit's height
   double min_grasp_height_m = 0.013;     ///< never lower than this above the table (the fingertips reach 1 cm below the tool frame)
   double max_grasp_height_m = 0.05;      ///< never higher than this above the table
-  /// Turn the closing axis away from neighbours under the fingers and centre on the seen
-  /// extent (see above). false: the plain planner, at the centroid across the narrow axis
-  /// (the paper does not describe its "common grasping action planner").
-  bool avoid_neighbours = true;
+  /// "seen_points", "footprint" or "centroid" (see above).
+  std::string method = "seen_points";
+  /// The seen_points method's search and costs (its depth settings are the three above).
+  SeenPointsGraspParams seen_points;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;

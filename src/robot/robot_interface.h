@@ -35,6 +35,12 @@ struct GraspPlan {
   double pregrasp_height_m = kDefaultPregraspHeightM;  ///< height of the pre-grasp pose above grasp_B
   double unit_width_m = 0.0;     ///< the footprint's extent along the closing direction
   bool wider_than_gripper = false;  ///< planned anyway (the grasp-only strategy attempts it), flagged
+  /// Gap the fingers open to before descending, m; 0: the robot chooses (the unit's width
+  /// plus its margin).
+  double opening_m = 0.0;
+  /// Why no grasp with both pads clear was found (empty when one was): the plan is the least
+  /// blocked one, planned anyway.
+  std::string why_not_clear;
 };
 
 enum class ActionStatus {

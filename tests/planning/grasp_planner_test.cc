@@ -1,5 +1,6 @@
-// Tests for planning/grasp_planner: a top-down grasp closing across the footprint's
-// narrow axis, turned where a finger would land on a neighbour.
+// Tests for planning/grasp_planner: the footprint and centroid methods (a top-down grasp
+// closing across the footprint's narrow axis, turned where a finger would land on a
+// neighbour), the dispatch and the config. The seen_points method: seen_points_grasp_test.cc.
 #include "planning/grasp_planner.h"
 
 #include <gtest/gtest.h>
@@ -87,10 +88,11 @@ perception::SpatialUnit withTopPoints(perception::SpatialUnit u, double table_z 
   return u;
 }
 
-// Centres of the two finger pads of a plan, opened as the executor does (width + 3 cm, at
-// most `max_opening_m`; pads 1 cm thick): an independent check of where the fingers land.
+// Centres of the two finger pads of a plan, opened as the executor does (the plan's opening,
+// else width + 3 cm, at most `max_opening_m`; pads 1 cm thick): an independent check of where
+// the fingers land.
 std::array<Eigen::Vector2d, 2> padCentres(const GraspPlan& g, double max_opening_m) {
-  const double opening = std::min(max_opening_m, g.unit_width_m + 0.03);
+  const double opening = std::min(max_opening_m, g.opening_m > 0 ? g.opening_m : g.unit_width_m + 0.03);
   const Eigen::Vector2d a(std::cos(g.closing_yaw_rad), std::sin(g.closing_yaw_rad));
   const Eigen::Vector2d c = g.grasp_B.head<2>();
   return {c + (0.5 * opening + 0.005) * a, c - (0.5 * opening + 0.005) * a};
@@ -102,7 +104,9 @@ TEST(GraspPlanner, TurnsTheClosingAxisSoNoFingerLandsOnATallNeighbour) {
   const perception::SpatialUnit target = withTopPoints(makeBox(1, 0.70, 0.0, 0.03, 0.05, 0.04));
   const perception::SpatialUnit neighbour = withTopPoints(makeBox(2, 0.75, 0.0, 0.03, 0.03, 0.05));
   const double max_opening = 0.09;
-  const GraspPlan alone = planGrasp(makeScene({target}), 1, GraspPlannerConfig{}, max_opening);
+  GraspPlannerConfig config;
+  config.method = "footprint";  // seen_points fits a pad into the 2 cm gap instead (seen_points_grasp_test.cc)
+  const GraspPlan alone = planGrasp(makeScene({target}), 1, config, max_opening);
   EXPECT_LT(lineAngleDiff(alone.closing_yaw_rad, 0.0), 1.0 * kDeg);
   for (const Eigen::Vector2d& p : padCentres(alone, max_opening)) {
     if (p.x() > 0.7) {
@@ -110,7 +114,7 @@ TEST(GraspPlanner, TurnsTheClosingAxisSoNoFingerLandsOnATallNeighbour) {
     }
   }
 
-  const GraspPlan g = planGrasp(makeScene({target, neighbour}), 1, GraspPlannerConfig{}, max_opening);
+  const GraspPlan g = planGrasp(makeScene({target, neighbour}), 1, config, max_opening);
   EXPECT_GT(lineAngleDiff(g.closing_yaw_rad, 0.0), 10.0 * kDeg);
   EXPECT_FALSE(g.wider_than_gripper);
   // Both pads (1 x 2 cm, so within ~1.2 cm of their centres) are clear of the neighbour.
@@ -124,13 +128,13 @@ TEST(GraspPlanner, TurnsTheClosingAxisSoNoFingerLandsOnATallNeighbour) {
 }
 
 TEST(GraspPlanner, ThePlainPlannerIgnoresNeighboursAndGraspsAtTheCentroid) {
-  // avoid_neighbours: false keeps the narrow axis over the tall neighbour of the test above
+  // method: centroid keeps the narrow axis over the tall neighbour of the test above
   // and the centroid, even where it is off the footprint's middle.
   perception::SpatialUnit target = withTopPoints(makeBox(1, 0.70, 0.0, 0.03, 0.05, 0.04));
   target.centroid_B.x() = 0.705;
   const perception::SpatialUnit neighbour = withTopPoints(makeBox(2, 0.75, 0.0, 0.03, 0.03, 0.05));
   GraspPlannerConfig plain;
-  plain.avoid_neighbours = false;
+  plain.method = "centroid";
   const GraspPlan g = planGrasp(makeScene({target, neighbour}), 1, plain, 0.09);
   EXPECT_LT(lineAngleDiff(g.closing_yaw_rad, 0.0), 1.0 * kDeg);
   EXPECT_NEAR(g.grasp_B.x(), 0.705, 1e-9);
@@ -190,7 +194,7 @@ TEST(GraspPlannerConfig, ValidationNamesBadFields) {
 
 TEST(GraspPlannerConfig, LoadsYaml) {
   Problems p;
-  const YAML::Node node = parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\navoid_neighbours: false\n", "mem");
+  const YAML::Node node = parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\nmethod: centroid\n", "mem");
   YamlFields fields(node, "planner.yaml", "grasp_planner", &p);
   GraspPlannerConfig c;
   c.load(fields);
@@ -198,7 +202,7 @@ TEST(GraspPlannerConfig, LoadsYaml) {
   EXPECT_TRUE(p.empty());
   EXPECT_EQ(c.pregrasp_height_m, 0.12);
   EXPECT_EQ(c.grasp_depth_fraction, 0.6);
-  EXPECT_FALSE(c.avoid_neighbours);
+  EXPECT_EQ(c.method, "centroid");
 }
 
 }  // namespace

@@ -4,3 +4,6 @@ singulate_test(test_sim_manipulation sim/robot/simulated_pr2_test.cc LIBS singul
 singulate_test(test_sim_assets sim/geometry/mesh_test.cc sim/objects/item_type_test.cc sim/scenario/scenario_test.cc LIBS singulate_sim)
 singulate_test(test_sim_world sim/world/world_test.cc sim/world/scene_test.cc sim/world/scene_camera_test.cc LIBS singulate_sim)
 singulate_test(test_sim_perception sim/perception/stationarity_on_render_test.cc LIBS singulate_sim)
+# Grasp trials: the grasp planner on rendered frames and the simulated grasp, against ground
+# truth, per shipped item type (one test per type and layout, so ctest runs them in parallel).
+singulate_test(test_sim_grasp sim/robot/grasp_trial_test.cc LIBS singulate_sim)
