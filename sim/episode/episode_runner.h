@@ -5,7 +5,7 @@
 // II row. Optionally writes an output folder:
 //
 //   episode.jsonl     one line per action: the core's ActionRecord plus "truth"
-//                     (true item ids of the target, lifted ids, Table I outcome)
+//                     (true item ids and types of the target, lifted ids, Table I outcome)
 //   summary.json      Table II row, scenario, seed, strategy, config and its hash,
 //                     likelihood model hash, software version, episode status
 //   timing.json       wall times (never in the two files above, which are

@@ -83,6 +83,8 @@ void GroundTruthObserver::onActionPlanned(const decision::ActionRecord& record) 
     pending_.target_item_ids = itemsInPixels(frame_.labels, unit->pixel_indices);
   }
   before_ = world_.items();
+  // Their types, for per-type metrics (labels are item ids, so every id is in the world).
+  for (int id : pending_.target_item_ids) pending_.target_item_types.push_back(world_.item(id).type);
   robot_.setStatesBeforeGrasp(before_);
   timer_.mark(&EpisodeWallTimes::runner_s);
 }
@@ -134,6 +136,7 @@ void GroundTruthObserver::onAction(const decision::ActionRecord& record) {
 nlohmann::ordered_json toJson(const ActionTruth& truth) {
   nlohmann::ordered_json j;
   j["target_item_ids"] = truth.target_item_ids;
+  j["target_item_types"] = truth.target_item_types;
   j["target_item_count"] = truth.target_item_ids.size();
   if (!truth.lifted_item_ids.empty() || truth.outcome) j["lifted_item_ids"] = truth.lifted_item_ids;
   if (truth.outcome) j["outcome"] = metrics::toString(*truth.outcome);

@@ -92,6 +92,9 @@ class GroundTruthRobot final : public RobotInterface {
 /// What the ground truth says about one action.
 struct ActionTruth {
   std::vector<int> target_item_ids;  ///< items whose labels cover the target unit (oracle itemsInPixels)
+  /// Item type of each target item (ItemState::type), same order as target_item_ids: the
+  /// report attributes a grasp on a single-item unit to its item's type.
+  std::vector<std::string> target_item_types;
   std::vector<int> lifted_item_ids;  ///< grasps: items lifted by the gripper
   std::optional<metrics::GraspOutcome> outcome;  ///< executed grasps only
   /// Items whose origin moved at least kMovedThresholdM during the action (placing included).
@@ -148,8 +151,8 @@ class GroundTruthObserver final : public decision::EpisodeObserver {
   int observations_ = 0;
 };
 
-/// JSON of an action's truth: target_item_ids, target_item_count, and for grasps
-/// lifted_item_ids and outcome (Table I key).
+/// JSON of an action's truth: target_item_ids, target_item_types, target_item_count,
+/// and for grasps lifted_item_ids and outcome (Table I key).
 nlohmann::ordered_json toJson(const ActionTruth& truth);
 
 }  // namespace singulate::sim

@@ -148,6 +148,45 @@ std::string jsonText(const nlohmann::ordered_json& j, const char* a, const char*
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
+// The per-type section of report.md: one row per (scenario, strategy, type), then
+// the sum over the types of each (scenario, strategy), then the notes.
+std::string graspsByTypeMarkdown(const GraspsByType& by_type) {
+  std::string md = "## Grasps on single-item units by item type\n\n";
+  md += "Executed grasps whose target unit held exactly one item (ground truth), by that item's type; "
+        "empty single / grasps with a Wilson 95 % interval.\n\n";
+  if (by_type.rows.empty()) {
+    md += "No grasp on a single-item unit in the episode logs.\n\n";
+  } else {
+    md += "| scenario | strategy | item type | grasps | single | cluttered | empty single | empty single / grasps |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    const auto mdRow = [](const std::string& scenario, const std::string& strategy, const std::string& type,
+                          const TypeGraspCounts& c) {
+      const RateEstimate r = wilsonInterval(c.empty_single, c.grasps);
+      return fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", scenario, strategy, type, c.grasps, c.single,
+                         c.cluttered, c.empty_single, mdEstimate(r.rate, r.lo, r.hi));
+    };
+    TypeGraspCounts all;  // the current (scenario, strategy) so far
+    for (std::size_t i = 0; i < by_type.rows.size(); ++i) {
+      const TypeGraspRow& row = by_type.rows[i];
+      md += mdRow(row.scenario, row.strategy, row.type, row.counts);
+      all.grasps += row.counts.grasps;
+      all.single += row.counts.single;
+      all.cluttered += row.counts.cluttered;
+      all.empty_single += row.counts.empty_single;
+      // After the last type of a (scenario, strategy): the sum over its types.
+      const bool last = i + 1 == by_type.rows.size() || by_type.rows[i + 1].scenario != row.scenario ||
+                        by_type.rows[i + 1].strategy != row.strategy;
+      if (!last) continue;
+      md += mdRow(row.scenario, row.strategy, "**all types**", all);
+      all = TypeGraspCounts{};
+    }
+    md += "\n";
+  }
+  for (const std::string& note : by_type.notes) md += "- note: " + note + "\n";
+  if (!by_type.notes.empty()) md += "\n";
+  return md;
+}
+
 }  // namespace
 
 std::optional<double> paperGraspErrorsPerAttempt(const PaperCell& cell) {
@@ -161,7 +200,8 @@ std::optional<double> paperGraspErrorsPerAttempt(const PaperCell& cell) {
 // ---------------------------------------------------------------------------------
 // Markdown.
 
-std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper) {
+std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper,
+                           const GraspsByType* by_type) {
   std::string md;
   // The batch: where the results came from and what built them.
   md += "# Table II report\n\n";
@@ -242,6 +282,8 @@ std::string markdownReport(const MergedBatch& batch, const BatchReport& report, 
     if (header) md += "\n";
   }
 
+  if (by_type) md += graspsByTypeMarkdown(*by_type);
+
   // How the figures were computed.
   md += "How the figures are computed (95 % intervals; failed episodes are left out of every figure):\n\n";
   md += "- per-episode mean: Student t interval, mean ± t(0.975, n−1)·s/√n over the done episodes; ratio columns "
@@ -318,6 +360,19 @@ std::string pairedDifferencesCsv(const BatchReport& report) {
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", d.scenario, d.minuend, d.subtrahend, d.metric, e.n,
                        csvNumber(e.mean), csvNumber(e.lo), csvNumber(e.hi), csvNumber(e.sd),
                        csvNumber(d.mean_minuend), csvNumber(d.mean_subtrahend));
+  }
+  return csv;
+}
+
+std::string graspsByTypeCsv(const GraspsByType& by_type) {
+  std::string csv =
+      "scenario,strategy,item_type,single_item_grasps,single,cluttered,empty_single,empty_single_rate,"
+      "empty_single_lo,empty_single_hi\n";
+  for (const TypeGraspRow& r : by_type.rows) {
+    const RateEstimate& e = r.empty_single_rate;
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", csvText(r.scenario), csvText(r.strategy), csvText(r.type),
+                       r.counts.grasps, r.counts.single, r.counts.cluttered, r.counts.empty_single, csvNumber(e.rate),
+                       csvNumber(e.lo), csvNumber(e.hi));
   }
   return csv;
 }

@@ -1,10 +1,12 @@
 #pragma once
 // Text forms of a batch report (issue 7): the Markdown report (Table II per
-// scenario, side by side with the paper's figures, then paired differences) and
-// the CSV files that tools/plot_report.py draws from.
+// scenario, side by side with the paper's figures, then paired differences, then
+// grasps on single-item units by item type) and the CSV files that
+// tools/plot_report.py draws from.
 
 #include <string>
 
+#include "metrics/grasps_by_type.h"
 #include "metrics/paper_table2.h"
 #include "metrics/report.h"
 
@@ -13,8 +15,11 @@ namespace singulate::metrics {
 /// report.md: the batch (folders, build, definition), warnings, then per scenario a
 /// Table II with one column per strategy and the paper's figure beside it (when the
 /// scenario is one of the paper's piles), the failures, the paired differences and
-/// how every figure was computed. Numbers with 2 decimals; "—" where undefined.
-std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper);
+/// how every figure was computed. With `by_type`, a section on grasps on single-item
+/// units per item type (its rows, an "all types" row per scenario and strategy, and
+/// its notes) comes before that last part. Numbers with 2 decimals; "—" where undefined.
+std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper,
+                           const GraspsByType* by_type = nullptr);
 
 /// table2.csv: a header and one row per (scenario, strategy): episode counts; for
 /// every table2MeanColumns() entry <c>_mean,<c>_lo,<c>_hi,<c>_n; the pooled
@@ -30,6 +35,11 @@ std::string pairedDifferencesCsv(const BatchReport& report);
 /// arrangements.csv: scenario,strategy,episode,path for every done episode whose
 /// <folder>/episodes/<scenario>/<strategy>/<NNNN>/arrangement.png exists (absolute paths).
 std::string arrangementsCsv(const MergedBatch& batch);
+
+/// grasps_by_type.csv: scenario,strategy,item_type,single_item_grasps,single,cluttered,
+/// empty_single,empty_single_rate,empty_single_lo,empty_single_hi; one row per
+/// GraspsByType row (item_type "unknown" for logs without types). 6 decimals.
+std::string graspsByTypeCsv(const GraspsByType& by_type);
 
 /// The paper's grasp errors / attempts of a cell, (multiple + empty_single +
 /// empty_multiple) / grasp_attempts, derived from its counts (the paper prints no such row).

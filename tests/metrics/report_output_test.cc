@@ -180,5 +180,55 @@ TEST(ReportOutput, ArrangementsCsvListsExistingPicturesOnly) {
   fs::remove_all(dir);
 }
 
+// Two strategies' per-type rows as graspsByType makes them, and a note.
+GraspsByType smallByType() {
+  const auto row = [](const std::string& strategy, const std::string& type, TypeGraspCounts c) {
+    TypeGraspRow r;
+    r.scenario = "paper_b";
+    r.strategy = strategy;
+    r.type = type;
+    r.counts = c;
+    r.empty_single_rate = wilsonInterval(c.empty_single, c.grasps);
+    return r;
+  };
+  GraspsByType g;
+  g.rows = {row("grasp-only", "box_stripes", {2, 2, 0, 0}), row("grasp-only", "toy_t", {4, 1, 1, 2}),
+            row("adaptive", "toy_t", {1, 1, 0, 0})};
+  g.notes = {"something about the logs"};
+  return g;
+}
+
+TEST(ReportOutput, GraspsByTypeCsvHasOneRowPerScenarioStrategyAndType) {
+  const auto csv = parseCsv(graspsByTypeCsv(smallByType()));
+  ASSERT_EQ(csv.size(), 4u);
+  EXPECT_EQ(csv[0], (std::vector<std::string>{"scenario", "strategy", "item_type", "single_item_grasps", "single",
+                                              "cluttered", "empty_single", "empty_single_rate", "empty_single_lo",
+                                              "empty_single_hi"}));
+  // toy_t, grasp-only: empty 2 of 4 = 0.5, Wilson [0.150039, 0.849961].
+  EXPECT_EQ(csv[2], (std::vector<std::string>{"paper_b", "grasp-only", "toy_t", "4", "1", "1", "2", "0.500000",
+                                              "0.150039", "0.849961"}));
+  EXPECT_EQ(cell(csv, 3, "strategy"), "adaptive");
+  EXPECT_EQ(cell(csv, 3, "empty_single_hi"), "0.793451");  // 0 of 1
+}
+
+TEST(ReportOutput, MarkdownHasTheGraspsByTypeSectionWithSumsAndNotes) {
+  MergedBatch batch;
+  const BatchReport report = smallReport(&batch);
+  const GraspsByType by_type = smallByType();
+  const std::string md = markdownReport(batch, report, PaperTable2::loadShipped(), &by_type);
+  const std::size_t section = md.find("## Grasps on single-item units by item type");
+  ASSERT_NE(section, std::string::npos) << md;
+  EXPECT_LT(section, md.find("How the figures are computed")) << md;
+  EXPECT_NE(md.find("| paper_b | grasp-only | toy_t | 4 | 1 | 1 | 2 | 0.50 [0.15, 0.85] |"), std::string::npos) << md;
+  // grasp-only over its types: 6 grasps, 3 single, 1 cluttered, 2 empty = 0.33 [0.10, 0.70].
+  EXPECT_NE(md.find("| paper_b | grasp-only | **all types** | 6 | 3 | 1 | 2 | 0.33 [0.10, 0.70] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| paper_b | adaptive | **all types** | 1 | 1 | 0 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- note: something about the logs"), std::string::npos) << md;
+  // Without the per-type figures the section is left out.
+  EXPECT_EQ(markdownReport(batch, report, PaperTable2::loadShipped()).find("by item type"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace singulate::metrics

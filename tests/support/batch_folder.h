@@ -1,7 +1,7 @@
 #pragma once
-// Test support: hand-made batch result folders (notes/results_format.md): a
-// manifest.json and results.jsonl lines written as raw text, so that report tests
-// do not depend on the writer's code.
+// Test support: hand-made batch result folders (format in src/metrics/batch_results.h):
+// a manifest.json, results.jsonl lines and episode.jsonl lines written as raw text,
+// so that report tests do not depend on the writer's code.
 
 #include <unistd.h>
 
@@ -97,6 +97,29 @@ inline std::string manifestText(int episodes, int shard_index, int shard_count,
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
   m["build"] = {{"software_version", "0.1.0"}, {"git_commit", ""}, {"dependencies", {{"bullet", "3.24"}}}};
   return m.dump(2) + "\n";
+}
+
+/// One episode.jsonl line with the fields the report reads (step, kind, truth), with
+/// its '\n'. `outcome` empty: no executed grasp (a push). `types` empty: a line as
+/// written before the truth record carried target_item_types.
+inline std::string episodeLogLine(int step, const std::vector<int>& target_ids, const std::vector<std::string>& types,
+                                  const std::string& outcome) {
+  nlohmann::ordered_json truth;
+  truth["target_item_ids"] = target_ids;
+  if (!types.empty()) truth["target_item_types"] = types;
+  truth["target_item_count"] = target_ids.size();
+  if (!outcome.empty()) truth["outcome"] = outcome;
+  nlohmann::ordered_json line;
+  line["step"] = step;
+  line["kind"] = outcome.empty() ? "push" : "grasp";
+  line["truth"] = truth;
+  return line.dump() + "\n";
+}
+
+/// Where `singulate batch` puts an episode's log in batch folder `dir`.
+inline std::filesystem::path episodeLogPath(const std::filesystem::path& dir, const std::string& scenario,
+                                            const std::string& strategy, int episode) {
+  return dir / "episodes" / scenario / strategy / fmt::format("{:04d}", episode) / "episode.jsonl";
 }
 
 inline void writeFile(const std::filesystem::path& p, const std::string& text) {

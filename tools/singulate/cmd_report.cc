@@ -1,9 +1,10 @@
 // `singulate report DIR...`: Table II of a batch (issue 7). Merges the result
 // folders of one batch (its shards), aggregates their results lines per (scenario,
 // strategy) with 95 % intervals, puts the paper's Table II beside them, adds paired
-// differences between strategies, prints the Markdown and writes report.md,
-// table2.csv, paired_differences.csv, arrangements.csv and the figures (drawn by
-// tools/plot_report.py with matplotlib, when a python3 with matplotlib is found).
+// differences between strategies and the grasps on single-item units per item type
+// (from the episode logs), prints the Markdown and writes report.md, table2.csv,
+// paired_differences.csv, grasps_by_type.csv, arrangements.csv and the figures (drawn
+// by tools/plot_report.py with matplotlib, when a python3 with matplotlib is found).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -16,6 +17,7 @@
 #include "common/error.h"
 #include "common/paths.h"
 #include "frame/frame_io.h"
+#include "metrics/grasps_by_type.h"
 #include "metrics/paper_table2.h"
 #include "metrics/report.h"
 #include "metrics/report_output.h"
@@ -48,15 +50,18 @@ int reportCommand(const ReportOptions& o) {
   const metrics::MergedBatch batch = metrics::loadBatch(dirs);
   for (const std::string& w : batch.warnings) spdlog::warn("{}", w);
   const metrics::BatchReport report = metrics::aggregate(batch.lines, batch.scenarios, batch.strategies);
+  const metrics::GraspsByType by_type = metrics::graspsByType(batch);
+  for (const std::string& note : by_type.notes) spdlog::warn("grasps by item type: {}", note);
   const metrics::PaperTable2 paper = metrics::PaperTable2::loadShipped();
 
   // The files.
   const fs::path out = o.out.empty() ? dirs.front() / "report" : fs::path(o.out);
   prepareOutputDir(out, o.force);
-  const std::string md = metrics::markdownReport(batch, report, paper);
+  const std::string md = metrics::markdownReport(batch, report, paper, &by_type);
   writeText(out / "report.md", md);
   writeText(out / "table2.csv", metrics::table2Csv(report, paper));
   writeText(out / "paired_differences.csv", metrics::pairedDifferencesCsv(report));
+  writeText(out / "grasps_by_type.csv", metrics::graspsByTypeCsv(by_type));
   writeText(out / "arrangements.csv", metrics::arrangementsCsv(batch));
   fmt::print("{}", md);
   std::fflush(stdout);  // before any log line on stderr, so a 2>&1 capture keeps the report whole

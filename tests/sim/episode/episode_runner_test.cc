@@ -70,6 +70,15 @@ TEST(EpisodeRunner, SingleItemIsGraspedOnceAsASingleGrasp) {
     EXPECT_EQ(run.jsonl.size(), run.result.actions.size());
     // The loop's own count and the ground truth agree on a counted single item.
     EXPECT_EQ(run.row.counted, run.row.single);
+    // Every action's truth names the type of the item it aimed at.
+    int on_the_item = 0;
+    for (const std::string& text : run.jsonl) {
+      const nlohmann::json truth = nlohmann::json::parse(text).at("truth");
+      if (truth.at("target_item_ids").size() != 1) continue;
+      ++on_the_item;
+      EXPECT_EQ(truth.at("target_item_types"), nlohmann::json::array({"box_checker"}));
+    }
+    EXPECT_GT(on_the_item, 0);
   }
 }
 

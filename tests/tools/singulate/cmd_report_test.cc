@@ -91,7 +91,7 @@ TEST_F(ReportCli, WritesTheReportFilesWithHandComputedNumbers) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("## paper_b (paper pile b)"), std::string::npos) << r.output;
   const fs::path out = dir / "report";
-  for (const char* f : {"report.md", "table2.csv", "paired_differences.csv", "arrangements.csv"})
+  for (const char* f : {"report.md", "table2.csv", "paired_differences.csv", "grasps_by_type.csv", "arrangements.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const std::string table2 = readAll(out / "table2.csv");
   // Adaptive: counted 19 of 20 (Wilson [0.763869, 0.991119], see report_output_test.cc);
@@ -110,6 +110,46 @@ TEST_F(ReportCli, WritesTheReportFilesWithHandComputedNumbers) {
       << paired;
   // stdout carries report.md as it is.
   EXPECT_NE(r.output.find(readAll(out / "report.md")), std::string::npos) << r.output;
+}
+
+TEST_F(ReportCli, WritesGraspsByTypeFromTheEpisodeLogs) {
+  using singulate::testing::episodeLogLine;
+  using singulate::testing::episodeLogPath;
+  const fs::path dir = batch("b", 0, 1, allLines());
+  singulate::testing::writeFile(episodeLogPath(dir, "paper_b", "grasp-only", 0),
+                                episodeLogLine(0, {3}, {"toy_t"}, "empty_single") +
+                                    episodeLogLine(1, {3}, {"toy_t"}, "single") +
+                                    episodeLogLine(2, {1, 2}, {"toy_t", "box_flat"}, "multiple"));
+  singulate::testing::writeFile(episodeLogPath(dir, "paper_b", "grasp-only", 1),
+                                episodeLogLine(0, {5}, {"box_flat"}, "single"));
+  singulate::testing::writeFile(episodeLogPath(dir, "paper_b", "adaptive", 0), episodeLogLine(0, {5}, {}, "single"));
+  const auto r = runSingulate("report " + dir.string() + " --no-figures");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = readAll(dir / "report" / "grasps_by_type.csv");
+  EXPECT_EQ(csvLine(csv, "scenario,"),
+            "scenario,strategy,item_type,single_item_grasps,single,cluttered,empty_single,empty_single_rate,"
+            "empty_single_lo,empty_single_hi");
+  // toy_t, grasp-only: empty 1 of 2 = 0.5, Wilson [0.094531, 0.905469].
+  EXPECT_EQ(csvLine(csv, "paper_b,grasp-only,toy_t,"), "paper_b,grasp-only,toy_t,2,1,0,1,0.500000,0.094531,0.905469");
+  EXPECT_EQ(csvCell(csv, "paper_b,grasp-only,box_flat,", "single_item_grasps"), "1");
+  // Adaptive episode 0's log predates the types; episode 1 has no log: both are said.
+  EXPECT_EQ(csvCell(csv, "paper_b,adaptive,unknown,", "single"), "1");
+  EXPECT_NE(r.output.find("## Grasps on single-item units by item type"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truth.target_item_types"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 done episode(s) have no episode.jsonl"), std::string::npos) << r.output;
+}
+
+TEST_F(ReportCli, MalformedEpisodeLogExitsWith2NamingTheFileLineAndField) {
+  const fs::path dir = batch("b", 0, 1, allLines());
+  const fs::path log = singulate::testing::episodeLogPath(dir, "paper_b", "adaptive", 1);
+  singulate::testing::writeFile(
+      log, singulate::testing::episodeLogLine(0, {5}, {"toy_t"}, "single") +
+               R"({"truth": {"target_item_ids": [4], "target_item_types": ["toy_t"], "outcome": "sideways"}})" "\n");
+  const auto r = runSingulate("report " + dir.string() + " --no-figures");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(log.string() + ": line 2: truth.outcome"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"sideways\""), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "report"));
 }
 
 TEST_F(ReportCli, RefusesToOverwriteWithoutForce) {
