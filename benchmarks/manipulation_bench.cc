@@ -1,6 +1,7 @@
-// Manipulation benchmarks (issue 5): wall time of one push and one grasp primitive
-// (physics, IK, motor tracking) on a settled 12-item pile, and the ratio of
-// simulated robot time to wall time.
+// Manipulation benchmarks: wall time of one push and one grasp primitive (physics, IK,
+// motor tracking) on a settled 12-item pile, the ratio of simulated robot time to wall
+// time, and the grasp planner's time; grasp benchmarks take the planner's method as
+// their argument (0 footprint, 1 seen_points).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -57,13 +58,21 @@ void BM_PushPrimitivePaperA(benchmark::State& state) {
 }
 BENCHMARK(BM_PushPrimitivePaperA)->Unit(benchmark::kMillisecond)->Iterations(8)->Repetitions(3)->ReportAggregatesOnly(true);
 
+// The grasp planner's method by benchmark argument: 0 footprint, 1 seen_points (the default).
+planning::GraspPlannerConfig plannerOf(const benchmark::State& state) {
+  planning::GraspPlannerConfig c;
+  c.method = state.range(0) == 0 ? "footprint" : "seen_points";
+  return c;
+}
+
 void BM_GraspPrimitivePaperA(benchmark::State& state) {
   std::uint64_t seed = 1;
   double robot_s = 0.0, wall_s = 0.0;
+  const planning::GraspPlannerConfig planner = plannerOf(state);
   for (auto _ : state) {
     state.PauseTiming();
     Setup s = prepare(seed++);
-    const GraspPlan plan = planning::planGrasp(s.units, smallest(s.units), planning::GraspPlannerConfig{}, 0.09);
+    const GraspPlan plan = planning::planGrasp(s.units, smallest(s.units), planner, 0.09);
     const double clock0 = s.robot->clockSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     state.ResumeTiming();
@@ -75,7 +84,18 @@ void BM_GraspPrimitivePaperA(benchmark::State& state) {
   }
   state.counters["sim_to_wall"] = robot_s / std::max(wall_s, 1e-9);
 }
-BENCHMARK(BM_GraspPrimitivePaperA)->Unit(benchmark::kMillisecond)->Iterations(8)->Repetitions(3)->ReportAggregatesOnly(true);
+BENCHMARK(BM_GraspPrimitivePaperA)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(8)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// Planning alone: one grasp plan for every unit of a segmented paper_a frame.
+void BM_PlanGraspsPaperA(benchmark::State& state) {
+  const Setup s = prepare(1);
+  const planning::GraspPlannerConfig planner = plannerOf(state);
+  for (auto _ : state) {
+    for (const auto& u : s.units.units) benchmark::DoNotOptimize(planning::planGrasp(s.units, u.id, planner, 0.09));
+  }
+  state.counters["units"] = static_cast<double>(s.units.units.size());
+}
+BENCHMARK(BM_PlanGraspsPaperA)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace singulate::sim

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "common/yaml_fields.h"
@@ -230,6 +231,7 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   plan.target_unit = target_id;
   plan.pregrasp_height_m = config.pregrasp_height_m;
 
+  std::optional<SeenPointsGrasp> least_blocked;
   if (config.method == "seen_points" && target->size() > 0) {
     SeenPointsGraspParams params = config.seen_points;
     params.grasp_depth_fraction = config.grasp_depth_fraction;
@@ -242,16 +244,17 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
                   target_id, target->size(), g.feasible ? "the best" : "none clear", g.candidates, g.centre_xy.x(),
                   g.centre_xy.y(), g.closing_yaw_rad * 180 / M_PI, 1000 * g.width_m, 1000 * g.opening_m,
                   1000 * g.tool_above_table_m, g.blocking_points, 100 * g.unseen_landing_fraction, g.cost, g.why_not.empty() ? "" : ": " + g.why_not);
-    if (g.candidates > 0 && (g.feasible || g.blocking_points > 0)) {
+    if (g.feasible) {
       plan.grasp_B << g.centre_xy, tableZ(scene.table, g.centre_xy) + g.tool_above_table_m;
       plan.closing_yaw_rad = g.closing_yaw_rad;
       plan.unit_width_m = g.width_m;
       plan.opening_m = std::min(g.opening_m, max_opening_m);
-      plan.why_not_clear = g.why_not;
       return plan;
     }
-    // Every candidate too wide or off the material: the footprint plan, flagged.
+    // None clear: the least blocked seen-points candidate or the footprint plan, whichever
+    // puts fewer seen points under its pads (below), with the reason.
     plan.why_not_clear = g.why_not;
+    if (g.candidates > 0 && g.blocking_points < std::numeric_limits<int>::max()) least_blocked = g;
   }
 
   // Depth: set by the unit's height, clamped.
@@ -296,6 +299,14 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   // Position: above the middle of the unit's extent along the closing axis, level with the
   // centroid across it, so both fingers clear the seen extent by the same margin.
   if (!avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
+  if (least_blocked && least_blocked->blocking_points < best.blocked_points) {
+    plan.grasp_B << least_blocked->centre_xy, tableZ(scene.table, least_blocked->centre_xy) +
+                                                  least_blocked->tool_above_table_m;
+    plan.closing_yaw_rad = least_blocked->closing_yaw_rad;
+    plan.unit_width_m = least_blocked->width_m;
+    plan.opening_m = std::min(least_blocked->opening_m, max_opening_m);
+    return plan;
+  }
   plan.grasp_B << best.centre_xy, tableZ(scene.table, best.centre_xy) + above;
   // Yaw folded into [-pi/2, pi/2) since the two fingers make the direction's sign irrelevant.
   double yaw = std::atan2(best.direction.y(), best.direction.x());

@@ -12,8 +12,10 @@
 //   centroid: the paper-style plan, at the centroid across the narrow axis, nothing
 //     checked (the paper does not describe its "common grasping action planner"); for
 //     fidelity runs.
-// seen_points falls back to footprint for a unit without points. A unit wider than the open
-// gripper is still planned (the grasp-only strategy attempts it) and flagged.
+// seen_points falls back to footprint for a unit without points; when no candidate is clear
+// (GraspPlan::why_not_clear says why) it plans the least blocked seen-points candidate or the
+// footprint plan, whichever has fewer seen points under its pads. A unit wider than the open gripper is still
+// planned (the grasp-only strategy attempts it) and flagged.
 //
 // Frames: base frame B, metres.
 

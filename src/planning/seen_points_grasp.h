@@ -24,8 +24,8 @@
 // Feasible candidates are ranked by a cost: the distance from the unit's centroid to the
 // closing line (tipping torque), the width against the opening, the turn away from the narrow
 // axis, the margin given up, the first contacts' offset from the closing line and the unseen
-// part of the landing. When none is feasible, the least blocked one is returned with
-// the reason none was.
+// part of the landing. When none is feasible, the least blocked one is returned with the
+// reason none was.
 //
 // Frames: base frame B, metres, radians.
 

@@ -38,8 +38,8 @@ struct GraspPlan {
   /// Gap the fingers open to before descending, m; 0: the robot chooses (the unit's width
   /// plus its margin).
   double opening_m = 0.0;
-  /// Why no grasp with both pads clear was found (empty when one was): the plan is the least
-  /// blocked one, planned anyway.
+  /// Why no grasp with both pads clear was found (empty when one was): the plan is planned
+  /// anyway (grasp_planner.h says how).
   std::string why_not_clear;
 };
 

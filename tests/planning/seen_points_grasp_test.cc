@@ -145,14 +145,17 @@ TEST(SeenPointsGrasp, ClosesAlongTheLongAxisWhenANeighbourLiesAlongTheNarrowOne)
 
 TEST(SeenPointsGrasp, SaysWhyWhenNoGraspIsClear) {
   // The same box between two such neighbours and a third at its end: every closing line puts
-  // a pad on a neighbour. The least blocked plan comes back, with the reason.
+  // a pad on a neighbour. The planner says why, and plans the least blocked of its own
+  // candidates and the footprint plan.
   const Rect box{0.60, -0.025, 0.68, 0.025};
   const auto scene = testing::makeScene({unitOf(1, {box}, 0.03), unitOf(2, {{0.60, 0.035, 0.68, 0.075}}, 0.03),
                                          unitOf(3, {{0.60, -0.075, 0.68, -0.035}}, 0.03),
                                          unitOf(4, {{0.69, -0.04, 0.73, 0.04}}, 0.03)});
   const GraspPlan g = planGrasp(scene, 1, GraspPlannerConfig{}, 0.09);
   EXPECT_NE(g.why_not_clear.find("put a pad over seen points"), std::string::npos) << g.why_not_clear;
-  EXPECT_GT(g.opening_m, 0.0);
+  const SeenPointsGrasp own = planSeenPointsGrasp(scene, *scene.find(1), SeenPointsGraspParams{}, 0.09);
+  EXPECT_FALSE(own.feasible);
+  EXPECT_GT(own.blocking_points, 0);
 }
 
 TEST(SeenPointsGrasp, ThePalmStaysClearOfATallNeighbour) {
