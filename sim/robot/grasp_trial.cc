@@ -133,6 +133,17 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
   std::unique_ptr<Scene> scene = Scene::build(scenario, deriveSeed(spec.seed, kSceneStream), library);
   World& world = scene->world();
   trial.item_id = 1;
+  if (spec.on_side) {
+    const ItemType& type = world.itemType(trial.item_id);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    X.translation() = world.item(trial.item_id).X_BM.translation();
+    // The lowest rotated vertex 1 mm above the table top.
+    X.translation().z() = world.tableTop() + maxAlong(meshVertices(type), Eigen::Isometry3d(X.linear()),
+                                                      -Eigen::Vector3d::UnitZ()) + 0.001;
+    world.setItemPose(trial.item_id, X);
+    world.step(static_cast<int>(std::ceil(1.0 / world.physics().time_step)));
+  }
 
   // The neighbours, then half a second for them to settle.
   const Eigen::Isometry3d X_BM = world.item(trial.item_id).X_BM;
@@ -146,6 +157,9 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
                          touching ? kTouchingGapM : spec.neighbour_gap_m, world.tableTop())));
   }
   if (!trial.neighbour_ids.empty()) world.step(static_cast<int>(std::ceil(0.5 / world.physics().time_step)));
+
+  trial.item_axis_elevation_deg =
+      std::asin(std::min(1.0, std::abs(world.item(trial.item_id).X_BM.linear().col(2).z()))) * 180.0 / M_PI;
 
   // The robot is made once every item is in the world: its camera uploads their meshes.
   SimulatedPr2 robot(*scene, ManipulationConfig{}, deriveSeed(spec.seed, kNoiseStream));

@@ -48,6 +48,9 @@ struct GraspTrialSpec {
   std::string neighbour_type;
   double neighbour_gap_m = 0.015;  ///< free space between the item and each neighbour, m, in [0.005, 0.1]
   bool flip_side = false;          ///< put the one-sided neighbours on the opposite side (-n, or n turned -90 deg)
+  /// Lay the item on its side before anything else: its mesh z axis (a can's or bottle's
+  /// axis) horizontal, then settled for a second (it may roll).
+  bool on_side = false;
   bool noise = true;               ///< Kinect noise on (the base scenario's model) or ideal frames
   std::uint64_t seed = 1;          ///< the settled pose, the noise and the segmentation
 
@@ -67,6 +70,9 @@ struct GraspTrial {
   std::string reason;  ///< a sentence saying why the status, or what the grasp did
 
   int item_id = 0;                   ///< the item's world id (0: a pile trial on a multi-item unit)
+  /// Elevation of the item's mesh z axis above the table plane when the camera looked, degrees
+  /// (0: a can's axis lies flat, on its side; 90: upright). 0 for pile trials.
+  double item_axis_elevation_deg = 0.0;
   std::vector<int> neighbour_ids;    ///< the neighbours' world ids, but those in the target unit
   int target_unit_id = 0;            ///< the unit planned for
   std::vector<int> target_unit_items;  ///< items the target unit shows (ground truth, oracle rule)

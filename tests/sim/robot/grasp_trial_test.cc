@@ -75,6 +75,27 @@ TEST_P(GraspTrialPerType, LiftedBesideANeighbourAcrossItsNarrowAxisInAtLeast19Of
 INSTANTIATE_TEST_SUITE_P(ShippedTypes, GraspTrialPerType, ::testing::ValuesIn(ItemLibrary::shipped().names()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
+TEST(GraspTrial, CansAndBottlesLyingOnTheirSideAreLifted) {
+  // Laid with their axis horizontal, alone and with a box 1-2 cm off their end.
+  for (const std::string type : {"can_bands", "can_checker", "green_cylinder", "toiletry_bottle"}) {
+    for (GraspTrialLayout layout : {GraspTrialLayout::kAlone, GraspTrialLayout::kAlongLong}) {
+      int seen = 0, counted = 0;
+      for (int seed = 1; seed <= kSeeds; ++seed) {
+        GraspTrialSpec spec = specFor(type, layout, seed);
+        spec.on_side = true;
+        const GraspTrial t = runGraspTrial(singleItemBase(), spec, perception::SegmentationConfig{},
+                                           planning::GraspPlannerConfig{}, ItemLibrary::shipped());
+        if (t.status != GraspTrialStatus::kOk) continue;
+        EXPECT_LT(t.item_axis_elevation_deg, 10.0) << type << " seed " << seed << ": the test's premise, on its side";
+        ++seen;
+        counted += t.counted();
+      }
+      EXPECT_GE(seen, kSeeds - 1) << type << " " << toString(layout);
+      EXPECT_GE(counted, seen - 1) << type << " " << toString(layout) << ": " << counted << " of " << seen;
+    }
+  }
+}
+
 TEST(GraspTrial, ConcaveItemsAreGraspedWithTheClosingLineOnTheirMaterial) {
   // An L, T or cross in its rest poses: the middle of the closing line is on the item's seen
   // material, and the item is lifted. (Alone, the shipped shapes' footprint centres lie on
