@@ -27,8 +27,7 @@ constexpr std::uint64_t kSegmentationStream = 3;
 
 
 std::string neighbourTypeOf(const GraspTrialSpec& spec) {
-  if (!spec.neighbour_type.empty()) return spec.neighbour_type;
-  return spec.item_type == "box_checker" ? "box_stripes" : "box_checker";
+  return spec.neighbour_type.empty() ? defaultNeighbourType(spec.item_type) : spec.neighbour_type;
 }
 
 // Bearings of the neighbours from the item, from its narrowest horizontal axis n.
@@ -50,17 +49,6 @@ std::vector<Eigen::Vector3d> neighbourBearings(const GraspTrialSpec& spec, const
   return {};
 }
 
-// The unit of `scene` holding the most pixels labelled `item`, with that count.
-std::pair<int, int> unitOfItem(const Frame& frame, const perception::SceneState& scene, int item) {
-  int best_id = 0, best_count = 0;
-  for (const perception::SpatialUnit& u : scene.units) {
-    int count = 0;
-    for (int i : u.pixel_indices)
-      count += frame.labels.at<std::uint16_t>(i / frame.labels.cols, i % frame.labels.cols) == item;
-    if (count > best_count) best_id = u.id, best_count = count;
-  }
-  return {best_id, best_count};
-}
 
 // Plans a grasp of trial->target_unit_id on `scene`, executes it and records what the
 // grasp lifted and where its descents stopped.
@@ -172,7 +160,7 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
     return trial;
   }
   const OracleConfig oracle;
-  const auto [unit_id, pixels] = unitOfItem(frame, seg.scene, trial.item_id);
+  const auto [unit_id, pixels] = unitHoldingMostOf(frame, seg.scene, trial.item_id);
   if (pixels < oracle.min_pixels_per_item) {
     trial.status = GraspTrialStatus::kItemNotSeen;
     trial.reason = fmt::format("the item covers {} pixels of a unit (fewer than {})", pixels, oracle.min_pixels_per_item);

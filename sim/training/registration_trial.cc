@@ -27,17 +27,6 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The unit of `scene` holding the most pixels labelled `item`, with that count (0, 0 when none).
-std::pair<int, int> unitOfItem(const Frame& frame, const perception::SceneState& scene, int item) {
-  int best_id = 0, best_count = 0;
-  for (const perception::SpatialUnit& u : scene.units) {
-    int count = 0;
-    for (int i : u.pixel_indices)
-      count += frame.labels.at<std::uint16_t>(i / frame.labels.cols, i % frame.labels.cols) == item;
-    if (count > best_count) best_id = u.id, best_count = count;
-  }
-  return {best_id, best_count};
-}
 
 // Pixels of a frame labelled `item` that have a depth reading.
 int pixelsWithDepth(const Frame& frame, int item) {
@@ -68,8 +57,7 @@ void RegistrationTrialSpec::validate(Problems* p) const {
 }
 
 std::string neighbourType(const RegistrationTrialSpec& spec) {
-  if (!spec.neighbour_type.empty()) return spec.neighbour_type;
-  return spec.item_type == "box_checker" ? "box_stripes" : "box_checker";
+  return spec.neighbour_type.empty() ? defaultNeighbourType(spec.item_type) : spec.neighbour_type;
 }
 
 Eigen::Isometry3d plannedMotion(const RegistrationTrialSpec& spec, const Eigen::Isometry3d& X_BM) {
@@ -161,8 +149,8 @@ RegistrationTrial makeRegistrationTrial(const ScenarioSpec& base, const Registra
   trial.before_scene = seg_before.scene;
   trial.after_scene = seg_after.scene;
   const OracleConfig oracle;
-  const auto [unit_before, pixels_before] = unitOfItem(trial.before, trial.before_scene, trial.item_id);
-  const auto [unit_after, pixels_after] = unitOfItem(trial.after, trial.after_scene, trial.item_id);
+  const auto [unit_before, pixels_before] = unitHoldingMostOf(trial.before, trial.before_scene, trial.item_id);
+  const auto [unit_after, pixels_after] = unitHoldingMostOf(trial.after, trial.after_scene, trial.item_id);
   if (pixels_before < oracle.min_pixels_per_item || pixels_after < oracle.min_pixels_per_item) {
     trial.status = RegistrationTrialStatus::kItemNotSeen;
     trial.reason = fmt::format(

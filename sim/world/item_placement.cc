@@ -38,6 +38,10 @@ Eigen::Vector3d narrowestHorizontalAxis(const std::vector<Eigen::Vector3d>& v_M,
   return Eigen::Vector3d(best.x(), best.y(), 0.0);
 }
 
+std::string defaultNeighbourType(const std::string& item_type) {
+  return item_type == "box_checker" ? "box_stripes" : "box_checker";
+}
+
 Eigen::Isometry3d besidePose(const ItemType& neighbour, double reach, const Eigen::Vector3d& centre_B,
                              const Eigen::Vector3d& d_B, double gap, double table_top) {
   const std::vector<Eigen::Vector3d> v_M = meshVertices(neighbour);

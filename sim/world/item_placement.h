@@ -6,6 +6,7 @@
 // Frames: base frame B, mesh frame M of an item (its body frame), metres, radians.
 
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "sim/objects/item_type.h"
@@ -21,6 +22,10 @@ double maxAlong(const std::vector<Eigen::Vector3d>& v_M, const Eigen::Isometry3d
 /// The horizontal unit direction across which the posed vertices are narrowest (1 degree
 /// steps), with +x_B's half-plane chosen so the result is deterministic.
 Eigen::Vector3d narrowestHorizontalAxis(const std::vector<Eigen::Vector3d>& v_M, const Eigen::Isometry3d& X_BM);
+
+/// The neighbour type the trials set beside an item: box_checker, or box_stripes beside a
+/// box_checker (so the two never look alike).
+std::string defaultNeighbourType(const std::string& item_type);
 
 /// A box-like `neighbour` lying flat on its largest face on the table top (height
 /// `table_top`), its longest side across the bearing d_B (broad side to the item), centred

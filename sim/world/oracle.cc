@@ -56,4 +56,15 @@ std::vector<int> lostItems(const World& world, const ScenarioSpec& spec) {
   return out;
 }
 
+std::pair<int, int> unitHoldingMostOf(const Frame& frame, const perception::SceneState& scene, int item) {
+  int best_id = 0, best_count = 0;
+  for (const perception::SpatialUnit& u : scene.units) {
+    int count = 0;
+    for (int i : u.pixel_indices)
+      count += frame.labels.at<std::uint16_t>(i / frame.labels.cols, i % frame.labels.cols) == item;
+    if (count > best_count) best_id = u.id, best_count = count;
+  }
+  return {best_id, best_count};
+}
+
 }  // namespace singulate::sim

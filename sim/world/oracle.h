@@ -4,10 +4,13 @@
 // lifted, which are in the arrangement area and which are lost.
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "frame/frame.h"
+#include "perception/segmentation.h"
 #include "sim/world/world.h"
 
 namespace singulate::sim {
@@ -21,6 +24,10 @@ struct OracleConfig {
 /// Item ids whose label covers at least min_pixels of the unit's pixels (v * width + u).
 std::vector<int> itemsInPixels(const cv::Mat& labels, const std::vector<int>& pixel_indices,
                                const OracleConfig& config = {});
+
+/// The unit of `scene` holding the most pixels labelled `item` in `frame`, and that many
+/// pixels; (0, 0) when no unit holds any.
+std::pair<int, int> unitHoldingMostOf(const Frame& frame, const perception::SceneState& scene, int item);
 
 /// Items at least lift_rise_m higher than in `before` (states from World::items()).
 std::vector<int> itemsLifted(const World& world, const std::vector<ItemState>& before, const OracleConfig& config = {});

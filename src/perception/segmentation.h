@@ -56,6 +56,10 @@ struct TablePlane {
   double offset = -0.75;  ///< d, metres
   /// Signed height of p_B above the plane, metres.
   double height(const Eigen::Vector3d& p_B) const { return normal_B.dot(p_B) + offset; }
+  /// z of the plane under (x, y) in the base frame: solves n·p + d = 0 (n must point up).
+  double zAt(const Eigen::Vector2d& xy_B) const {
+    return -(offset + normal_B.x() * xy_B.x() + normal_B.y() * xy_B.y()) / normal_B.z();
+  }
 };
 
 /// One spatial unit: a cluster of 3-D points that may hold one item or several.

@@ -11,6 +11,7 @@
 
 #include "common/yaml_fields.h"
 #include "planning/gripper_geometry.h"
+#include "planning/narrow_axis.h"
 
 namespace singulate::planning {
 namespace {
@@ -18,42 +19,7 @@ namespace {
 using perception::SceneState;
 using perception::SpatialUnit;
 
-// Height of the table surface under (x, y): solves n·p + d = 0 for z.
-double tableZ(const perception::TablePlane& table, const Eigen::Vector2d& p_xy) {
-  const Eigen::Vector3d& n = table.normal_B;
-  return -(table.offset + n.x() * p_xy.x() + n.y() * p_xy.y()) / n.z();
-}
 
-struct NarrowAxis {
-  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();  ///< unit, across the footprint's narrowest extent
-  double width_m = 0.0;                                   ///< extent of the footprint along `direction`
-};
-
-// Exact minimum width of a convex polygon: the minimum-width strip is flush with one of the
-// hull's edges (rotating-calipers argument), so for each edge take the extent of the
-// vertices along its normal and keep the smallest. O(n^2), fine for hull sizes.
-NarrowAxis narrowAxis(const std::vector<Eigen::Vector2d>& hull) {
-  NarrowAxis best;
-  if (hull.size() < 2) return best;  // a point: zero width, any direction
-  best.width_m = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d e = hull[(i + 1) % hull.size()] - hull[i];
-    if (e.norm() < 1e-12) continue;
-    const Eigen::Vector2d n = Eigen::Vector2d(-e.y(), e.x()).normalized();
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& v : hull) {
-      lo = std::min(lo, n.dot(v));
-      hi = std::max(hi, n.dot(v));
-    }
-    // Strictly smaller: ties (e.g. a square) keep the first edge, so the result is deterministic.
-    if (hi - lo < best.width_m - 1e-12) {
-      best.width_m = hi - lo;
-      best.direction = n;
-    }
-  }
-  if (!std::isfinite(best.width_m)) best = NarrowAxis{};  // every vertex coincides
-  return best;
-}
 
 // Where the open fingers come down, as the executor opens them (gripper_geometry.h): the
 // pads' inner faces stop 1.5 cm beyond the unit's extent (the executor opens to the unit's
@@ -107,7 +73,7 @@ FingerPlacement placeFingers(const SceneState& scene, const SpatialUnit& target,
       const double s = std::abs(a.dot(d)), t = std::abs(b.dot(d));
       if (s < inner - kPadClearanceM || s > inner + kFingerThicknessM + kPadClearanceM) continue;
       if (t > 0.5 * kFingerWidthM + kPadClearanceM) continue;
-      if (p.z() - tableZ(scene.table, p.head<2>()) > fingertip_z_above_table) ++f.blocked_points;
+      if (p.z() - scene.table.zAt(p.head<2>()) > fingertip_z_above_table) ++f.blocked_points;
     }
   }
   return f;
@@ -245,7 +211,7 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
                   g.centre_xy.y(), g.closing_yaw_rad * 180 / M_PI, 1000 * g.width_m, 1000 * g.opening_m,
                   1000 * g.tool_above_table_m, g.blocking_points, 100 * g.unseen_landing_fraction, g.cost, g.why_not.empty() ? "" : ": " + g.why_not);
     if (g.feasible) {
-      plan.grasp_B << g.centre_xy, tableZ(scene.table, g.centre_xy) + g.tool_above_table_m;
+      plan.grasp_B << g.centre_xy, scene.table.zAt(g.centre_xy) + g.tool_above_table_m;
       plan.closing_yaw_rad = g.closing_yaw_rad;
       plan.unit_width_m = g.width_m;
       plan.opening_m = std::min(g.opening_m, max_opening_m);
@@ -300,14 +266,14 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   // centroid across it, so both fingers clear the seen extent by the same margin.
   if (!avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
   if (least_blocked && least_blocked->blocking_points < best.blocked_points) {
-    plan.grasp_B << least_blocked->centre_xy, tableZ(scene.table, least_blocked->centre_xy) +
+    plan.grasp_B << least_blocked->centre_xy, scene.table.zAt(least_blocked->centre_xy) +
                                                   least_blocked->tool_above_table_m;
     plan.closing_yaw_rad = least_blocked->closing_yaw_rad;
     plan.unit_width_m = least_blocked->width_m;
     plan.opening_m = std::min(least_blocked->opening_m, max_opening_m);
     return plan;
   }
-  plan.grasp_B << best.centre_xy, tableZ(scene.table, best.centre_xy) + above;
+  plan.grasp_B << best.centre_xy, scene.table.zAt(best.centre_xy) + above;
   // Yaw folded into [-pi/2, pi/2) since the two fingers make the direction's sign irrelevant.
   double yaw = std::atan2(best.direction.y(), best.direction.x());
   if (yaw >= M_PI / 2) yaw -= M_PI;

@@ -28,11 +28,6 @@ double orientation(const Polygon& poly) {
   return area2 < 0 ? -1.0 : 1.0;
 }
 
-// Height of the table surface under (x, y): solves n·p + d = 0 for z.
-double tableZ(const perception::TablePlane& table, const Eigen::Vector2d& p_xy) {
-  const Eigen::Vector3d& n = table.normal_B;
-  return -(table.offset + n.x() * p_xy.x() + n.y() * p_xy.y()) / n.z();
-}
 
 // True when p is inside the convex polygon or on its boundary (within tol).
 bool insideConvex(const Polygon& poly, const Eigen::Vector2d& p, double tol) {
@@ -333,7 +328,7 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
     const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
-    plan.start_B = Eigen::Vector3d(start.x(), start.y(), tableZ(scene.table, start) + above);
+    plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
     plan.forward_clearance_m = forward;
     plan.backward_clearance_m = backward;
     clear_candidates.push_back({score, plan});

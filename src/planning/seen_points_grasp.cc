@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "planning/gripper_geometry.h"
+#include "planning/narrow_axis.h"
 
 namespace singulate::planning {
 namespace {
@@ -30,20 +31,6 @@ std::vector<TablePoint> tablePoints(const SpatialUnit& u, const perception::Tabl
     out.push_back({p.head<2>(), table.height(p)});
   }
   return out;
-}
-
-// Direction across the footprint's narrowest extent (rotating calipers on the hull).
-double narrowAxisYaw(const std::vector<Eigen::Vector2d>& hull) {
-  double best_width = std::numeric_limits<double>::infinity(), best_yaw = 0.0;
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d e = hull[(i + 1) % hull.size()] - hull[i];
-    if (e.norm() < 1e-12) continue;
-    const Eigen::Vector2d n = Eigen::Vector2d(-e.y(), e.x()).normalized();
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& v : hull) lo = std::min(lo, n.dot(v)), hi = std::max(hi, n.dot(v));
-    if (hi - lo < best_width - 1e-12) best_width = hi - lo, best_yaw = std::atan2(n.y(), n.x());
-  }
-  return best_yaw;
 }
 
 double foldYaw(double yaw) {
@@ -124,11 +111,6 @@ class HeightGrid {
   std::unordered_map<long long, double> max_h_;
 };
 
-// Height of the table plane under (x, y).
-double tableZ(const perception::TablePlane& table, const Eigen::Vector2d& xy) {
-  const Eigen::Vector3d& n = table.normal_B;
-  return -(table.offset + n.x() * xy.x() + n.y() * xy.y()) / n.z();
-}
 
 // Why candidates were rejected, for the message when none is feasible.
 struct Rejections {
@@ -160,7 +142,8 @@ SeenPointsGrasp planSeenPointsGrasp(const SceneState& scene, const SpatialUnit& 
   }
 
   const VisibilityMap visibility(scene, params.visibility_cell_rad);
-  const double base_yaw = narrowAxisYaw(target.footprint_B);
+  const Eigen::Vector2d narrow = narrowAxis(target.footprint_B).direction;
+  const double base_yaw = std::atan2(narrow.y(), narrow.x());
   const double strip_half = 0.5 * kPadWidthM + params.pad_clearance_m;
   SeenPointsGrasp best, least_blocked;
   least_blocked.blocking_points = std::numeric_limits<int>::max();
@@ -275,7 +258,7 @@ SeenPointsGrasp planSeenPointsGrasp(const SceneState& scene, const SpatialUnit& 
           for (double ds : {0.002, 0.5 * kPadThicknessM, kPadThicknessM - 0.002})
             for (double dt : {-0.4 * kPadWidthM, 0.0, 0.4 * kPadWidthM}) {
               const Eigen::Vector2d q = c0 + (s_c + side * (inner_face + ds)) * a + (t0 + dt) * b;
-              const Eigen::Vector3d q_B(q.x(), q.y(), tableZ(scene.table, q) + std::max(fingertip, 0.0));
+              const Eigen::Vector3d q_B(q.x(), q.y(), scene.table.zAt(q) + std::max(fingertip, 0.0));
               if (visibility.occluded(q_B, params.occlusion_margin_m)) {
                 ++unseen;
                 // Hidden right beside another unit: most likely more of it.
