@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -229,6 +230,20 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   s["in_arrangement_area"] = placed;
   s["lost_item_ids"] = run.lost_item_ids;
   s["left_on_table_item_ids"] = run.left_on_table_item_ids;
+  // What was left and where, so a user can tell an item never seen from one out of reach.
+  nlohmann::ordered_json left = nlohmann::ordered_json::array();
+  for (const ItemState& item : scene->world().items()) {
+    if (std::find(run.left_on_table_item_ids.begin(), run.left_on_table_item_ids.end(), item.id) ==
+        run.left_on_table_item_ids.end()) {
+      continue;
+    }
+    const Eigen::Vector3d p_B = item.X_BM.translation();
+    left.push_back({{"id", item.id},
+                    {"type", item.type},
+                    {"position_B", {std::round(p_B.x() * 1e4) / 1e4, std::round(p_B.y() * 1e4) / 1e4,
+                                    std::round(p_B.z() * 1e4) / 1e4}}});
+  }
+  s["left_on_table"] = left;
   s["episode"] = decision::toJson(run.result);
   s["pile"] = {{"attempts", scene->pileReport().attempts}, {"accepted_sub_seed", scene->pileReport().accepted_sub_seed}};
   s["config"] = decision::toJson(config);

@@ -85,6 +85,10 @@ nlohmann::ordered_json toJson(const ActionRecord& r) {
                  {"centroid_B", mm(r.target_centroid_B)}};
   j["observation_before"] = r.observation_before;
   j["observation_after"] = r.observation_after;
+  if (r.kind == ActionKind::kPush) {
+    j["freeing_push"] = r.freeing_push;
+    j["inward_push"] = r.inward_push;
+  }
   if (r.push_plan) j["push_plan"] = toJson(*r.push_plan);
   if (r.push_evaluation) j["push_evaluation"] = perception::toJson(*r.push_evaluation);
   if (r.push_ratio) j["push_ratio"] = round(*r.push_ratio, 1e-6);

@@ -55,6 +55,9 @@ struct ActionRecord {
   double target_footprint_area_m2 = 0.0;
   Eigen::Vector3d target_centroid_B = Eigen::Vector3d::Zero();
   bool freeing_push = false;  ///< a push replacing a confident grasp with no clear plan
+  /// A push bringing a unit cut by the workspace's edge back inward (planInwardPush); it
+  /// tests nothing: the unit was only partly seen before it.
+  bool inward_push = false;
   int observation_before = 0;  ///< index of the observation the action was planned on
   int observation_after = 0;   ///< index of the observation after it
 

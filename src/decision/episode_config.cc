@@ -66,6 +66,7 @@ void InteractionConfig::load(YamlFields& y) {
   y.read("failed_spot_radius_m", &failed_spot_radius_m);
   y.read("max_give_ups_at_spot", &max_give_ups_at_spot);
   y.read("max_freeing_pushes", &max_freeing_pushes);
+  y.read("edge_unit_min_inside_m", &edge_unit_min_inside_m);
   y.read("max_actions", &max_actions);
   y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
   y.read("likelihood_model", &likelihood_model);
@@ -91,6 +92,8 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
            fmt::format("must be at least 1, got {}", max_failed_actions_at_spot));
   p->check(max_freeing_pushes >= 0 && max_freeing_pushes <= 10, file, "max_freeing_pushes",
            fmt::format("must be in [0, 10], got {}", max_freeing_pushes));
+  p->check(edge_unit_min_inside_m <= 0.5, file, "edge_unit_min_inside_m",
+           fmt::format("must be at most 0.5 m (negative: never), got {}", edge_unit_min_inside_m));
   p->check(max_give_ups_at_spot >= 1, file, "max_give_ups_at_spot",
            fmt::format("must be at least 1, got {}", max_give_ups_at_spot));
   p->check(failed_spot_radius_m >= 0, file, "failed_spot_radius_m",
@@ -209,6 +212,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["failed_spot_radius_m"] = c.failed_spot_radius_m;
   j["max_give_ups_at_spot"] = c.max_give_ups_at_spot;
   j["max_freeing_pushes"] = c.max_freeing_pushes;
+  j["edge_unit_min_inside_m"] = c.edge_unit_min_inside_m;
   j["max_actions"] = c.max_actions;
   j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
   j["likelihood_model"] = c.likelihood_model;
@@ -221,7 +225,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
       {"start_offset_m", pp.start_offset_m},       {"clearance_horizon_m", pp.clearance_horizon_m},
       {"backward_weight", pp.backward_weight},     {"repeat_penalty_angle_deg", pp.repeat_penalty_angle_deg},
       {"repeat_penalty_m", pp.repeat_penalty_m},   {"check_reach", pp.check_reach},
-      {"reach_margin_m", pp.reach_margin_m}};
+      {"reach_margin_m", pp.reach_margin_m},
+      {"inward_reach_out_m", pp.inward_reach_out_m},
+      {"inward_push_length_m", pp.inward_push_length_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},
@@ -263,6 +269,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                                 {"cluster_tolerance", s.cluster_tolerance},
                                 {"min_cluster_points", s.min_cluster_points},
                                 {"max_cluster_points", s.max_cluster_points},
+                                {"min_cluster_area_m2", s.min_cluster_area_m2},
+                                {"min_cluster_width_m", s.min_cluster_width_m},
                                 {"workspace_edge_margin_m", s.workspace_edge_margin_m},
                                 {"clustering", perception::toString(s.clustering)}};
   const perception::PushEvaluationConfig& e = c.perception.push_evaluation;

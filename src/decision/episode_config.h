@@ -8,6 +8,7 @@
 //   min_pushes_adaptive: 2
 //   max_pushes_per_target: 10
 //   max_freeing_pushes: 2
+//   edge_unit_min_inside_m: 0.015
 //   max_actions: 400
 //   perception_time_per_observation_s: 2.0
 //   likelihood_model: assets/models/likelihood_trained.yaml
@@ -70,8 +71,14 @@ struct InteractionConfig {
   /// replaced by a push, planned as any test push, which moves the unit away from its
   /// neighbours: at most this many times per target, and while it has had fewer than
   /// max_pushes_per_target pushes; then it is grasped as planned. 0: never. Blocked grasps
-  /// were most of the empty ones. Grasp-only grasps regardless: it never pushes.
+  /// were most of the empty ones. Grasp-only grasps regardless: it never pushes to test.
   int max_freeing_pushes = 2;
+  /// All strategies, grasp-only too: a unit cut by the workspace's edge (SpatialUnit::
+  /// cut_by_workspace) whose centroid lies at least this far inside the box is pushed back
+  /// inward (planning::planInwardPush); nearer the edge it is taken for an item outside
+  /// reaching in (an arranged one) and left alone. Such units come after the fully seen ones
+  /// in target selection, before spots given up on. Negative: every cut unit is left alone.
+  double edge_unit_min_inside_m = 0.015;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -84,10 +84,18 @@ bool PileInteraction::taskIncomplete() const {
   return !failed_ && unitsInView() > 0 && history_.numActions() < config_.max_actions && !onlyAbandonedUnitsRemain();
 }
 
+bool PileInteraction::isRecoverableEdgeUnit(const perception::SpatialUnit& u) const {
+  if (!u.cut_by_workspace || config_.edge_unit_min_inside_m < 0) return false;
+  const Eigen::Array2d c = u.centroid_B.head<2>().array();
+  const double inside = std::min((c - scene_.workspace_min_B.array()).minCoeff(),
+                                 (scene_.workspace_max_B.array() - c).minCoeff());
+  return inside >= config_.edge_unit_min_inside_m;
+}
+
 std::vector<const perception::SpatialUnit*> PileInteraction::actionableUnits() const {
   std::vector<const perception::SpatialUnit*> units;
   for (const perception::SpatialUnit& u : scene_.units) {
-    if (!u.cut_by_workspace) units.push_back(&u);
+    if (!u.cut_by_workspace || isRecoverableEdgeUnit(u)) units.push_back(&u);
   }
   return units;
 }
@@ -119,16 +127,18 @@ bool PileInteraction::continueTestingLastTarget() const {
 }
 
 int PileInteraction::highestUtilityTarget() const {
-  // The smallest unit by footprint area is the likeliest single item. Units at spots given
-  // up on come after all others, the least given up on first, so each gets its turn.
+  // The smallest unit by footprint area is the likeliest single item. Units cut by the
+  // workspace's edge (pushed back in first) come after the fully seen ones, and units at
+  // spots given up on after all others, the least given up on first, so each gets its turn.
   const auto given_up = [&](const perception::SpatialUnit& u) {
     const FailedSpot* spot = failedSpotOf(u);
     return spot ? spot->times_given_up : 0;
   };
   const perception::SpatialUnit* best = nullptr;
   for (const perception::SpatialUnit* u : actionableUnits()) {
-    if (!best || std::make_tuple(given_up(*u), u->footprint_area_m2, u->size(), u->id) <
-                     std::make_tuple(given_up(*best), best->footprint_area_m2, best->size(), best->id)) {
+    if (!best || std::make_tuple(given_up(*u), u->cut_by_workspace, u->footprint_area_m2, u->size(), u->id) <
+                     std::make_tuple(given_up(*best), best->cut_by_workspace, best->footprint_area_m2, best->size(),
+                                     best->id)) {
       best = u;
     }
   }
@@ -180,9 +190,31 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   rec.target_centroid_B = target.centroid_B;
   rec.observation_before = observations_ - 1;
 
+  // A unit cut by the workspace's edge is only pushed back inward, whatever the strategy:
+  // neither a grasp nor a test is planned on a partly seen unit. With no inward push the
+  // spot is given up on for good.
+  if (target.cut_by_workspace) {
+    std::vector<Eigen::Vector3d> failed_here;
+    for (const auto& [centroid_B, direction_B] : failed_inward_pushes_) {
+      if ((centroid_B - target.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) {
+        failed_here.push_back(direction_B);
+      }
+    }
+    planning::PushPlanResult plan = planning::planInwardPush(scene_, target_id, config_.push, failed_here, &robot_);
+    if (plan.status != planning::PlanStatus::kOk) {
+      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot);
+      history_.target = TargetState{};
+      history_.reset_reason = "cut by the workspace's edge and no inward push: " + plan.reason;
+      return true;
+    }
+    rec.kind = ActionKind::kPush;
+    rec.inward_push = true;
+    rec.reason = "cut by the workspace's edge; pushing it back in";
+    rec.push_plan = plan.plan;
+  }
   // Plan the push; with no feasible push there is nothing left to test with, so the
   // complete action is tried instead (it perturbs the unit too, as in grasp-only).
-  if (action == ActionKind::kPush) {
+  if (action == ActionKind::kPush && !rec.inward_push) {
     planning::PushPlanResult plan = planning::planPush(scene_, target_id, config_.push, avoid_directions_B_, &robot_);
     if (plan.status == planning::PlanStatus::kOk) {
       rec.push_plan = plan.plan;
@@ -192,7 +224,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
   }
   // A confident grasp with no clear plan: push the unit away from its neighbours first.
-  if (action == ActionKind::kGrasp) {
+  if (action == ActionKind::kGrasp && !rec.inward_push) {
     rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
     if (!rec.grasp_plan->why_not_clear.empty() && strategy_.continuesTesting() &&
         history_.target.freeing_pushes < config_.max_freeing_pushes &&
@@ -222,6 +254,11 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
       rec.fate_reason = failure_reason_;
       updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
       return false;
+    }
+    if (rec.inward_push) {
+      matchAfterUntestedAction(target, frame_after, after.scene, "inward push", &rec);
+      updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
+      return true;
     }
     rec.push_evaluation = perception::evaluatePush(frame_, scene_, frame_after, after.scene, target_id,
                                                    config_.perception.push_evaluation, model_, rng_);
@@ -268,27 +305,42 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
       rec.fate_reason = "grasped and counted";
     } else {
       // An empty grasp may still have disturbed the pile: match the target as after a push.
-      const perception::UnitMatchResult m = perception::matchUnits(frame_, scene_, frame_after, after.scene, target_id,
-                                                                   config_.perception.push_evaluation.matching);
-      switch (m.outcome) {
-        case perception::MatchOutcome::kTopologyChange:
-          rec.target_fate = TargetFate::kTopologyChange;
-          rec.fate_reason = "empty grasp; " + m.reason;
-          break;
-        case perception::MatchOutcome::kSingleMoved:
-          rec.target_fate = TargetFate::kKept;
-          rec.target_after_id = m.target_after_id;
-          rec.fate_reason = "empty grasp; " + m.reason;
-          break;
-        case perception::MatchOutcome::kNoMotion:
-          keepByOverlap(target, after.scene, &rec, "empty grasp moved nothing");
-          rec.moved_nothing = rec.robot_report.status == ActionStatus::kDone;
-          break;
-      }
+      matchAfterUntestedAction(target, frame_after, after.scene, "empty grasp", &rec);
     }
   }
   updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
   return true;
+}
+
+void PileInteraction::matchAfterUntestedAction(const perception::SpatialUnit& target, const Frame& frame_after,
+                                               const perception::SceneState& scene_after, const std::string& what,
+                                               ActionRecord* rec) const {
+  const perception::UnitMatchResult m = perception::matchUnits(frame_, scene_, frame_after, scene_after, target.id,
+                                                               config_.perception.push_evaluation.matching);
+  switch (m.outcome) {
+    case perception::MatchOutcome::kTopologyChange:
+      rec->target_fate = TargetFate::kTopologyChange;
+      rec->fate_reason = what + "; " + m.reason;
+      break;
+    case perception::MatchOutcome::kSingleMoved:
+      rec->target_fate = TargetFate::kKept;
+      rec->target_after_id = m.target_after_id;
+      rec->fate_reason = what + "; " + m.reason;
+      break;
+    case perception::MatchOutcome::kNoMotion:
+      keepByOverlap(target, scene_after, rec, what + " moved nothing");
+      rec->moved_nothing = rec->robot_report.status == ActionStatus::kDone;
+      break;
+  }
+}
+
+void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times) {
+  FailedSpot* known = nullptr;
+  for (FailedSpot& spot : failed_spots_) {
+    if ((centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) known = &spot;
+  }
+  if (!known) known = &failed_spots_.emplace_back(FailedSpot{centroid_B, 0});
+  known->times_given_up += times;
 }
 
 void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perception::SceneState scene_after) {
@@ -302,9 +354,10 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
       perception::accumulate(*rec.push_evaluation, &accumulator_);
       if (rec.push_evaluation->likelihood_ratio) ++t.evaluated_pushes;
     }
-    // Steer the next push on this target away from a direction that did nothing.
+    // Steer the next push on this target (or spot, for an inward push) away from a direction that did nothing.
     if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
       avoid_directions_B_.push_back(rec.push_plan->direction_B);
+      if (rec.inward_push) failed_inward_pushes_.emplace_back(rec.target_centroid_B, rec.push_plan->direction_B);
     }
   } else {
     ++t.grasps_on_target;
@@ -320,12 +373,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
     last_failed_centroid_B_ = rec.target_centroid_B;
     if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {
-      FailedSpot* known = nullptr;
-      for (FailedSpot& spot : failed_spots_) {
-        if ((rec.target_centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) known = &spot;
-      }
-      if (!known) known = &failed_spots_.emplace_back(FailedSpot{rec.target_centroid_B, 0});
-      ++known->times_given_up;
+      giveUpSpot(rec.target_centroid_B, 1);
       failed_in_a_row_ = 0;
       drop_target_ = true;
     }
@@ -335,12 +383,14 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   t.log_ratio = accumulator_.logRatio();
   t.ratio = std::exp(t.log_ratio);
 
-  // The target is followed into the new scene, or reset.
-  if (rec.target_fate == TargetFate::kKept) {
+  // The target is followed into the new scene, or reset. A unit pushed back in from the
+  // workspace's edge is chosen afresh: it was not tested.
+  if (rec.target_fate == TargetFate::kKept && !rec.inward_push) {
     t.unit_id = rec.target_after_id;
     history_.reset_reason.clear();
   } else {
-    history_.reset_reason = toString(rec.target_fate) + ": " + rec.fate_reason;
+    history_.reset_reason =
+        rec.inward_push ? "pushed back in from the workspace's edge" : toString(rec.target_fate) + ": " + rec.fate_reason;
     t = TargetState{};
     accumulator_.reset();
     avoid_directions_B_.clear();

@@ -14,6 +14,7 @@
 // Frames: base frame B, metres.
 
 #include <nlohmann/json.hpp>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -123,12 +124,24 @@ class PileInteraction {
     int times_given_up = 0;
   };
   std::vector<FailedSpot> failed_spots_;
+  // Inward pushes that failed or moved nothing: (target centroid, direction), base frame.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> failed_inward_pushes_;
   /// The failed spot `u` lies at, or null.
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
+  /// Counts `times` give-ups at the spot around centroid_B.
+  void giveUpSpot(const Eigen::Vector3d& centroid_B, int times);
+  /// Cut by the workspace's edge, with its centroid edge_unit_min_inside_m or more inside.
+  bool isRecoverableEdgeUnit(const perception::SpatialUnit& u) const;
+  /// Fills rec's target fate after an action that tests nothing (an empty grasp, an inward
+  /// push): the target matched into `scene_after` as after a push.
+  void matchAfterUntestedAction(const perception::SpatialUnit& target, const Frame& frame_after,
+                                const perception::SceneState& scene_after, const std::string& what,
+                                ActionRecord* rec) const;
   /// Every remaining unit sits at a spot given up on max_give_ups_at_spot times.
   bool onlyAbandonedUnitsRemain() const;
   /// The units of the current scene the loop acts on: all but those cut by the workspace's
-  /// edge (partly out of view: an arranged item reaching in, say). The one place that rule lives.
+  /// edge near it (partly out of view: an arranged item reaching in, say); cut units farther
+  /// inside are pushed back in. The one place that rule lives.
   std::vector<const perception::SpatialUnit*> actionableUnits() const;
   int unitsInView() const { return static_cast<int>(actionableUnits().size()); }
   bool drop_target_ = false;  // the current target sits at a spot just given up on

@@ -163,6 +163,31 @@ std::vector<std::vector<int>> clusterEuclidean(const CloudXYZRGB::Ptr& cloud, co
   return clusters;
 }
 
+// Whether a cluster is big and wide enough to be an item: its seen area (each point covers
+// range^2 / (fx fy) facing the camera) and its spread across its narrowest direction on the
+// table (4 standard deviations of the points projected on the plane).
+bool isItemSized(const CloudXYZRGB& cloud, const std::vector<int>& indices, const Eigen::Vector3f& camera_B,
+                 const TablePlane& table, double pixel_solid_angle, const SegmentationConfig& config) {
+  double area_m2 = 0.0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d sum_sq = Eigen::Matrix2d::Zero();
+  const Eigen::Vector3d n = table.normal_B;
+  for (int i : indices) {
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    area_m2 += static_cast<double>((p - camera_B).squaredNorm()) * pixel_solid_angle;
+    const Eigen::Vector3d q = p.cast<double>();
+    const Eigen::Vector2d xy = (q - table.height(q) * n).head<2>();
+    sum += xy;
+    sum_sq += xy * xy.transpose();
+  }
+  if (area_m2 < config.min_cluster_area_m2) return false;
+  const auto count = static_cast<double>(indices.size());
+  const Eigen::Vector2d mean = sum / count;
+  const Eigen::Matrix2d covariance = sum_sq / count - mean * mean.transpose();
+  const double narrow_variance = std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvalues()(0));
+  return 4.0 * std::sqrt(narrow_variance) >= config.min_cluster_width_m;
+}
+
 SpatialUnit makeUnit(const CloudXYZRGB& cloud, std::vector<int> indices, const TablePlane& table) {
   std::sort(indices.begin(), indices.end());
   SpatialUnit unit;
@@ -229,6 +254,10 @@ void SegmentationConfig::validate(Problems* p, const std::string& file, const st
   p->check(cluster_tolerance > 0, file, f("cluster_tolerance"), fmt::format("must be positive, got {}", cluster_tolerance));
   p->check(min_cluster_points >= 1, file, f("min_cluster_points"),
            fmt::format("must be at least 1, got {}", min_cluster_points));
+  p->check(min_cluster_area_m2 >= 0 && min_cluster_area_m2 <= 0.1, file, f("min_cluster_area_m2"),
+           fmt::format("must be in [0, 0.1] square metres, got {}", min_cluster_area_m2));
+  p->check(min_cluster_width_m >= 0 && min_cluster_width_m <= 0.1, file, f("min_cluster_width_m"),
+           fmt::format("must be in [0, 0.1] m, got {}", min_cluster_width_m));
   p->check(workspace_edge_margin_m >= 0, file, f("workspace_edge_margin_m"),
            fmt::format("must not be negative, got {}", workspace_edge_margin_m));
   p->check(max_cluster_points >= min_cluster_points, file, f("max_cluster_points"),
@@ -247,6 +276,8 @@ void SegmentationConfig::load(YamlFields& y) {
   y.read("cluster_tolerance", &cluster_tolerance);
   y.read("min_cluster_points", &min_cluster_points);
   y.read("max_cluster_points", &max_cluster_points);
+  y.read("min_cluster_area_m2", &min_cluster_area_m2);
+  y.read("min_cluster_width_m", &min_cluster_width_m);
   y.read("workspace_edge_margin_m", &workspace_edge_margin_m);
   std::string method;
   y.read("clustering", &method);
@@ -361,6 +392,14 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
   std::vector<std::vector<int>> clusters = config.clustering == ClusteringMethod::kOrganized
                                                ? clusterOrganized(*foreground, fg_indices, config)
                                                : clusterEuclidean(foreground, fg_indices, config);
+  // Too small or too thin for an item at its range: noise, a fragment or a sliver.
+  const Eigen::Vector3f camera_B = frame.X_BC.translation().cast<float>();
+  const double pixel_solid_angle = 1.0 / (frame.intrinsics.fx * frame.intrinsics.fy);
+  clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                [&](const std::vector<int>& c) {
+                                  return !isItemSized(*foreground, c, camera_B, table, pixel_solid_angle, config);
+                                }),
+                 clusters.end());
   for (auto& c : clusters) std::sort(c.begin(), c.end());
   std::sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
   const Eigen::Array2d lo_xy = config.workspace_min_B.head<2>().array() + config.workspace_edge_margin_m;

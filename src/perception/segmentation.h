@@ -36,7 +36,15 @@ struct SegmentationConfig {
   double plane_min_inlier_fraction = 0.15;  ///< of the cropped points; fewer means "no table plane"
   double min_height_above_plane = 0.01;     ///< points lower than this over the plane belong to the table, m
   double cluster_tolerance = 0.01;          ///< neighbouring points closer than this join one unit, m
-  int min_cluster_points = 150;             ///< smaller clusters are noise
+  /// Smaller clusters are noise, whatever their range: a floor under min_cluster_area_m2.
+  int min_cluster_points = 30;
+  /// A cluster's seen area (each point covers range^2 / (fx fy) square metres facing the
+  /// camera) below this is noise or a fragment. The point count this takes falls with the
+  /// square of the range, so a small item far away is kept where a point count would drop it.
+  double min_cluster_area_m2 = 2.5e-4;
+  /// A cluster whose points spread less than this across their narrowest direction on the
+  /// table (4 standard deviations) is a sliver (a grazing side face, a seam of noise), m.
+  double min_cluster_width_m = 0.008;
   int max_cluster_points = 1000000;         ///< larger clusters are dropped
   /// A unit with a point this close to a side (x or y) of the workspace box is cut by it:
   /// part of it may be out of view (an arranged item reaching in from the arrangement area,

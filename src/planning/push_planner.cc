@@ -213,6 +213,8 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("repeat_penalty_m", &repeat_penalty_m);
   y.read("check_reach", &check_reach);
   y.read("reach_margin_m", &reach_margin_m);
+  y.read("inward_reach_out_m", &inward_reach_out_m);
+  y.read("inward_push_length_m", &inward_push_length_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -240,6 +242,10 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
   p->check(repeat_penalty_m >= 0, file, f("repeat_penalty_m"),
            fmt::format("must not be negative, got {}", repeat_penalty_m));
+  p->check(inward_reach_out_m >= 0 && inward_reach_out_m <= 0.2, file, f("inward_reach_out_m"),
+           fmt::format("must be in [0, 0.2] m, got {}", inward_reach_out_m));
+  p->check(inward_push_length_m > 0 && inward_push_length_m <= 0.2, file, f("inward_push_length_m"),
+           fmt::format("must be in (0, 0.2] m, got {}", inward_push_length_m));
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
@@ -375,6 +381,89 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
           inside_target);
     }
   }
+  return result;
+}
+
+PushPlanResult planInwardPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
+                              const std::vector<Eigen::Vector3d>& avoid_directions_B, const RobotInterface* robot) {
+  Problems problems;
+  config.validate(&problems, "<config>", "push_planner");
+  const SpatialUnit* target = scene.find(target_id);
+  if (target == nullptr) {
+    problems.add("<scene>", "target", fmt::format("no unit with id {}; valid ids: {}", target_id, validIds(scene)));
+  }
+  problems.throwIfAny();
+
+  // The inward normal of every box side within kEdgeTouchM of the footprint.
+  constexpr double kEdgeTouchM = 0.01;
+  const Polygon& footprint = target->footprint_B;
+  Eigen::Vector2d inward = Eigen::Vector2d::Zero();
+  for (int a = 0; a < 2; ++a) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Eigen::Vector2d& v : footprint) lo = std::min(lo, v[a]), hi = std::max(hi, v[a]);
+    if (lo <= scene.workspace_min_B[a] + kEdgeTouchM) inward[a] += 1.0;
+    if (hi >= scene.workspace_max_B[a] - kEdgeTouchM) inward[a] -= 1.0;
+  }
+  PushPlanResult result;
+  result.plan.target_unit = target_id;
+  if (inward.norm() < kEps) {
+    result.status = PlanStatus::kNoFeasiblePlan;
+    result.reason = footprint.empty() ? "the unit has no footprint"
+                                      : "the unit does not touch a side of the workspace (or touches opposite sides)";
+    return result;
+  }
+  inward.normalize();
+
+  const Eigen::Vector2d centroid = target->centroid_B.head<2>();
+  const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
+  const bool check_reach = robot != nullptr && config.check_reach;
+  std::string first_rejection;
+  for (double turn_deg : {0.0, 20.0, -20.0, 40.0, -40.0}) {
+    const double t = turn_deg * kDegToRad;
+    const Eigen::Vector2d d(std::cos(t) * inward.x() - std::sin(t) * inward.y(),
+                            std::sin(t) * inward.x() + std::cos(t) * inward.y());
+    ++result.candidates_considered;
+    const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
+    const bool tried = std::any_of(avoid_directions_B.begin(), avoid_directions_B.end(), [&](const Eigen::Vector3d& a) {
+      return a.head<2>().norm() > kEps && d.dot(a.head<2>().normalized()) > cos_repeat + 1e-12;
+    });
+    if (tried) {
+      if (first_rejection.empty()) first_rejection = fmt::format("{:+.0f} deg: failed before", turn_deg);
+      continue;
+    }
+    double rear = 0.0;  // the seen footprint's extent behind its centroid along d
+    for (const Eigen::Vector2d& v : footprint) rear = std::max(rear, -d.dot(v - centroid));
+    const double approach = config.inward_reach_out_m + config.start_offset_m;
+    const Eigen::Vector2d start = centroid - (rear + approach) * d;
+    std::string blocked;
+    for (const SpatialUnit& u : scene.units) {
+      if (u.id != target_id && pointPolygonDistance(start, u.footprint_B) < config.gripper_clearance_m) {
+        blocked = fmt::format("the start is within gripper_clearance_m of unit {}", u.id);
+        break;
+      }
+    }
+    PushPlan plan;
+    plan.target_unit = target_id;
+    plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
+    plan.approach_m = approach;
+    plan.length_m = config.inward_push_length_m;
+    plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
+    plan.forward_clearance_m = clearanceAlong(scene, *target, d, config.clearance_horizon_m);
+    plan.backward_clearance_m = 0.0;
+    if (blocked.empty()) ++result.candidates_feasible;
+    if (blocked.empty() && check_reach) {
+      blocked = robot->whyUnreachable(plan);
+      if (!blocked.empty()) ++result.candidates_unreachable;
+    }
+    if (blocked.empty()) {
+      result.plan = plan;
+      return result;
+    }
+    if (first_rejection.empty()) first_rejection = fmt::format("{:+.0f} deg: {}", turn_deg, blocked);
+  }
+  result.status = PlanStatus::kNoFeasiblePlan;
+  result.reason = fmt::format("no inward push within 40 degrees of the edge's normal is clear and reachable (first: {})",
+                              first_rejection);
   return result;
 }
 

@@ -52,6 +52,12 @@ struct PushPlannerConfig {
   /// very edge of the reach was beyond it (100 failed grasps in one 40-episode adaptive batch).
   double reach_margin_m = 0.02;
 
+  /// Inward pushes (planInwardPush) of units cut by the workspace's edge: the part beyond the
+  /// edge is unseen, so the gripper starts this far beyond the unit's seen rear, m ...
+  double inward_reach_out_m = 0.04;
+  /// ... and pushes the unit this far inward once it touches it, m.
+  double inward_push_length_m = 0.06;
+
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
@@ -78,5 +84,16 @@ struct PushPlanResult {
 PushPlanResult planPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
                         const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
                         const RobotInterface* robot = nullptr);
+
+/// Plans a push of unit `target_id`, cut by the workspace's edge, back inward: along the
+/// inward normal of the box sides it touches (or up to 40 degrees off it), starting
+/// inward_reach_out_m beyond its seen rear (its unseen part lies beyond the edge) and moving
+/// it inward_push_length_m. The start must clear the other units and the arm must reach the
+/// push. Directions less than repeat_penalty_angle_deg from one in `avoid_directions_B` (inward
+/// pushes here that failed) are skipped. Throws InputError for an unknown target id or an
+/// invalid config.
+PushPlanResult planInwardPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
+                              const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
+                              const RobotInterface* robot = nullptr);
 
 }  // namespace singulate::planning

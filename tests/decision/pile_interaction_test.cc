@@ -308,10 +308,10 @@ TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
 }
 
 TEST(PileInteraction, AUnitCutByTheEdgeOfTheViewIsLeftAlone) {
-  // One box in view and one straddling the workspace side at y = -0.38 (as an arranged item
-  // reaching in from the arrangement area does): only the first is grasped, and the task is
-  // complete with the cut one named in the reason.
-  ScriptedRobot robot(scene({boxOnTable(0.70, -0.38, 0.0, {0.06, 0.05, 0.04}, 1),
+  // One box in view and one reaching 1.5 cm in across the workspace side at y = -0.38 (as an
+  // arranged item reaching in from the arrangement area does): only the first is grasped, and
+  // the task is complete with the cut one named in the reason.
+  ScriptedRobot robot(scene({boxOnTable(0.70, -0.39, 0.0, {0.06, 0.05, 0.04}, 1),
                              boxOnTable(0.75, 0.0, 0.0, {0.08, 0.06, 0.04}, 2)}));
   const Outcome r = runEpisode(config("grasp-only"), robot, constantModel(true));
   EXPECT_EQ(r.kinds, "G");
@@ -320,6 +320,39 @@ TEST(PileInteraction, AUnitCutByTheEdgeOfTheViewIsLeftAlone) {
   EXPECT_EQ(r.result.units_cut_by_workspace, 1);
   EXPECT_NE(r.result.reason.find("1 cut by the edge"), std::string::npos) << r.result.reason;
   EXPECT_EQ(robot.boxesOnTable(), 1);
+}
+
+TEST(PileInteraction, AUnitCutByTheEdgeButMostlyInsideIsPushedBackInThenGrasped) {
+  // A box straddling the side at y = -0.38 with most of it inside (seen centroid ~2 cm in):
+  // even grasp-only pushes it back inward (+y) first, then grasps it whole.
+  ScriptedRobot robot(scene({boxOnTable(0.70, -0.365, 0.0, {0.06, 0.05, 0.04}, 1)}));
+  const Outcome r = runEpisode(config("grasp-only"), robot, constantModel(true));
+  ASSERT_EQ(r.kinds, "PG");
+  const ActionRecord& push = r.result.actions[0];
+  EXPECT_TRUE(push.inward_push);
+  EXPECT_FALSE(push.push_evaluation.has_value());  // an inward push tests nothing
+  ASSERT_TRUE(push.push_plan.has_value());
+  EXPECT_GT(push.push_plan->direction_B.y(), 0.99);
+  EXPECT_LT(push.push_plan->start_B.y(), -0.38);  // behind the part beyond the edge
+  EXPECT_EQ(r.result.actions[1].target_after.pushes_on_target, 0);  // a fresh target
+  EXPECT_EQ(r.result.status, EpisodeStatus::kComplete);
+  EXPECT_EQ(r.result.items_counted, 1);
+  EXPECT_EQ(robot.boxesOnTable(), 0);
+}
+
+TEST(PileInteraction, AnEdgeUnitThatCannotBePushedInIsTriedAnotherWayThenLeft) {
+  // Every push fails: the inward push turns away from each failed direction, and the spot is
+  // given up on (the episode ends incomplete, not at the action cap).
+  ScriptedRobot robot(scene({boxOnTable(0.70, -0.365, 0.0, {0.06, 0.05, 0.04}, 1)}));
+  robot.failing_pushes = 1000;
+  InteractionConfig c = config("grasp-only");
+  c.max_actions = 50;
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  EXPECT_EQ(r.kinds.find('G'), std::string::npos);
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_LT(r.result.actions.size(), 10u);
+  ASSERT_GE(robot.push_directions_B.size(), 2u);
+  EXPECT_LT(robot.push_directions_B[0].dot(robot.push_directions_B[1]), std::cos(20.0 * M_PI / 180.0) + 1e-9);
 }
 
 TEST(PileInteraction, FailedPushIsRecordedAndItsDirectionAvoided) {

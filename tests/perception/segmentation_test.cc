@@ -111,6 +111,28 @@ TEST(Segmentation, UnitsReachingASideOfTheWorkspaceAreMarkedCut) {
   for (const SpatialUnit& u : whole.scene.units) EXPECT_FALSE(u.cut_by_workspace) << "unit " << u.id;
 }
 
+TEST(Segmentation, ASmallFlatItemFarAwayIsKeptAndASliverIsNot) {
+  // A 2.5 x 2.5 x 1.1 cm item (the floss) at the far side of the table gives fewer points
+  // than a fixed count would need; a 4 mm wide strip standing near it is a sliver.
+  SyntheticScene s;
+  s.boxes.push_back(boxOnTable(1.05, 0.10, 0.3, {0.025, 0.025, 0.011}, 1));
+  s.boxes.push_back(boxOnTable(1.00, -0.10, 0.0, {0.004, 0.06, 0.03}, 2));
+  const SegmentationResult r = segment(renderScene(s));
+  ASSERT_EQ(r.status, SegmentationStatus::kOk) << r.reason;
+  ASSERT_EQ(r.scene.units.size(), 1u);
+  const SpatialUnit& floss = r.scene.units[0];
+  EXPECT_NEAR(floss.centroid_B.x(), 1.05, 0.02);
+  EXPECT_NEAR(floss.centroid_B.y(), 0.10, 0.02);
+  EXPECT_LT(floss.size(), 150);  // the former fixed threshold would have dropped it
+  // With the area rule off the strip is a unit; with a larger area the floss is dropped.
+  SegmentationConfig no_width;
+  no_width.min_cluster_width_m = 0.0;
+  EXPECT_EQ(segment(renderScene(s), no_width).scene.units.size(), 2u);
+  SegmentationConfig larger;
+  larger.min_cluster_area_m2 = 20e-4;
+  EXPECT_EQ(segment(renderScene(s), larger).scene.units.size(), 0u);
+}
+
 TEST(Segmentation, UnitsCarryPixelIndicesOfTheirPoints) {
   const Frame frame = renderScene(threeSeparatedBoxes());
   const SegmentationResult r = segment(frame);

@@ -335,5 +335,66 @@ TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
   EXPECT_EQ(p.list()[0].field, "push_planner.backwards_weight");
 }
 
+// A scene cropped to the default workspace's (x, y) box, with the given units.
+perception::SceneState cropped(std::vector<perception::SpatialUnit> units) {
+  perception::SceneState scene = makeScene(std::move(units));
+  scene.workspace_min_B = Eigen::Vector2d(0.35, -0.38);
+  scene.workspace_max_B = Eigen::Vector2d(1.15, 0.5);
+  return scene;
+}
+
+TEST(InwardPush, PushesAUnitCutAtASideAlongItsInwardNormalFromBeyondItsUnseenPart) {
+  // The seen part of a unit reaching out across y = -0.38.
+  const perception::SceneState scene = cropped({makeBox(1, 0.7, -0.365, 0.06, 0.03, 0.04)});
+  const PushPlannerConfig config;
+  const PushPlanResult r = planInwardPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_NEAR(r.plan.direction_B.x(), 0.0, kTol);
+  EXPECT_NEAR(r.plan.direction_B.y(), 1.0, kTol);
+  // From the seen rear (y = -0.38), inward_reach_out_m + start_offset_m further out.
+  EXPECT_NEAR(r.plan.start_B.y(), -0.38 - config.inward_reach_out_m - config.start_offset_m, kTol);
+  EXPECT_NEAR(r.plan.start_B.x(), 0.7, kTol);
+  EXPECT_NEAR(r.plan.approach_m, config.inward_reach_out_m + config.start_offset_m, kTol);
+  EXPECT_NEAR(r.plan.length_m, config.inward_push_length_m, kTol);
+}
+
+TEST(InwardPush, AtACornerPushesAlongTheDiagonal) {
+  const perception::SceneState scene = cropped({makeBox(1, 0.37, -0.36, 0.04, 0.04, 0.04)});
+  const PushPlanResult r = planInwardPush(scene, 1, PushPlannerConfig{});
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_NEAR(r.plan.direction_B.x(), M_SQRT1_2, kTol);
+  EXPECT_NEAR(r.plan.direction_B.y(), M_SQRT1_2, kTol);
+}
+
+TEST(InwardPush, TurnsAwayFromFailedDirectionsAndFromABlockedStart) {
+  const PushPlannerConfig config;
+  const perception::SceneState alone = cropped({makeBox(1, 0.7, -0.365, 0.06, 0.03, 0.04)});
+  const PushPlanResult turned = planInwardPush(alone, 1, config, {Eigen::Vector3d::UnitY()});
+  ASSERT_EQ(turned.status, PlanStatus::kOk) << turned.reason;
+  EXPECT_NEAR(turned.plan.direction_B.y(), std::cos(20.0 * M_PI / 180.0), 1e-9);
+  // A unit right where the straight push would start (but not ahead of the target) turns it too.
+  const perception::SceneState blocked =
+      cropped({makeBox(1, 0.7, -0.365, 0.06, 0.03, 0.04), makeBox(2, 0.7, -0.44, 0.04, 0.03, 0.04)});
+  const PushPlanResult r = planInwardPush(blocked, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_LT(r.plan.direction_B.y(), 0.99);
+  EXPECT_GE(distanceToAxisAlignedBox(r.plan.start_B.head<2>(), blocked.units[1]), config.gripper_clearance_m);
+  // Every direction failed: no plan, and the reason says why.
+  std::vector<Eigen::Vector3d> all;
+  for (double deg : {0.0, 20.0, -20.0, 40.0, -40.0}) {
+    all.emplace_back(-std::sin(deg * M_PI / 180.0), std::cos(deg * M_PI / 180.0), 0.0);
+  }
+  const PushPlanResult none = planInwardPush(alone, 1, config, all);
+  EXPECT_EQ(none.status, PlanStatus::kNoFeasiblePlan);
+  EXPECT_NE(none.reason.find("failed before"), std::string::npos) << none.reason;
+}
+
+TEST(InwardPush, AUnitInsideTheWorkspaceHasNoInwardPush) {
+  const PushPlanResult r = planInwardPush(cropped({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.04)}), 1, PushPlannerConfig{});
+  EXPECT_EQ(r.status, PlanStatus::kNoFeasiblePlan);
+  EXPECT_NE(r.reason.find("does not touch"), std::string::npos) << r.reason;
+  EXPECT_THROW(planInwardPush(cropped({}), 3, PushPlannerConfig{}), InputError);
+}
+
 }  // namespace
 }  // namespace singulate::planning
