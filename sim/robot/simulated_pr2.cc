@@ -268,6 +268,9 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
     Eigen::Isometry3d X_B_over = X_B_goal;
     X_B_over.translation().z() = z;
     over = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
+    // IK depends on its seed: the planners' reach checks solve from the retract pose, so a
+    // pose they passed is tried from there too before a lower height.
+    if (!over.ok) over = arm_->inverse(X_BT().inverse() * X_B_over, q_retract_);
     if (over.ok) {
       transfer_z = z;
       break;

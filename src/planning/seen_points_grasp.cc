@@ -298,8 +298,8 @@ SeenPointsGrasp planSeenPointsGrasp(const SceneState& scene, const SpatialUnit& 
     best.candidates = candidates;
     return best;
   }
-  SeenPointsGrasp out = least_blocked.blocking_points == std::numeric_limits<int>::max() ? SeenPointsGrasp{}
-                                                                                          : least_blocked;
+  // least_blocked still holds int max when no candidate reached the pad check.
+  SeenPointsGrasp out = least_blocked;
   out.feasible = false;
   out.candidates = candidates;
   out.why_not = fmt::format(

@@ -73,7 +73,9 @@ struct SeenPointsGrasp {
   double closing_yaw_rad = 0.0;                         ///< folded into [-pi/2, pi/2)
   double width_m = 0.0;                                 ///< extent the fingers close on
   double opening_m = 0.0;                               ///< gap the fingers open to
-  int blocking_points = 0;                              ///< seen points under the pads or the palm
+  /// Seen points under the pads or the palm; int max when no candidate got as far as the
+  /// pads (every closing line missed the material, touched off the line or was too wide).
+  int blocking_points = 0;
   double unseen_landing_fraction = 0.0;                 ///< of the pads' landing the camera could not see
   double cost = 0.0;
   int candidates = 0;  ///< candidates evaluated

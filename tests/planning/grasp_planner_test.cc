@@ -162,6 +162,28 @@ TEST(GraspPlanner, CentresTheFingersOnTheSeenExtentNotTheCentroid) {
   EXPECT_NEAR(g.grasp_B.y(), 0.005, 1e-9);  // across the closing axis: level with the centroid
 }
 
+TEST(GraspPlanner, AUnitNoSeenPointsCandidateFitsIsGraspedFromItsFootprintNotTheOrigin) {
+  // A 7 mm square of seen points (a fragment of an item): every closing line crosses it, but
+  // no end offers a contact face 8 mm wide, so no seen-points candidate reaches the pads; the
+  // plan falls back to the footprint, at the unit, and says why.
+  perception::SpatialUnit u = makeBox(1, 0.60, -0.14, 0.007, 0.007, 0.02);
+  u.points_B.resize(25, 3);
+  for (int i = 0; i < 25; ++i) {
+    u.points_B.row(i) << 0.5965 + 0.00175 * (i % 5), -0.1435 + 0.00175 * (i / 5), 0.77;
+  }
+  // Taller neighbours close on every side: the footprint plan has points under its pads too.
+  std::vector<perception::SpatialUnit> units = {u};
+  int id = 2;
+  for (const Eigen::Vector2d& at : {Eigen::Vector2d(0.625, -0.14), Eigen::Vector2d(0.575, -0.14),
+                                    Eigen::Vector2d(0.60, -0.115), Eigen::Vector2d(0.60, -0.165)}) {
+    units.push_back(withTopPoints(makeBox(id++, at.x(), at.y(), 0.03, 0.03, 0.04)));
+  }
+  const GraspPlan g = planGrasp(makeScene(units), 1, GraspPlannerConfig{}, 0.09);
+  EXPECT_FALSE(g.why_not_clear.empty());
+  EXPECT_NEAR(g.grasp_B.x(), 0.60, 0.01);
+  EXPECT_NEAR(g.grasp_B.y(), -0.14, 0.01);
+}
+
 TEST(GraspPlanner, UnknownTargetThrowsInputErrorListingIds) {
   const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.03, 0.04), makeBox(2, 0.8, 0.0, 0.05, 0.03, 0.04)});
   try {
