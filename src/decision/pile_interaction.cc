@@ -100,9 +100,13 @@ std::vector<const perception::SpatialUnit*> PileInteraction::actionableUnits() c
   return units;
 }
 
+bool PileInteraction::sameSpot(const Eigen::Vector3d& a_B, const Eigen::Vector3d& b_B) const {
+  return (a_B - b_B).head<2>().norm() <= config_.failed_spot_radius_m;
+}
+
 const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
   for (const FailedSpot& spot : failed_spots_) {
-    if ((u.centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) return &spot;
+    if (sameSpot(u.centroid_B, spot.centroid_B)) return &spot;
   }
   return nullptr;
 }
@@ -196,7 +200,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   if (target.cut_by_workspace) {
     std::vector<Eigen::Vector3d> failed_here;
     for (const auto& [centroid_B, direction_B] : failed_inward_pushes_) {
-      if ((centroid_B - target.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) {
+      if (sameSpot(centroid_B, target.centroid_B)) {
         failed_here.push_back(direction_B);
       }
     }
@@ -337,7 +341,7 @@ void PileInteraction::matchAfterUntestedAction(const perception::SpatialUnit& ta
 void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times) {
   FailedSpot* known = nullptr;
   for (FailedSpot& spot : failed_spots_) {
-    if ((centroid_B - spot.centroid_B).head<2>().norm() <= config_.failed_spot_radius_m) known = &spot;
+    if (sameSpot(centroid_B, spot.centroid_B)) known = &spot;
   }
   if (!known) known = &failed_spots_.emplace_back(FailedSpot{centroid_B, 0});
   known->times_given_up += times;
@@ -368,8 +372,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   // Give up on a spot where the robot keeps failing (out of reach, say) or keeps changing
   // nothing (the same empty grasp on a wedged box), whatever the target.
   if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
-    const bool same_spot = failed_in_a_row_ > 0 && (rec.target_centroid_B - last_failed_centroid_B_).head<2>().norm() <=
-                                                       config_.failed_spot_radius_m;
+    const bool same_spot = failed_in_a_row_ > 0 && sameSpot(rec.target_centroid_B, last_failed_centroid_B_);
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
     last_failed_centroid_B_ = rec.target_centroid_B;
     if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {

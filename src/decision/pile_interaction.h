@@ -126,6 +126,8 @@ class PileInteraction {
   std::vector<FailedSpot> failed_spots_;
   // Inward pushes that failed or moved nothing: (target centroid, direction), base frame.
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> failed_inward_pushes_;
+  /// Two centroids within failed_spot_radius_m of each other on the table: one spot.
+  bool sameSpot(const Eigen::Vector3d& a_B, const Eigen::Vector3d& b_B) const;
   /// The failed spot `u` lies at, or null.
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
   /// Counts `times` give-ups at the spot around centroid_B.

@@ -197,6 +197,38 @@ std::string validIds(const SceneState& scene) {
   return ids.empty() ? "none (the scene has no units)" : ids;
 }
 
+// The planners' input contracts: a valid config, a known target, a usable table plane and
+// avoid directions with a horizontal part. Returns the target, and the avoid directions'
+// horizontal parts of unit length in `avoid`; throws InputError naming every problem.
+const SpatialUnit& checkPlanInputs(const SceneState& scene, int target_id, const PushPlannerConfig& config,
+                                   const std::vector<Eigen::Vector3d>& avoid_directions_B,
+                                   std::vector<Eigen::Vector2d>* avoid) {
+  Problems problems;
+  config.validate(&problems, "<config>", "push_planner");
+  const SpatialUnit* target = scene.find(target_id);
+  if (target == nullptr) {
+    problems.add("<scene>", "target",
+                 fmt::format("no unit with id {}; valid ids: {}", target_id, validIds(scene)));
+  }
+  if (!(scene.table.normal_B.z() > 1e-6)) {
+    problems.add("<scene>", "table.normal_B",
+                 fmt::format("must point up (z > 0), got z = {}", scene.table.normal_B.z()));
+  }
+  avoid->clear();
+  for (std::size_t i = 0; i < avoid_directions_B.size(); ++i) {
+    const Eigen::Vector2d a = avoid_directions_B[i].head<2>();
+    if (!a.allFinite() || a.norm() < 1e-9) {
+      problems.add("<call>", fmt::format("avoid_directions_B[{}]", i),
+                   fmt::format("needs a finite, non-zero horizontal part, got ({}, {}, {})", avoid_directions_B[i].x(),
+                               avoid_directions_B[i].y(), avoid_directions_B[i].z()));
+    } else {
+      avoid->push_back(a.normalized());
+    }
+  }
+  problems.throwIfAny();
+  return *target;
+}
+
 }  // namespace
 
 void PushPlannerConfig::load(YamlFields& y) {
@@ -250,30 +282,8 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
                         const std::vector<Eigen::Vector3d>& avoid_directions_B, const RobotInterface* robot) {
-  // Input contracts: a valid config, a known target, a usable table plane and avoid directions.
-  Problems problems;
-  config.validate(&problems, "<config>", "push_planner");
-  const SpatialUnit* target = scene.find(target_id);
-  if (target == nullptr) {
-    problems.add("<scene>", "target",
-                 fmt::format("no unit with id {}; valid ids: {}", target_id, validIds(scene)));
-  }
-  if (!(scene.table.normal_B.z() > 1e-6)) {
-    problems.add("<scene>", "table.normal_B",
-                 fmt::format("must point up (z > 0), got z = {}", scene.table.normal_B.z()));
-  }
   std::vector<Eigen::Vector2d> avoid;
-  for (std::size_t i = 0; i < avoid_directions_B.size(); ++i) {
-    const Eigen::Vector2d a = avoid_directions_B[i].head<2>();
-    if (!a.allFinite() || a.norm() < 1e-9) {
-      problems.add("<call>", fmt::format("avoid_directions_B[{}]", i),
-                   fmt::format("needs a finite, non-zero horizontal part, got ({}, {}, {})", avoid_directions_B[i].x(),
-                               avoid_directions_B[i].y(), avoid_directions_B[i].z()));
-    } else {
-      avoid.push_back(a.normalized());
-    }
-  }
-  problems.throwIfAny();
+  const SpatialUnit* target = &checkPlanInputs(scene, target_id, config, avoid_directions_B, &avoid);
 
   PushPlanResult result;
   result.plan.target_unit = target_id;
@@ -386,13 +396,8 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
 
 PushPlanResult planInwardPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
                               const std::vector<Eigen::Vector3d>& avoid_directions_B, const RobotInterface* robot) {
-  Problems problems;
-  config.validate(&problems, "<config>", "push_planner");
-  const SpatialUnit* target = scene.find(target_id);
-  if (target == nullptr) {
-    problems.add("<scene>", "target", fmt::format("no unit with id {}; valid ids: {}", target_id, validIds(scene)));
-  }
-  problems.throwIfAny();
+  std::vector<Eigen::Vector2d> avoid;
+  const SpatialUnit* target = &checkPlanInputs(scene, target_id, config, avoid_directions_B, &avoid);
 
   // The inward normal of every box side within kEdgeTouchM of the footprint.
   constexpr double kEdgeTouchM = 0.01;
@@ -417,16 +422,15 @@ PushPlanResult planInwardPush(const SceneState& scene, int target_id, const Push
   const Eigen::Vector2d centroid = target->centroid_B.head<2>();
   const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
   const bool check_reach = robot != nullptr && config.check_reach;
+  const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
   std::string first_rejection;
   for (double turn_deg : {0.0, 20.0, -20.0, 40.0, -40.0}) {
     const double t = turn_deg * kDegToRad;
     const Eigen::Vector2d d(std::cos(t) * inward.x() - std::sin(t) * inward.y(),
                             std::sin(t) * inward.x() + std::cos(t) * inward.y());
     ++result.candidates_considered;
-    const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
-    const bool tried = std::any_of(avoid_directions_B.begin(), avoid_directions_B.end(), [&](const Eigen::Vector3d& a) {
-      return a.head<2>().norm() > kEps && d.dot(a.head<2>().normalized()) > cos_repeat + 1e-12;
-    });
+    const bool tried =
+        std::any_of(avoid.begin(), avoid.end(), [&](const Eigen::Vector2d& a) { return d.dot(a) > cos_repeat + 1e-12; });
     if (tried) {
       if (first_rejection.empty()) first_rejection = fmt::format("{:+.0f} deg: failed before", turn_deg);
       continue;

@@ -90,8 +90,7 @@ PushPlanResult planPush(const perception::SceneState& scene, int target_id, cons
 /// inward_reach_out_m beyond its seen rear (its unseen part lies beyond the edge) and moving
 /// it inward_push_length_m. The start must clear the other units and the arm must reach the
 /// push. Directions less than repeat_penalty_angle_deg from one in `avoid_directions_B` (inward
-/// pushes here that failed) are skipped. Throws InputError for an unknown target id or an
-/// invalid config.
+/// pushes here that failed) are skipped. Throws InputError on the inputs planPush refuses.
 PushPlanResult planInwardPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
                               const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
                               const RobotInterface* robot = nullptr);
