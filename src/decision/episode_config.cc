@@ -62,11 +62,13 @@ void InteractionConfig::load(YamlFields& y) {
   y.read("ratio_threshold", &ratio_threshold);
   y.read("min_pushes_adaptive", &min_pushes_adaptive);
   y.read("max_pushes_per_target", &max_pushes_per_target);
+  y.read("grasp_at_push_cap", &grasp_at_push_cap);
   y.read("max_failed_actions_at_spot", &max_failed_actions_at_spot);
   y.read("failed_spot_radius_m", &failed_spot_radius_m);
   y.read("max_give_ups_at_spot", &max_give_ups_at_spot);
   y.read("max_freeing_pushes", &max_freeing_pushes);
   y.read("edge_unit_min_inside_m", &edge_unit_min_inside_m);
+  y.read("defer_boxed_in_units", &defer_boxed_in_units);
   y.read("max_actions", &max_actions);
   y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
   y.read("likelihood_model", &likelihood_model);
@@ -208,11 +210,13 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["ratio_threshold"] = c.ratio_threshold;
   j["min_pushes_adaptive"] = c.min_pushes_adaptive;
   j["max_pushes_per_target"] = c.max_pushes_per_target;
+  j["grasp_at_push_cap"] = c.grasp_at_push_cap;
   j["max_failed_actions_at_spot"] = c.max_failed_actions_at_spot;
   j["failed_spot_radius_m"] = c.failed_spot_radius_m;
   j["max_give_ups_at_spot"] = c.max_give_ups_at_spot;
   j["max_freeing_pushes"] = c.max_freeing_pushes;
   j["edge_unit_min_inside_m"] = c.edge_unit_min_inside_m;
+  j["defer_boxed_in_units"] = c.defer_boxed_in_units;
   j["max_actions"] = c.max_actions;
   j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
   j["likelihood_model"] = c.likelihood_model;
@@ -227,7 +231,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
       {"repeat_penalty_m", pp.repeat_penalty_m},   {"check_reach", pp.check_reach},
       {"reach_margin_m", pp.reach_margin_m},
       {"inward_reach_out_m", pp.inward_reach_out_m},
-      {"inward_push_length_m", pp.inward_push_length_m}};
+      {"inward_push_length_m", pp.inward_push_length_m},
+      {"contact_band_m", pp.contact_band_m},
+      {"contact_depth_m", pp.contact_depth_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},
@@ -283,7 +289,10 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                     {"stationary_window_px", e.matching.stationary_window_px},
                     {"stationary_min_fraction", e.matching.stationary_min_fraction},
                     {"max_match_distance", e.matching.max_match_distance},
-                    {"merged_min_fraction", e.matching.merged_min_fraction}};
+                    {"merged_min_fraction", e.matching.merged_min_fraction},
+                    {"pair_moved_units", e.matching.pair_moved_units},
+                    {"pair_max_distance_m", e.matching.pair_max_distance_m},
+                    {"pair_size_ratio", e.matching.pair_size_ratio}};
   ev["sparse"] = {{"max_corners", e.sparse.max_corners},
                   {"quality_level", e.sparse.quality_level},
                   {"min_corner_distance_px", e.sparse.min_corner_distance_px},

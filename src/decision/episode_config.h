@@ -51,6 +51,12 @@ struct InteractionConfig {
   /// All strategies: ContinueTestingLastTarget is false once the target has had more
   /// than this many pushes (the target is reset; paper: "more than 10 pushes").
   int max_pushes_per_target = 10;
+  /// Adaptive strategy: a target still not confident after more than max_pushes_per_target
+  /// pushes, none of which split it or merged it, is grasped once instead of reset. A unit of
+  /// several items nearly always comes apart within that many pushes, while a single item
+  /// whose pushes the evaluation keeps misjudging is otherwise pushed, reset and pushed
+  /// again without end. False: the paper's reset.
+  bool grasp_at_push_cap = true;
   /// All strategies: after this many futile actions in a row on units at the same spot,
   /// that spot is left alone: the target is dropped and units within failed_spot_radius_m
   /// of it are chosen only when nothing else is left. Futile: the robot could not execute
@@ -79,6 +85,14 @@ struct InteractionConfig {
   /// reaching in (an arranged one) and left alone. Such units come after the fully seen ones
   /// in target selection, before spots given up on. Negative: every cut unit is left alone.
   double edge_unit_min_inside_m = 0.015;
+  /// Testing strategies (fixed, adaptive): a unit with no clear start for a test push
+  /// (planning::clearPushStarts is 0: neighbours within gripper_clearance_m all around) and
+  /// no clear grasp (GraspPlan::why_not_clear) is boxed in. It waits while any other unit, not
+  /// given up on more often, can be acted on: target selection puts it after those, and a
+  /// target that becomes boxed in is dropped for them unless it is already confident. Its
+  /// neighbours' removal usually frees it; grasped untested instead, such a unit came up
+  /// empty most of the time. False: a unit with no test push is grasped at once.
+  bool defer_boxed_in_units = true;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -75,6 +75,7 @@ bool PileInteraction::getCurrentState() {
   perception::SegmentationResult segmentation;
   if (!observe(&frame_, &segmentation)) return false;
   scene_ = std::move(segmentation.scene);
+  boxed_in_.clear();
   return true;
 }
 
@@ -121,30 +122,44 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
   return true;
 }
 
+bool PileInteraction::isBoxedIn(const perception::SpatialUnit& u) const {
+  if (!config_.defer_boxed_in_units || !strategy_.continuesTesting() || u.cut_by_workspace) return false;
+  const std::size_t i = static_cast<std::size_t>(u.id);
+  if (boxed_in_.size() <= i) boxed_in_.resize(i + 1, -1);
+  if (boxed_in_[i] < 0) {
+    boxed_in_[i] = planning::clearPushStarts(scene_, u.id, config_.push) == 0 &&
+                   !planning::planGrasp(scene_, u.id, config_.grasp, robot_.maxGripperOpening()).why_not_clear.empty();
+  }
+  return boxed_in_[i] == 1;
+}
+
 bool PileInteraction::continueTestingLastTarget() const {
   const TargetState& t = history_.target;
   const std::vector<const perception::SpatialUnit*> units = actionableUnits();
-  const bool target_actionable =
-      std::any_of(units.begin(), units.end(), [&](const perception::SpatialUnit* u) { return u->id == t.unit_id; });
-  return strategy_.continuesTesting() && t.unit_id != 0 && t.pushes_on_target <= config_.max_pushes_per_target &&
-         !drop_target_ && target_actionable;
+  const auto target = std::find_if(units.begin(), units.end(),
+                                   [&](const perception::SpatialUnit* u) { return u->id == t.unit_id; });
+  if (!strategy_.continuesTesting() || t.unit_id == 0 || (t.pushes_on_target > config_.max_pushes_per_target &&
+                                                            !atPushCapGrasp(t)) ||
+      drop_target_ || target == units.end()) {
+    return false;
+  }
+  // A target boxed in by its neighbours waits for them, unless it is to be grasped now.
+  return strategy_.confidentOfSingulation(t) || !isBoxedIn(**target) || highestUtilityTarget() == t.unit_id;
 }
 
 int PileInteraction::highestUtilityTarget() const {
-  // The smallest unit by footprint area is the likeliest single item. Units cut by the
-  // workspace's edge (pushed back in first) come after the fully seen ones, and units at
-  // spots given up on after all others, the least given up on first, so each gets its turn.
-  const auto given_up = [&](const perception::SpatialUnit& u) {
+  // The smallest unit by footprint area is the likeliest single item. Boxed-in units (no
+  // clear push start) wait for their neighbours; units cut by the workspace's edge (pushed
+  // back in first) come after the fully seen ones; and units at spots given up on after all
+  // others, the least given up on first, so each gets its turn.
+  const auto key = [&](const perception::SpatialUnit& u) {
     const FailedSpot* spot = failedSpotOf(u);
-    return spot ? spot->times_given_up : 0;
+    return std::make_tuple(spot ? spot->times_given_up : 0, isBoxedIn(u), u.cut_by_workspace, u.footprint_area_m2,
+                           u.size(), u.id);
   };
   const perception::SpatialUnit* best = nullptr;
   for (const perception::SpatialUnit* u : actionableUnits()) {
-    if (!best || std::make_tuple(given_up(*u), u->cut_by_workspace, u->footprint_area_m2, u->size(), u->id) <
-                     std::make_tuple(given_up(*best), best->cut_by_workspace, best->footprint_area_m2, best->size(),
-                                     best->id)) {
-      best = u;
-    }
+    if (!best || key(*u) < key(*best)) best = u;
   }
   return best ? best->id : 0;
 }
@@ -163,6 +178,8 @@ int PileInteraction::selectTarget() {
                                           config_.max_failed_actions_at_spot);
     } else if (history_.target.pushes_on_target > config_.max_pushes_per_target) {
       history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
+    } else if (const perception::SpatialUnit* t = scene_.find(history_.target.unit_id); t && isBoxedIn(*t)) {
+      history_.reset_reason = "boxed in (no clear push start): another unit first";
     } else {
       history_.reset_reason = "the target is not in the scene";
     }
@@ -177,8 +194,14 @@ int PileInteraction::selectTarget() {
   return history_.target.unit_id;
 }
 
+bool PileInteraction::atPushCapGrasp(const TargetState& t) const {
+  return config_.grasp_at_push_cap && strategy_.name() == "adaptive" && t.grasps_on_target == 0 &&
+         t.pushes_on_target > config_.max_pushes_per_target;
+}
+
 ActionKind PileInteraction::selectAction() const {
-  return strategy_.confidentOfSingulation(history_.target) ? ActionKind::kGrasp : ActionKind::kPush;
+  const TargetState& t = history_.target;
+  return strategy_.confidentOfSingulation(t) || atPushCapGrasp(t) ? ActionKind::kGrasp : ActionKind::kPush;
 }
 
 bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
@@ -187,7 +210,11 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   rec.step = history_.numActions();
   rec.kind = action;
   rec.selection = selection_;
-  rec.reason = action == ActionKind::kGrasp ? "confident" : "testing";
+  rec.reason = action != ActionKind::kGrasp              ? "testing"
+               : atPushCapGrasp(history_.target) &&
+                       !strategy_.confidentOfSingulation(history_.target)
+                   ? fmt::format("more than {} pushes, none splitting it: grasping once", config_.max_pushes_per_target)
+                   : "confident";
   rec.target_unit_id = target_id;
   rec.target_points = target.size();
   rec.target_footprint_area_m2 = target.footprint_area_m2;
@@ -404,6 +431,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   // The new scene state replaces the old one.
   frame_ = std::move(frame_after);
   scene_ = std::move(scene_after);
+  boxed_in_.clear();
   history_.records.push_back(std::move(rec));
   if (observer_) observer_->onAction(history_.records.back());
 }

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -95,6 +96,88 @@ std::pair<int, double> largestStillShare(const SceneState& before, int target_id
   return best;
 }
 
+// The after unit of `after_ids` whose centroid is nearest `unit`'s, and the distance; {0, inf}
+// when there is none.
+std::pair<int, double> nearestOf(const SpatialUnit& unit, const SceneState& scene, const std::vector<int>& ids) {
+  std::pair<int, double> best{0, std::numeric_limits<double>::infinity()};
+  for (int id : ids) {
+    const double d = (scene.find(id)->centroid_B - unit.centroid_B).head<2>().norm();
+    if (d < best.second) best = {id, d};
+  }
+  return best;
+}
+
+// Distance from p to the convex polygon `poly` on the table, 0 inside.
+double distanceToFootprint(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
+  if (poly.empty()) return std::numeric_limits<double>::infinity();
+  bool inside = poly.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - a;
+    const double len2 = e.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * e - p).norm());
+    if (e.x() * (p - a).y() - e.y() * (p - a).x() < 0) inside = false;  // footprints are CCW
+  }
+  return inside ? 0.0 : best;
+}
+
+// The before unit of `ids` whose footprint lies nearest `unit`'s centroid (ties, as when the
+// centroid lies inside several: the nearest centroid); 0 when there is none. A footprint,
+// unlike a centroid, stays near a pushed small item when a large unit lies beside it.
+int nearestFootprintOf(const SpatialUnit& unit, const SceneState& scene, const std::vector<int>& ids) {
+  std::pair<double, double> best{std::numeric_limits<double>::infinity(), 0.0};
+  int best_id = 0;
+  const Eigen::Vector2d c = unit.centroid_B.head<2>();
+  for (int id : ids) {
+    const SpatialUnit& u = *scene.find(id);
+    const std::pair<double, double> key{distanceToFootprint(c, u.footprint_B), (u.centroid_B.head<2>() - c).norm()};
+    if (key < best) best = key, best_id = id;
+  }
+  return best_id;
+}
+
+bool similarSize(const SpatialUnit& a, const SpatialUnit& b, double ratio) {
+  const auto within = [ratio](double x, double y) { return x > 0 && y > 0 && x <= ratio * y && y <= ratio * x; };
+  return within(a.size(), b.size()) && within(a.footprint_area_m2, b.footprint_area_m2);
+}
+
+// Follows the target through a push that changed other units too (see UnitMatchingConfig::
+// pair_moved_units). Returns the target's after unit, or 0 and why not in `why`.
+int followTarget(const SceneState& before, const SceneState& after, const UnitMatchResult& r, int target_id,
+                 const UnitMatchingConfig& config, std::string* why) {
+  const SpatialUnit& target = *before.find(target_id);
+  const auto [a_id, d] = nearestOf(target, after, r.moved_after_ids);
+  if (a_id == 0) {
+    *why = "no changed unit after the push";
+    return 0;
+  }
+  const SpatialUnit& a = *after.find(a_id);
+  if (d > config.pair_max_distance_m) {
+    *why = fmt::format("the nearest changed after unit {} is {:.3f} m away, more than pair_max_distance_m {}", a_id, d,
+                       config.pair_max_distance_m);
+    return 0;
+  }
+  if (nearestFootprintOf(a, before, r.moved_before_ids) != target_id) {
+    *why = fmt::format("after unit {}, the nearest to the target, lies nearer another changed unit's footprint", a_id);
+    return 0;
+  }
+  if (!similarSize(target, a, config.pair_size_ratio)) {
+    *why = fmt::format("the target ({} points, {:.1f} cm2) and after unit {} ({} points, {:.1f} cm2) differ in size: "
+                       "it split or merged",
+                       target.size(), 1e4 * target.footprint_area_m2, a_id, a.size(), 1e4 * a.footprint_area_m2);
+    return 0;
+  }
+  for (int other : r.moved_after_ids) {
+    if (other != a_id && nearestFootprintOf(*after.find(other), before, r.moved_before_ids) == target_id) {
+      *why = fmt::format("the target split: after units {} and {} are both nearest it", a_id, other);
+      return 0;
+    }
+  }
+  return a_id;
+}
+
 }  // namespace
 
 double UnitMatchingConfig::nearDistance(double z_m, double fx_px) const {
@@ -121,6 +204,10 @@ void UnitMatchingConfig::validate(Problems* p, const std::string& file, const st
            fmt::format("must be positive, got {}", max_match_distance));
   p->check(merged_min_fraction > 0 && merged_min_fraction <= 1, file, f("merged_min_fraction"),
            fmt::format("must be in (0, 1], got {}", merged_min_fraction));
+  p->check(pair_max_distance_m > 0 && pair_max_distance_m <= 0.5, file, f("pair_max_distance_m"),
+           fmt::format("must be in (0, 0.5] m, got {}", pair_max_distance_m));
+  p->check(pair_size_ratio >= 1 && pair_size_ratio <= 10, file, f("pair_size_ratio"),
+           fmt::format("must be in [1, 10], got {}", pair_size_ratio));
 }
 
 void UnitMatchingConfig::load(YamlFields& y) {
@@ -133,6 +220,9 @@ void UnitMatchingConfig::load(YamlFields& y) {
   y.read("stationary_min_fraction", &stationary_min_fraction);
   y.read("max_match_distance", &max_match_distance);
   y.read("merged_min_fraction", &merged_min_fraction);
+  y.read("pair_moved_units", &pair_moved_units);
+  y.read("pair_max_distance_m", &pair_max_distance_m);
+  y.read("pair_size_ratio", &pair_size_ratio);
 }
 
 std::string toString(MatchOutcome outcome) {
@@ -183,17 +273,39 @@ UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_s
     r.outcome = MatchOutcome::kTopologyChange;
     r.reason = fmt::format("the target did not move but other units changed (before {}, after {})",
                            r.moved_before_ids, r.moved_after_ids);
-  } else if (r.moved_before_ids.size() > 1) {
+  } else if (r.moved_before_ids.size() > 1 && !config.pair_moved_units) {
     r.outcome = MatchOutcome::kTopologyChange;
     r.reason = fmt::format("{} before units changed ({}): the target merged or others moved", r.moved_before_ids.size(),
                            r.moved_before_ids);
   } else if (r.moved_after_ids.empty()) {
     r.outcome = MatchOutcome::kTopologyChange;
     r.reason = "the target vanished: no changed unit after the push";
-  } else if (r.moved_after_ids.size() > 1) {
+  } else if (r.moved_after_ids.size() > 1 && !config.pair_moved_units) {
     r.outcome = MatchOutcome::kTopologyChange;
     r.reason = fmt::format("the target split or others moved: {} changed units after the push ({})",
                            r.moved_after_ids.size(), r.moved_after_ids);
+  } else if (r.moved_before_ids.size() > 1 || r.moved_after_ids.size() > 1) {
+    std::string why;
+    const int after_id = followTarget(before_scene, after_scene, r, target_id, config, &why);
+    const SpatialUnit* after = after_scene.find(after_id);
+    const auto [still_id, share] = after ? largestStillShare(before_scene, target_id, *after) : std::pair<int, double>{};
+    if (after_id == 0) {
+      r.outcome = MatchOutcome::kTopologyChange;
+      r.reason = fmt::format("{} before and {} after units changed ({}, {}) and the target is not followed: {}",
+                             r.moved_before_ids.size(), r.moved_after_ids.size(), r.moved_before_ids,
+                             r.moved_after_ids, why);
+    } else if (share >= config.merged_min_fraction) {
+      r.outcome = MatchOutcome::kTopologyChange;
+      r.reason = fmt::format("the target merged with unit {}: after unit {} holds {:.0f} % of its pixels", still_id,
+                             after_id, 100 * share);
+    } else {
+      r.outcome = MatchOutcome::kSingleMoved;
+      r.target_after_id = after_id;
+      r.reason = fmt::format("the target moved into after unit {} ({:.3f} m between centroids), followed among {} "
+                             "before and {} after changed units",
+                             after_id, (after->centroid_B - target.centroid_B).norm(), r.moved_before_ids.size(),
+                             r.moved_after_ids.size());
+    }
   } else {
     const SpatialUnit& after = *after_scene.find(r.moved_after_ids.front());
     const double d = (after.centroid_B - target.centroid_B).norm();

@@ -37,6 +37,17 @@ struct UnitMatchingConfig {
   /// The target merged with a still unit when the moved after unit holds this fraction of that
   /// unit's pixels: the still unit is part of it now, so its motion is not the target's alone.
   double merged_min_fraction = 0.5;
+  /// When the push changed other units too (a neighbour pushed along, split or merged), the
+  /// target is still followed, and its motion evaluated, when it plainly kept its identity:
+  /// the changed after unit nearest its centroid (within pair_max_distance_m) has the target
+  /// as its nearest changed before unit, is of a similar size (point count and footprint area
+  /// within a factor pair_size_ratio: not merged, not split), holds no still unit, and no
+  /// other changed after unit is nearest the target (no part broke off). False: any other
+  /// changed unit is a topology change (the paper's rule), which throws away the evidence of
+  /// every push that disturbed a neighbour, as most pushes in a dense pile do.
+  bool pair_moved_units = true;
+  double pair_max_distance_m = 0.08;
+  double pair_size_ratio = 1.3;
 
   /// Distance under which a point at camera depth z_m counts as unchanged, m.
   double nearDistance(double z_m, double fx_px) const;
@@ -47,7 +58,8 @@ struct UnitMatchingConfig {
 
 enum class MatchOutcome {
   kNoMotion,        ///< no unit changed
-  kSingleMoved,     ///< only the target changed, into exactly one after unit: evaluate the push
+  kSingleMoved,     ///< the target changed into exactly one after unit, alone or followed among changed
+                    ///< neighbours (pair_moved_units): evaluate the push
   kTopologyChange,  ///< several units changed, or the target split, merged (with a moved or a still unit) or vanished
 };
 

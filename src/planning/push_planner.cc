@@ -191,6 +191,41 @@ std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit&
   return {};
 }
 
+// Whether the gripper can stand at `start` (table-plane x, y) for a push of `target`: clear of
+// every other unit's footprint by gripper_clearance_m. The ids of the units too near go to
+// `blocking` (each once) when given.
+bool startIsClear(const SceneState& scene, int target_id, const Eigen::Vector2d& start, const PushPlannerConfig& config,
+                  std::vector<int>* blocking = nullptr) {
+  bool clear = true;
+  for (const SpatialUnit& u : scene.units) {
+    if (u.id == target_id || pointPolygonDistance(start, u.footprint_B) >= config.gripper_clearance_m) continue;
+    clear = false;
+    if (blocking == nullptr) break;
+    if (std::find(blocking->begin(), blocking->end(), u.id) == blocking->end()) blocking->push_back(u.id);
+  }
+  return clear;
+}
+
+// Height above the table of what the gripper meets first when it pushes from `boundary` along
+// d: the highest of the target's points within contact_band_m of the push line and less than
+// contact_depth_m past the boundary point. A unit of several items at several heights (a box
+// on another, an L beside a tall box) is met by the part at its near side, and a push at half
+// the unit's overall height passed over that part and moved nothing. The whole unit's height
+// when no point falls in the band (a sparse or hand-built unit).
+double contactHeight(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& boundary,
+                     const Eigen::Vector2d& d, const PushPlannerConfig& config) {
+  double highest = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < target.size(); ++i) {
+    const Eigen::Vector3d p = target.points_B.row(i).transpose();
+    const Eigen::Vector2d r = p.head<2>() - boundary;
+    const double along = d.dot(r);
+    if (along < -config.contact_band_m || along > config.contact_depth_m) continue;
+    if (std::abs(cross2(d, r)) > config.contact_band_m) continue;
+    highest = std::max(highest, scene.table.height(p));
+  }
+  return std::isfinite(highest) ? std::min(highest, target.height_m) : target.height_m;
+}
+
 std::string validIds(const SceneState& scene) {
   std::string ids;
   for (const SpatialUnit& u : scene.units) ids += (ids.empty() ? "" : ", ") + std::to_string(u.id);
@@ -247,6 +282,8 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("reach_margin_m", &reach_margin_m);
   y.read("inward_reach_out_m", &inward_reach_out_m);
   y.read("inward_push_length_m", &inward_push_length_m);
+  y.read("contact_band_m", &contact_band_m);
+  y.read("contact_depth_m", &contact_depth_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -278,6 +315,10 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be in [0, 0.2] m, got {}", inward_reach_out_m));
   p->check(inward_push_length_m > 0 && inward_push_length_m <= 0.2, file, f("inward_push_length_m"),
            fmt::format("must be in (0, 0.2] m, got {}", inward_push_length_m));
+  p->check(contact_band_m >= 0 && contact_band_m <= 0.1, file, f("contact_band_m"),
+           fmt::format("must be in [0, 0.1] m (0: the unit's whole height), got {}", contact_band_m));
+  p->check(contact_depth_m > 0 && contact_depth_m <= 0.2, file, f("contact_depth_m"),
+           fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
@@ -313,15 +354,7 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
       ++inside_target;
       continue;
     }
-    bool clear = true;
-    for (const SpatialUnit& u : scene.units) {
-      if (u.id == target_id) continue;
-      if (pointPolygonDistance(start, u.footprint_B) < config.gripper_clearance_m) {
-        clear = false;
-        if (std::find(blocking_ids.begin(), blocking_ids.end(), u.id) == blocking_ids.end()) blocking_ids.push_back(u.id);
-      }
-    }
-    if (!clear) {
+    if (!startIsClear(scene, target_id, start, config, &blocking_ids)) {
       ++near_other;
       continue;
     }
@@ -343,7 +376,8 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
     plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
-    const double above = std::max(config.push_height_fraction * target->height_m, config.min_push_height_m);
+    const double contact = config.contact_band_m > 0 ? contactHeight(scene, *target, boundary, d, config) : target->height_m;
+    const double above = std::max(config.push_height_fraction * contact, config.min_push_height_m);
     plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
     plan.forward_clearance_m = forward;
     plan.backward_clearance_m = backward;
@@ -394,6 +428,20 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   return result;
 }
 
+int clearPushStarts(const SceneState& scene, int target_id, const PushPlannerConfig& config) {
+  std::vector<Eigen::Vector2d> avoid;
+  const SpatialUnit& target = checkPlanInputs(scene, target_id, config, {}, &avoid);
+  const Eigen::Vector2d centroid = target.centroid_B.head<2>();
+  int clear = 0;
+  for (const Eigen::Vector2d& boundary : samplePerimeter(target.footprint_B, config.boundary_samples)) {
+    const Eigen::Vector2d to_centroid = centroid - boundary;
+    if (to_centroid.norm() < 1e-6) continue;
+    const Eigen::Vector2d start = boundary - config.start_offset_m * to_centroid.normalized();
+    if (!insideConvex(target.footprint_B, start, -1e-6) && startIsClear(scene, target_id, start, config)) ++clear;
+  }
+  return clear;
+}
+
 PushPlanResult planInwardPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
                               const std::vector<Eigen::Vector3d>& avoid_directions_B, const RobotInterface* robot) {
   std::vector<Eigen::Vector2d> avoid;
@@ -440,11 +488,9 @@ PushPlanResult planInwardPush(const SceneState& scene, int target_id, const Push
     const double approach = config.inward_reach_out_m + config.start_offset_m;
     const Eigen::Vector2d start = centroid - (rear + approach) * d;
     std::string blocked;
-    for (const SpatialUnit& u : scene.units) {
-      if (u.id != target_id && pointPolygonDistance(start, u.footprint_B) < config.gripper_clearance_m) {
-        blocked = fmt::format("the start is within gripper_clearance_m of unit {}", u.id);
-        break;
-      }
+    std::vector<int> blocking;
+    if (!startIsClear(scene, target_id, start, config, &blocking)) {
+      blocked = fmt::format("the start is within gripper_clearance_m of unit {}", blocking.front());
     }
     PushPlan plan;
     plan.target_unit = target_id;

@@ -57,6 +57,12 @@ struct PushPlannerConfig {
   double inward_reach_out_m = 0.04;
   /// ... and pushes the unit this far inward once it touches it, m.
   double inward_push_length_m = 0.06;
+  /// The push height is push_height_fraction of the height of what the gripper meets first:
+  /// the target's points within contact_band_m of the push line (half the fingers' width plus
+  /// a little) and up to contact_depth_m past the boundary point it pushes from. 0: the
+  /// unit's overall height, whatever lies on the line.
+  double contact_band_m = 0.015;
+  double contact_depth_m = 0.03;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
@@ -84,6 +90,11 @@ struct PushPlanResult {
 PushPlanResult planPush(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config,
                         const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
                         const RobotInterface* robot = nullptr);
+
+/// How many of planPush's candidate starts around unit `target_id` are clear of the other
+/// units (no robot asked). 0: the unit is boxed in, and no test push of it can be planned
+/// until a neighbour moves. Throws InputError on the inputs planPush refuses.
+int clearPushStarts(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config);
 
 /// Plans a push of unit `target_id`, cut by the workspace's edge, back inward: along the
 /// inward normal of the box sides it touches (or up to 40 degrees off it), starting

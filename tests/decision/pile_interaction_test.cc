@@ -152,6 +152,7 @@ TEST(PileInteraction, AdaptiveNeverGraspsBelowTheThresholdAndResetsAfterTenPushe
   robot.push_scale = 0.2;
   InteractionConfig c = config("adaptive");
   c.max_actions = 14;
+  c.grasp_at_push_cap = false;  // the paper's rule
   const Outcome r = runEpisode(c, robot, constantModel(false));
   EXPECT_EQ(r.kinds, std::string(14, 'P'));
   EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
@@ -165,6 +166,24 @@ TEST(PileInteraction, AdaptiveNeverGraspsBelowTheThresholdAndResetsAfterTenPushe
     EXPECT_EQ(a.target_after.pushes_on_target, i < 11 ? i + 1 : i - 10) << i;
     EXPECT_LT(a.target_after.ratio, 1.0) << i;
   }
+}
+
+TEST(PileInteraction, AdaptiveGraspsOnceAtThePushCapThenResets) {
+  ScriptedRobot robot(oneBox(0.85));
+  robot.push_scale = 0.2;
+  robot.grasp_succeeds = {false};
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 14;
+  const Outcome r = runEpisode(c, robot, constantModel(false));
+  // 11 pushes never reach the ratio; the 12th action grasps (empty here), then the unit is
+  // selected afresh and pushed again.
+  EXPECT_EQ(r.kinds, std::string(11, 'P') + "G" + "PP");
+  const ActionRecord& grasp = r.result.actions[11];
+  EXPECT_EQ(grasp.selection, "continue");
+  EXPECT_NE(grasp.reason.find("more than 10 pushes"), std::string::npos) << grasp.reason;
+  EXPECT_LT(grasp.target_after.ratio, 1.0);
+  EXPECT_EQ(r.result.actions[12].selection, "highest_utility");
+  EXPECT_EQ(r.result.actions[12].target_after.pushes_on_target, 1);
 }
 
 TEST(PileInteraction, TopologyChangeResetsTheTarget) {
@@ -272,6 +291,41 @@ TEST(PileInteraction, NoFeasiblePushFallsBackToAGrasp) {
   EXPECT_NE(r.result.actions[0].reason.find("no feasible push"), std::string::npos) << r.result.actions[0].reason;
   EXPECT_FALSE(r.result.actions[0].push_plan.has_value());
   EXPECT_EQ(r.result.items_counted, 1);
+}
+
+// A 3 cm box (the smallest unit) with 5 cm boxes 1.5 cm away on all four sides: no test
+// push of it has a clear start.
+SyntheticScene boxedInBox() {
+  const double off = 0.015 + 0.015 + 0.025;
+  return scene({boxOnTable(0.75, 0.0, 0.0, {0.03, 0.03, 0.04}, 1), boxOnTable(0.75 + off, 0.0, 0.0, {0.05, 0.05, 0.04}, 2),
+                boxOnTable(0.75 - off, 0.0, 0.0, {0.05, 0.05, 0.04}, 3), boxOnTable(0.75, off, 0.0, {0.05, 0.05, 0.04}, 4),
+                boxOnTable(0.75, -off, 0.0, {0.05, 0.05, 0.04}, 5)});
+}
+
+TEST(PileInteraction, ABoxedInUnitWaitsForItsNeighboursInsteadOfAnUntestedGrasp) {
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 8;
+  ScriptedRobot robot(boxedInBox());
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_FALSE(r.result.actions.empty());
+  const Eigen::Vector3d small(0.75, 0.0, 0.0);
+  // The neighbours are tested and grasped first; the small box is not grasped untested.
+  const ActionRecord& first = r.result.actions[0];
+  EXPECT_EQ(first.kind, ActionKind::kPush);
+  EXPECT_GT((first.target_centroid_B - small).head<2>().norm(), 0.03);
+  for (const ActionRecord& a : r.result.actions) {
+    EXPECT_EQ(a.reason.find("no feasible push"), std::string::npos) << "step " << a.step << ": " << a.reason;
+  }
+  EXPECT_GE(r.result.items_counted, 1);
+
+  // With the rule off, the smallest unit is grasped at once, untested.
+  c.defer_boxed_in_units = false;
+  ScriptedRobot at_once(boxedInBox());
+  const Outcome g = runEpisode(c, at_once, constantModel(true));
+  ASSERT_FALSE(g.result.actions.empty());
+  EXPECT_EQ(g.result.actions[0].kind, ActionKind::kGrasp);
+  EXPECT_LT((g.result.actions[0].target_centroid_B - small).head<2>().norm(), 0.01);
+  EXPECT_NE(g.result.actions[0].reason.find("no feasible push"), std::string::npos) << g.result.actions[0].reason;
 }
 
 TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {

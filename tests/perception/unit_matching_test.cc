@@ -161,20 +161,65 @@ TEST(UnitMatching, TargetPushedAgainstAStillUnitIsAMergeNotASingleMove) {
   EXPECT_EQ(s.outcome, MatchOutcome::kSingleMoved) << s.reason;
 }
 
-TEST(UnitMatching, AnotherUnitMovingIsATopologyChange) {
+TEST(UnitMatching, AnotherUnitMovingWithTheTargetPairsAndTheTargetIsFollowed) {
   SyntheticScene after = threeBoxes();
   after.boxes[0] = movedBox(after.boxes[0], 0.03, 0.0, 0.0);
   after.boxes[2] = movedBox(after.boxes[2], 0.0, 0.03, 0.0);
   const Pair p = render(threeBoxes(), after);
   const int target = unitIdNear(p.before, 0.70, -0.15);
   const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
-  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
   EXPECT_EQ(r.moved_before_ids.size(), 2u);
-  // The target stationary while another unit moved is a topology change too.
+  ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
+  EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.73, -0.15));
+  EXPECT_NE(r.reason.find("followed among 2 before and 2 after"), std::string::npos) << r.reason;
+  // The paper's rule: any other moved unit is a topology change.
+  UnitMatchingConfig paper;
+  paper.pair_moved_units = false;
+  const UnitMatchResult strict = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, paper);
+  EXPECT_EQ(strict.outcome, MatchOutcome::kTopologyChange);
+  // A neighbour pushed farther than pair_max_distance_m does not pair.
+  UnitMatchingConfig near;
+  near.pair_max_distance_m = 0.02;
+  const UnitMatchResult far = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, near);
+  EXPECT_EQ(far.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(far.reason.find("pair_max_distance_m"), std::string::npos) << far.reason;
+  // The target stationary while another unit moved is a topology change.
   const int still = unitIdNear(p.before, 0.72, 0.0);
   const UnitMatchResult s = matchUnits(p.before_frame, p.before, p.after_frame, p.after, still, UnitMatchingConfig{});
   EXPECT_EQ(s.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(s.reason.find("did not move"), std::string::npos) << s.reason;
+}
+
+TEST(UnitMatching, TheTargetIsFollowedThroughANeighboursSplitButNotThroughItsOwn) {
+  // The target moves 3 cm; a neighbour made of two boxes moves too and comes apart.
+  SyntheticScene before = threeBoxes();
+  before.boxes[2] = boxOnTable(0.85, 0.13, 0.0, {0.06, 0.04, 0.04}, 3);
+  before.boxes.push_back(boxOnTable(0.85, 0.17, 0.0, {0.06, 0.04, 0.04}, 4));
+  SyntheticScene after = before;
+  after.boxes[0] = movedBox(after.boxes[0], 0.03, 0.0, 0.0);
+  after.boxes[2] = movedBox(after.boxes[2], 0.01, -0.01, 0.0);
+  after.boxes[3] = movedBox(after.boxes[3], 0.0, 0.04, 0.0);
+  const Pair p = render(before, after);
+  ASSERT_EQ(p.before.units.size(), 3u);
+  ASSERT_EQ(p.after.units.size(), 4u);
+  const int target = unitIdNear(p.before, 0.70, -0.15);
+  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  EXPECT_EQ(r.moved_before_ids.size(), 2u);
+  EXPECT_EQ(r.moved_after_ids.size(), 3u);
+  ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
+  EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.73, -0.15));
+  EXPECT_NE(r.reason.find("followed among 2 before and 3 after"), std::string::npos) << r.reason;
+  // The two-box unit as the target: its nearest part is half its size, so it split.
+  const int pair = unitIdNear(p.before, 0.85, 0.15);
+  const UnitMatchResult split = matchUnits(p.before_frame, p.before, p.after_frame, p.after, pair, UnitMatchingConfig{});
+  EXPECT_EQ(split.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(split.reason.find("differ in size"), std::string::npos) << split.reason;
+  // A size ratio loose enough to take a half for the whole still sees the other half.
+  UnitMatchingConfig loose;
+  loose.pair_size_ratio = 2.5;
+  const UnitMatchResult halves = matchUnits(p.before_frame, p.before, p.after_frame, p.after, pair, loose);
+  EXPECT_EQ(halves.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(halves.reason.find("the target split"), std::string::npos) << halves.reason;
 }
 
 TEST(UnitMatching, VanishedTargetIsATopologyChange) {

@@ -162,6 +162,63 @@ TEST(PushPlanner, PushHeightIsFractionOfUnitHeightNeverBelowMin) {
   EXPECT_NEAR(flat.plan.start_B.z(), 0.75 + config.min_push_height_m, kTol);
 }
 
+// Fills a box unit with a 5 mm grid of points on its top face: height `low_m` where x is
+// above `split_x`, `high_m` elsewhere (a flat item beside a tall one, as one unit).
+void fillTwoHeights(perception::SpatialUnit* u, double split_x, double low_m, double high_m, double table_z = 0.75) {
+  const testing::FootprintBounds b = testing::footprintBounds(*u);
+  std::vector<Eigen::Vector3d> points;
+  for (double x = b.lo_x; x <= b.hi_x + 1e-9; x += 0.005) {
+    for (double y = b.lo_y; y <= b.hi_y + 1e-9; y += 0.005) points.emplace_back(x, y, table_z + (x > split_x ? low_m : high_m));
+  }
+  u->points_B.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) u->points_B.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  u->height_m = std::max(low_m, high_m);
+}
+
+TEST(PushPlanner, PushHeightIsThatOfWhatTheGripperMeetsFirst) {
+  // The push goes along -x (a neighbour 8 cm to +x), so the gripper meets the +x half first.
+  const PushPlannerConfig config;
+  perception::SceneState low_first = neighbourOnPlusX(0.08);
+  fillTwoHeights(&low_first.units[0], 0.7, 0.04, 0.10);
+  const PushPlanResult r = planPush(low_first, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  ASSERT_GT(r.plan.direction_B.dot(-Eigen::Vector3d::UnitX()), 0.9);
+  EXPECT_NEAR(r.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.04, kTol);
+  // Tall part first: half the tall part's height.
+  perception::SceneState high_first = neighbourOnPlusX(0.08);
+  fillTwoHeights(&high_first.units[0], 0.7, 0.10, 0.04);
+  const PushPlanResult h = planPush(high_first, 1, config);
+  ASSERT_EQ(h.status, PlanStatus::kOk) << h.reason;
+  EXPECT_NEAR(h.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.10, kTol);
+  // With the band off, the whole unit's height, over the flat part.
+  PushPlannerConfig whole = config;
+  whole.contact_band_m = 0.0;
+  const PushPlanResult w = planPush(low_first, 1, whole);
+  EXPECT_NEAR(w.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.10, kTol);
+}
+
+TEST(PushPlanner, AUnitWithNeighboursCloseAllAroundIsBoxedIn) {
+  const PushPlannerConfig config;
+  // A 4 cm box with 6 cm boxes 1.5 cm away on all four sides.
+  std::vector<perception::SpatialUnit> units{makeBox(1, 0.7, 0.0, 0.04, 0.04, 0.04)};
+  const double off = 0.02 + 0.015 + 0.03;
+  units.push_back(makeBox(2, 0.7 + off, 0.0, 0.06, 0.2, 0.04));
+  units.push_back(makeBox(3, 0.7 - off, 0.0, 0.06, 0.2, 0.04));
+  units.push_back(makeBox(4, 0.7, off, 0.2, 0.06, 0.04));
+  units.push_back(makeBox(5, 0.7, -off, 0.2, 0.06, 0.04));
+  const perception::SceneState boxed = makeScene(units);
+  EXPECT_EQ(clearPushStarts(boxed, 1, config), 0);
+  EXPECT_EQ(planPush(boxed, 1, config).status, PlanStatus::kNoFeasiblePlan);
+  // One side opened: some starts are clear, and planPush finds one of them.
+  units.pop_back();
+  const perception::SceneState open = makeScene(units);
+  EXPECT_GT(clearPushStarts(open, 1, config), 0);
+  EXPECT_LT(clearPushStarts(open, 1, config), config.boundary_samples);
+  EXPECT_EQ(planPush(open, 1, config).status, PlanStatus::kOk);
+  EXPECT_EQ(clearPushStarts(makeScene({makeBox(1, 0.7, 0.0, 0.04, 0.04, 0.04)}), 1, config), config.boundary_samples);
+  EXPECT_THROW(clearPushStarts(open, 9, config), InputError);
+}
+
 TEST(PushPlanner, PushHeightFollowsATiltedTable) {
   const PushPlannerConfig config;
   auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.08)});
