@@ -195,7 +195,7 @@ int PileInteraction::selectTarget() {
 }
 
 bool PileInteraction::atPushCapGrasp(const TargetState& t) const {
-  return config_.grasp_at_push_cap && strategy_.name() == "adaptive" && t.grasps_on_target == 0 &&
+  return config_.grasp_at_push_cap && strategy_.decidesOnEvidence() && t.grasps_on_target == 0 &&
          t.pushes_on_target > config_.max_pushes_per_target;
 }
 
@@ -210,11 +210,11 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   rec.step = history_.numActions();
   rec.kind = action;
   rec.selection = selection_;
-  rec.reason = action != ActionKind::kGrasp              ? "testing"
-               : atPushCapGrasp(history_.target) &&
-                       !strategy_.confidentOfSingulation(history_.target)
-                   ? fmt::format("more than {} pushes, none splitting it: grasping once", config_.max_pushes_per_target)
-                   : "confident";
+  rec.reason = action == ActionKind::kGrasp ? "confident" : "testing";
+  if (action == ActionKind::kGrasp && atPushCapGrasp(history_.target) &&
+      !strategy_.confidentOfSingulation(history_.target)) {
+    rec.reason = fmt::format("more than {} pushes, none splitting it: grasping once", config_.max_pushes_per_target);
+  }
   rec.target_unit_id = target_id;
   rec.target_points = target.size();
   rec.target_footprint_area_m2 = target.footprint_area_m2;

@@ -22,6 +22,9 @@ class Strategy {
   /// Whether the last target may be tested again at all (ContinueTestingLastTarget).
   /// False means SelectTarget always returns the smallest unit.
   virtual bool continuesTesting() const { return true; }
+  /// Whether the strategy grasps on accumulated evidence (the adaptive one), so that a target
+  /// that never reaches it may be grasped once at the push cap (grasp_at_push_cap).
+  virtual bool decidesOnEvidence() const { return false; }
 };
 
 /// Strategy 1: always grasp, always the smallest unit.
@@ -52,6 +55,7 @@ class AdaptiveStrategy final : public Strategy {
   AdaptiveStrategy(double ratio_threshold, int min_pushes);
   std::string name() const override { return "adaptive"; }
   bool confidentOfSingulation(const TargetState& target) const override;
+  bool decidesOnEvidence() const override { return true; }
   double ratioThreshold() const { return ratio_threshold_; }
   int minPushes() const { return min_pushes_; }
 

@@ -39,8 +39,8 @@ struct UnitMatchingConfig {
   double merged_min_fraction = 0.5;
   /// When the push changed other units too (a neighbour pushed along, split or merged), the
   /// target is still followed, and its motion evaluated, when it plainly kept its identity:
-  /// the changed after unit nearest its centroid (within pair_max_distance_m) has the target
-  /// as its nearest changed before unit, is of a similar size (point count and footprint area
+  /// the changed after unit nearest its centroid (within pair_max_distance_m) lies nearer the
+  /// target's footprint than any other changed before unit's, is of a similar size (point count and footprint area
   /// within a factor pair_size_ratio: not merged, not split), holds no still unit, and no
   /// other changed after unit is nearest the target (no part broke off). False: any other
   /// changed unit is a topology change (the paper's rule), which throws away the evidence of

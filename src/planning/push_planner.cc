@@ -191,6 +191,19 @@ std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit&
   return {};
 }
 
+// planPush's candidate from one boundary point: the direction d from it through the centroid,
+// and the gripper's start start_offset_m behind it. Returns the distance to the centroid, 0
+// for a point at the centroid (no direction; d and start are then unset).
+double candidateFrom(const Eigen::Vector2d& boundary, const Eigen::Vector2d& centroid, const PushPlannerConfig& config,
+                     Eigen::Vector2d* d, Eigen::Vector2d* start) {
+  const Eigen::Vector2d to_centroid = centroid - boundary;
+  const double reach = to_centroid.norm();
+  if (reach < 1e-6) return 0.0;
+  *d = to_centroid / reach;
+  *start = boundary - config.start_offset_m * *d;
+  return reach;
+}
+
 // Whether the gripper can stand at `start` (table-plane x, y) for a push of `target`: clear of
 // every other unit's footprint by gripper_clearance_m. The ids of the units too near go to
 // `blocking` (each once) when given.
@@ -342,14 +355,12 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   };
   std::vector<Candidate> clear_candidates;
   for (const Eigen::Vector2d& boundary : samples) {
-    const Eigen::Vector2d to_centroid = centroid - boundary;
-    const double reach = to_centroid.norm();
-    if (reach < 1e-6) continue;  // a sample at the centroid gives no direction
+    Eigen::Vector2d d, start;
+    const double reach = candidateFrom(boundary, centroid, config, &d, &start);
+    if (reach == 0.0) continue;  // a sample at the centroid gives no direction
     ++result.candidates_considered;
-    const Eigen::Vector2d d = to_centroid / reach;
 
     // The gripper starts behind the boundary point; it must be outside the target and clear of the others.
-    const Eigen::Vector2d start = boundary - config.start_offset_m * d;
     if (insideConvex(footprint, start, -1e-6)) {
       ++inside_target;
       continue;
@@ -434,9 +445,8 @@ int clearPushStarts(const SceneState& scene, int target_id, const PushPlannerCon
   const Eigen::Vector2d centroid = target.centroid_B.head<2>();
   int clear = 0;
   for (const Eigen::Vector2d& boundary : samplePerimeter(target.footprint_B, config.boundary_samples)) {
-    const Eigen::Vector2d to_centroid = centroid - boundary;
-    if (to_centroid.norm() < 1e-6) continue;
-    const Eigen::Vector2d start = boundary - config.start_offset_m * to_centroid.normalized();
+    Eigen::Vector2d d, start;
+    if (candidateFrom(boundary, centroid, config, &d, &start) == 0.0) continue;
     if (!insideConvex(target.footprint_B, start, -1e-6) && startIsClear(scene, target_id, start, config)) ++clear;
   }
   return clear;
