@@ -9,6 +9,7 @@ add_library(singulate_core
   frame/camera.cc
   frame/frame_io.cc
   frame/point_cloud.cc
+  robot/table_reach.cc
 )
 target_include_directories(singulate_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(singulate_core PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")

@@ -17,6 +17,7 @@ endfunction()
 
 singulate_test(test_common common/error_test.cc common/random_test.cc common/yaml_fields_test.cc LIBS singulate_core)
 singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS singulate_core)
+singulate_test(test_robot robot/table_reach_test.cc LIBS singulate_core)
 
 # Each component keeps its own list so parallel work does not collide.
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake OPTIONAL)

@@ -78,6 +78,7 @@ class GroundTruthRobot final : public RobotInterface {
   PlaceReport place() override;
   double clockSeconds() const override { return inner_.clockSeconds(); }
   double maxGripperOpening() const override { return inner_.maxGripperOpening(); }
+  TableReach tableReach() const override { return inner_.tableReach(); }
   std::string whyUnreachable(const PushPlan& plan) const override { return inner_.whyUnreachable(plan); }
   std::string whyUnreachable(const GraspPlan& plan) const override { return inner_.whyUnreachable(plan); }
 

@@ -12,6 +12,7 @@ constexpr const char* kArmBase = kPr2ArmBaseLink;
 constexpr const char* kTool = kPr2ToolLink;
 constexpr const char* kLeftFinger = "r_gripper_l_finger_joint";
 constexpr const char* kRightFinger = "r_gripper_r_finger_joint";
+constexpr const char* kReachCentreLink = "r_shoulder_pan_link";
 constexpr double kFingerEffortMax = 1000.0;  // URDF effort of the finger joints, N
 // The closed fingers' pushing face leads the tool frame by half the pad depth (URDF finger box z / 2).
 constexpr double kPadHalfDepth = 0.01;
@@ -391,6 +392,52 @@ std::string SimulatedPr2::whyUnreachable(const GraspPlan& plan) const {
   const Eigen::Vector3d above = plan.grasp_B + Eigen::Vector3d(0, 0, plan.pregrasp_height_m);
   return whyTopDownPosesUnreachable(*arm_, X_BT().inverse(), {{"pre-grasp pose", above}, {"grasp", plan.grasp_B}},
                                     plan.closing_yaw_rad, q_retract_);
+}
+
+TableReach SimulatedPr2::tableReach() const {
+  if (table_reach_) return *table_reach_;
+  constexpr double kProbeHeightM = 0.03;  // tool height above the table, a typical grasp's
+  constexpr double kResolutionM = 0.01;   // each edge is bisected to this
+  constexpr double kMinRadiusM = 0.2, kMaxRadiusM = 1.2;
+  const Eigen::Vector2d centre = scene_.world().robot()->linkPose(kReachCentreLink).translation().head<2>();
+  const double z = scene_.world().tableTop() + kProbeHeightM;
+  auto reachable = [&](double bearing, double radius) {
+    const Eigen::Vector2d p = centre + radius * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+    for (double yaw : {bearing, bearing + M_PI_2}) {
+      GraspPlan probe;
+      probe.grasp_B = Eigen::Vector3d(p.x(), p.y(), z);
+      probe.closing_yaw_rad = yaw;
+      if (!whyUnreachable(probe).empty()) return false;
+    }
+    return true;
+  };
+  // Bisects between a reachable radius `in` and an unreachable one `out`.
+  auto edge = [&](double bearing, double in, double out) {
+    while (std::abs(out - in) > kResolutionM) {
+      const double mid = 0.5 * (in + out);
+      (reachable(bearing, mid) ? in : out) = mid;
+    }
+    return in;
+  };
+  TableReach reach;
+  reach.centre_B = centre;
+  for (int deg = -60; deg <= 90; deg += 30) {
+    const double bearing = deg * M_PI / 180.0;
+    // A reachable radius to bisect from, searched outward from mid-range then inward.
+    double seed = -1.0;
+    for (double r : {0.6, 0.65, 0.55, 0.7, 0.5, 0.45, 0.75, 0.4}) {
+      if (reachable(bearing, r)) {
+        seed = r;
+        break;
+      }
+    }
+    if (seed < 0) continue;  // nothing reachable at this bearing
+    reach.bearing_rad.push_back(bearing);
+    reach.inner_m.push_back(reachable(bearing, kMinRadiusM) ? kMinRadiusM : edge(bearing, seed, kMinRadiusM));
+    reach.outer_m.push_back(reachable(bearing, kMaxRadiusM) ? kMaxRadiusM : edge(bearing, seed, kMaxRadiusM));
+  }
+  table_reach_ = reach;
+  return reach;
 }
 
 ActionReport SimulatedPr2::push(const PushPlan& plan) {

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ class SimulatedPr2 : public RobotInterface {
   /// push: above the start, the start, the end; grasp: the pre-grasp pose, the grasp.
   std::string whyUnreachable(const PushPlan& plan) const override;
   std::string whyUnreachable(const GraspPlan& plan) const override;
+  /// Where top-down grasps (pre-grasp pose and grasp, 3 cm above the table, closing radially
+  /// and tangentially) solve, about the shoulder pan joint at bearings 30 degrees apart from
+  /// -60 to 90: each edge bisected to 1 cm from a reachable mid-range radius. Solved once, on
+  /// the first call, with the same IK and seed as whyUnreachable.
+  TableReach tableReach() const override;
 
   /// The gap the gripper opens to for `plan`: the plan's opening, else the unit's width plus
   /// grasp_opening_margin_m, else fully; never wider than the gripper.
@@ -134,6 +140,7 @@ class SimulatedPr2 : public RobotInterface {
   int next_slot_ = 0;
   /// Tool height above the table where the gripper last closed on something.
   double held_tool_height_m_ = 0.02;
+  mutable std::optional<TableReach> table_reach_;  ///< see tableReach()
 };
 
 }  // namespace singulate::sim

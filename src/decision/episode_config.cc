@@ -233,7 +233,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
       {"inward_reach_out_m", pp.inward_reach_out_m},
       {"inward_push_length_m", pp.inward_push_length_m},
       {"contact_band_m", pp.contact_band_m},
-      {"contact_depth_m", pp.contact_depth_m}};
+      {"contact_depth_m", pp.contact_depth_m},
+      {"keep_in_reach", pp.keep_in_reach},
+      {"reach_keep_margin_m", pp.reach_keep_margin_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},

@@ -134,8 +134,21 @@ double workspaceClearance(const SceneState& scene, const Polygon& footprint, con
   return best;
 }
 
-double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon) {
+// The arm's reach as the clearances see it: the robot's table reach and the margin the
+// target's centroid keeps inside it; unbounded when `reach` is null.
+struct ReachLimit {
+  const TableReach* reach = nullptr;
+  double margin_m = 0.0;
+};
+
+// Free distance ahead of the target along d, up to `horizon`: to the nearest other unit, to the
+// workspace's edge, and to where its centroid would leave the arm's reach.
+double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon,
+                      const ReachLimit& limit = {}) {
   double best = std::min(horizon, workspaceClearance(scene, target.footprint_B, d));
+  if (limit.reach != nullptr) {
+    best = std::min(best, limit.reach->freeDistance(target.centroid_B.head<2>(), d, limit.margin_m, horizon));
+  }
   const Eigen::Vector2d c = target.centroid_B.head<2>();
   for (const SpatialUnit& u : scene.units) {
     if (u.id == target.id) continue;
@@ -297,6 +310,8 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("inward_push_length_m", &inward_push_length_m);
   y.read("contact_band_m", &contact_band_m);
   y.read("contact_depth_m", &contact_depth_m);
+  y.read("keep_in_reach", &keep_in_reach);
+  y.read("reach_keep_margin_m", &reach_keep_margin_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -332,6 +347,8 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be in [0, 0.1] m (0: the unit's whole height), got {}", contact_band_m));
   p->check(contact_depth_m > 0 && contact_depth_m <= 0.2, file, f("contact_depth_m"),
            fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
+  p->check(reach_keep_margin_m >= 0 && reach_keep_margin_m <= 0.2, file, f("reach_keep_margin_m"),
+           fmt::format("must be in [0, 0.2] m, got {}", reach_keep_margin_m));
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
@@ -344,6 +361,9 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   const Polygon& footprint = target->footprint_B;
   const Eigen::Vector2d centroid = target->centroid_B.head<2>();
   const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
+  const bool check_reach = robot != nullptr && config.check_reach;
+  const TableReach reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
+  const ReachLimit limit{reach.bounded() ? &reach : nullptr, config.reach_keep_margin_m};
 
   // Candidates: pushes from evenly spaced boundary points through the centroid.
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
@@ -373,8 +393,8 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
 
     // Score: room ahead, little room behind (the target moves away from its neighbours),
     // minus a penalty for repeating an earlier direction.
-    const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m);
-    const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m);
+    const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m, limit);
+    const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m, limit);
     double score = forward - config.backward_weight * backward;
     for (const Eigen::Vector2d& a : avoid) {
       if (d.dot(a) >= cos_repeat - 1e-12) {
@@ -398,7 +418,6 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   // Best score first; stable, so ties go to the earlier sample and the plan is deterministic.
   std::stable_sort(clear_candidates.begin(), clear_candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-  const bool check_reach = robot != nullptr && config.check_reach;
   std::string first_unreachable;
   bool found = false;
   for (const Candidate& candidate : clear_candidates) {

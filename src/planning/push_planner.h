@@ -5,7 +5,8 @@
 // boundary, each pushing from that point through the centroid; a direction scores
 // well when the footprint has a large forward clearance (free distance to other
 // units, or to the edge of the workspace the camera sees, ahead) and a small
-// backward clearance. The gripper's start position,
+// backward clearance. Given a robot that knows its table reach, the reach's edge counts
+// as such an edge too (keep_in_reach). The gripper's start position,
 // behind the boundary point, must be collision-free. The length is the distance
 // from the boundary point to the centroid, capped. The plan does not model
 // rotations or surface properties, as in the paper.
@@ -63,6 +64,13 @@ struct PushPlannerConfig {
   /// unit's overall height, whatever lies on the line.
   double contact_band_m = 0.015;
   double contact_depth_m = 0.03;
+  /// With the reach checks on, the robot's table reach (RobotInterface::tableReach) bounds the
+  /// clearances as the workspace's edge does: the room ahead of a push ends where the target's
+  /// centroid would come within reach_keep_margin_m of the reach's edge, and a target near the
+  /// edge is pushed away from it (the backward clearance is small there). Off: only the push's
+  /// own end is checked, and pushes may carry items outward a little at a time.
+  bool keep_in_reach = true;
+  double reach_keep_margin_m = 0.03;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "frame/frame.h"
+#include "robot/table_reach.h"
 
 namespace singulate {
 
@@ -84,6 +85,9 @@ class RobotInterface {
   virtual std::string whyUnreachable(const GraspPlan& plan) const = 0;
   /// Widest fingertip gap, metres.
   virtual double maxGripperOpening() const = 0;
+  /// Where on the table the arm can grasp top-down, for the push planner to keep items there
+  /// (kinematics only, like whyUnreachable). Unbounded unless the robot knows its reach.
+  virtual TableReach tableReach() const { return {}; }
 };
 
 }  // namespace singulate

@@ -262,7 +262,9 @@ class ReachUpToX : public RobotInterface {
     ++grasp_queries;
     return plan.grasp_B.x() > max_x_ ? "grasp beyond x = " + std::to_string(max_x_) : std::string();
   }
+  TableReach tableReach() const override { return table_reach; }
   mutable int push_queries = 0, grasp_queries = 0;
+  TableReach table_reach;  ///< unbounded unless a test sets it
 
  private:
   double max_x_;
@@ -321,6 +323,42 @@ TEST(PushPlanner, TheGraspAfterAPushIsCheckedWithAMarginForDrift) {
   const PushPlanResult r = planPush(scene, 1, with_margin, {}, &robot);
   EXPECT_EQ(r.status, PlanStatus::kNoFeasiblePlan);
   EXPECT_NE(r.reason.find("a grasp after it: grasp beyond x = 0.74"), std::string::npos) << r.reason;
+}
+
+TEST(PushPlanner, PushesKeepTheTargetInsideTheRobotsTableReach) {
+  // The target at 0.72 m from the shoulder, 8 cm inside a reach band's outer edge, with its
+  // neighbour on the shoulder's side: the paper's clearance alone pushes it outward, towards
+  // the edge; the reach bounds the room ahead, and the push goes sideways instead.
+  const auto scene = makeScene({makeBox(1, 0.72, 0.0, 0.06, 0.06, 0.05),
+                                makeBox(2, 0.72 - 0.03 - 0.06 - 0.03, 0.0, 0.06, 0.4, 0.05)});
+  ReachUpToX robot(10.0);
+  robot.table_reach.bearing_rad = {-1.0, 1.0};
+  robot.table_reach.inner_m = {0.3, 0.3};
+  robot.table_reach.outer_m = {0.8, 0.8};
+  PushPlannerConfig off;
+  off.keep_in_reach = false;
+  const PushPlanResult outward = planPush(scene, 1, off, {}, &robot);
+  ASSERT_EQ(outward.status, PlanStatus::kOk) << outward.reason;
+  EXPECT_GT(outward.plan.direction_B.x(), 0.9);
+
+  const PushPlannerConfig on;
+  const PushPlanResult r = planPush(scene, 1, on, {}, &robot);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_LT(r.plan.direction_B.x(), 0.5) << "not towards the reach's edge";
+  EXPECT_LT(r.plan.forward_clearance_m, on.clearance_horizon_m);
+  // Its room ahead ends where the centroid would come within the margin of the edge.
+  const Eigen::Vector2d d = r.plan.direction_B.head<2>();
+  const double free = robot.table_reach.freeDistance(Eigen::Vector2d(0.72, 0.0), d, on.reach_keep_margin_m, 1.0);
+  EXPECT_LE(r.plan.forward_clearance_m, free + 1e-9);
+
+  // A target already at the edge is pushed back in, away from it.
+  const auto at_edge = makeScene({makeBox(1, 0.79, 0.0, 0.06, 0.06, 0.05), makeBox(3, 0.79, 0.25, 0.06, 0.06, 0.05)});
+  const PushPlanResult back = planPush(at_edge, 1, on, {}, &robot);
+  ASSERT_EQ(back.status, PlanStatus::kOk) << back.reason;
+  const Eigen::Vector2d c(0.79, 0.0);
+  const Eigen::Vector2d c_after = c + back.plan.length_m * back.plan.direction_B.head<2>();
+  EXPECT_LT(back.plan.direction_B.x(), -0.2);
+  EXPECT_LT(c_after.norm(), c.norm()) << "nearer the shoulder, at the origin";
 }
 
 TEST(PushPlanner, ReachCheckOffIgnoresTheRobot) {

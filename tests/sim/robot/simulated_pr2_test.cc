@@ -81,6 +81,45 @@ TEST(SimulatedPr2, ReachCheckAgreesWithWhatTheArmCanDo) {
   EXPECT_GE(unreachable, 2);
 }
 
+TEST(SimulatedPr2, TableReachIsWhereTopDownGraspsSolve) {
+  // Inside the band, 2 cm from each edge, grasps at any closing yaw solve; 3 cm beyond the
+  // outer edge they do not. The pile sits well inside it.
+  auto scene = Scene::build(singleItem("box_checker"), 1, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  const TableReach reach = robot.tableReach();
+  ASSERT_TRUE(reach.bounded());
+  ASSERT_EQ(reach.bearing_rad.size(), reach.inner_m.size());
+  ASSERT_EQ(reach.bearing_rad.size(), reach.outer_m.size());
+  const double z = scene->world().tableTop() + 0.03;
+  int inside_ok = 0, inside = 0, beyond_ok = 0, beyond = 0;
+  for (std::size_t i = 0; i < reach.bearing_rad.size(); ++i) {
+    const double b = reach.bearing_rad[i];
+    EXPECT_LT(reach.inner_m[i], reach.outer_m[i]);
+    const Eigen::Vector2d u(std::cos(b), std::sin(b));
+    for (double yaw : {0.0, 0.7, 1.9}) {
+      auto solves = [&](double radius) {
+        GraspPlan probe;
+        const Eigen::Vector2d p = reach.centre_B + radius * u;
+        probe.grasp_B = Eigen::Vector3d(p.x(), p.y(), z);
+        probe.closing_yaw_rad = yaw;
+        return robot.whyUnreachable(probe).empty();
+      };
+      for (double r : {reach.inner_m[i] + 0.02, 0.5 * (reach.inner_m[i] + reach.outer_m[i]), reach.outer_m[i] - 0.02}) {
+        ++inside;
+        inside_ok += solves(r);
+      }
+      ++beyond;
+      beyond_ok += solves(reach.outer_m[i] + 0.03);
+    }
+  }
+  EXPECT_GE(inside_ok, 0.95 * inside);
+  EXPECT_LE(beyond_ok, 0.05 * beyond);
+  // The shoulder is right of the base's origin, and the default pile's centre (0.6, -0.1) is reachable.
+  EXPECT_LT(reach.centre_B.y(), 0.0);
+  EXPECT_EQ(reach.excess(Eigen::Vector2d(0.6, -0.1), 0.05), 0.0);
+  EXPECT_GT(reach.excess(Eigen::Vector2d(1.1, -0.1), 0.0), 0.1);
+}
+
 // A top-down grasp at the item's true centre (tests may use ground truth to plan).
 GraspPlan truthGrasp(const Scene& scene, int id) {
   const ItemState s = scene.world().item(id);
