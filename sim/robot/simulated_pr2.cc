@@ -592,7 +592,16 @@ PlaceReport SimulatedPr2::place() {
     }
     why = moveAbove(p, yaw, config_.lift_height_m - 0.02);
     if (!why.empty()) break;  // on the way there: the slot stays free
-    ++next_slot_;             // reached above it: used, whatever the descent does
+    if (fingertipGap() <= config_.empty_gap_m) {
+      // The item slipped out on the way (back onto the table): nothing to place, and the
+      // slot stays free for the next one. Used up, such slots left later items no place.
+      retract();
+      PlaceReport r;
+      r.delivered = false;
+      r.duration_s = clock_s_ - start;
+      return r;
+    }
+    ++next_slot_;  // reached above it with something in hand: used, whatever the descent does
     why = moveLinear(X, config_.cartesian_speed);
     break;
   }

@@ -69,6 +69,7 @@ void InteractionConfig::load(YamlFields& y) {
   y.read("max_freeing_pushes", &max_freeing_pushes);
   y.read("edge_unit_min_inside_m", &edge_unit_min_inside_m);
   y.read("defer_boxed_in_units", &defer_boxed_in_units);
+  y.read("min_room_ahead_m", &min_room_ahead_m);
   y.read("max_actions", &max_actions);
   y.read("perception_time_per_observation_s", &perception_time_per_observation_s);
   y.read("likelihood_model", &likelihood_model);
@@ -94,6 +95,8 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
            fmt::format("must be at least 1, got {}", max_failed_actions_at_spot));
   p->check(max_freeing_pushes >= 0 && max_freeing_pushes <= 10, file, "max_freeing_pushes",
            fmt::format("must be in [0, 10], got {}", max_freeing_pushes));
+  p->check(min_room_ahead_m >= 0 && min_room_ahead_m <= 0.1, file, "min_room_ahead_m",
+           fmt::format("must be in [0, 0.1] m (0: off), got {}", min_room_ahead_m));
   p->check(edge_unit_min_inside_m <= 0.5, file, "edge_unit_min_inside_m",
            fmt::format("must be at most 0.5 m (negative: never), got {}", edge_unit_min_inside_m));
   p->check(max_give_ups_at_spot >= 1, file, "max_give_ups_at_spot",
@@ -217,6 +220,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["max_freeing_pushes"] = c.max_freeing_pushes;
   j["edge_unit_min_inside_m"] = c.edge_unit_min_inside_m;
   j["defer_boxed_in_units"] = c.defer_boxed_in_units;
+  j["min_room_ahead_m"] = c.min_room_ahead_m;
   j["max_actions"] = c.max_actions;
   j["perception_time_per_observation_s"] = c.perception_time_per_observation_s;
   j["likelihood_model"] = c.likelihood_model;

@@ -93,6 +93,11 @@ struct InteractionConfig {
   /// neighbours' removal usually frees it; grasped untested instead, such a unit came up
   /// empty most of the time. False: a unit with no test push is grasped at once.
   bool defer_boxed_in_units = true;
+  /// Testing strategies, with defer_boxed_in_units: a unit whose clear test pushes all have
+  /// less than this room ahead (planning::PushRoom::most_room_ahead_m) is cramped: each push
+  /// would shove a neighbour along, and most such pushes merge or split units, which resets
+  /// the evidence. It is deferred as a boxed-in unit is, but before the boxed-in ones. 0: off.
+  double min_room_ahead_m = 0.01;
   /// Actions (pushes + grasps, executed or not) after which the episode ends as incomplete.
   int max_actions = 400;
   /// Perception time charged per observation for the Table II time column, seconds.

@@ -75,7 +75,7 @@ bool PileInteraction::getCurrentState() {
   perception::SegmentationResult segmentation;
   if (!observe(&frame_, &segmentation)) return false;
   scene_ = std::move(segmentation.scene);
-  boxed_in_.clear();
+  crowding_.clear();
   return true;
 }
 
@@ -122,15 +122,22 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
   return true;
 }
 
-bool PileInteraction::isBoxedIn(const perception::SpatialUnit& u) const {
-  if (!config_.defer_boxed_in_units || !strategy_.continuesTesting() || u.cut_by_workspace) return false;
+PileInteraction::Crowding PileInteraction::crowding(const perception::SpatialUnit& u) const {
+  if (!config_.defer_boxed_in_units || !strategy_.continuesTesting() || u.cut_by_workspace) return Crowding::kRoomy;
   const std::size_t i = static_cast<std::size_t>(u.id);
-  if (boxed_in_.size() <= i) boxed_in_.resize(i + 1, -1);
-  if (boxed_in_[i] < 0) {
-    boxed_in_[i] = planning::clearPushStarts(scene_, u.id, config_.push) == 0 &&
-                   !planning::planGrasp(scene_, u.id, config_.grasp, robot_.maxGripperOpening()).why_not_clear.empty();
+  if (crowding_.size() <= i) crowding_.resize(i + 1);
+  if (!crowding_[i]) {
+    const planning::PushRoom room = planning::pushRoom(scene_, u.id, config_.push);
+    if (room.clear_starts == 0 &&
+        !planning::planGrasp(scene_, u.id, config_.grasp, robot_.maxGripperOpening()).why_not_clear.empty()) {
+      crowding_[i] = Crowding::kBoxedIn;
+    } else if (room.clear_starts > 0 && room.most_room_ahead_m < config_.min_room_ahead_m) {
+      crowding_[i] = Crowding::kCramped;
+    } else {
+      crowding_[i] = Crowding::kRoomy;
+    }
   }
-  return boxed_in_[i] == 1;
+  return *crowding_[i];
 }
 
 bool PileInteraction::continueTestingLastTarget() const {
@@ -143,18 +150,20 @@ bool PileInteraction::continueTestingLastTarget() const {
       drop_target_ || target == units.end()) {
     return false;
   }
-  // A target boxed in by its neighbours waits for them, unless it is to be grasped now.
-  return strategy_.confidentOfSingulation(t) || !isBoxedIn(**target) || highestUtilityTarget() == t.unit_id;
+  // A target boxed in or cramped by its neighbours waits for them, unless it is to be grasped now.
+  return strategy_.confidentOfSingulation(t) || crowding(**target) == Crowding::kRoomy ||
+         highestUtilityTarget() == t.unit_id;
 }
 
 int PileInteraction::highestUtilityTarget() const {
-  // The smallest unit by footprint area is the likeliest single item. Boxed-in units (no
-  // clear push start) wait for their neighbours; units cut by the workspace's edge (pushed
+  // The smallest unit by footprint area is the likeliest single item. Cramped units (no
+  // push with room ahead) and, after them, boxed-in ones (no clear push start) wait for
+  // their neighbours; units cut by the workspace's edge (pushed
   // back in first) come after the fully seen ones; and units at spots given up on after all
   // others, the least given up on first, so each gets its turn.
   const auto key = [&](const perception::SpatialUnit& u) {
     const FailedSpot* spot = failedSpotOf(u);
-    return std::make_tuple(spot ? spot->times_given_up : 0, isBoxedIn(u), u.cut_by_workspace, u.footprint_area_m2,
+    return std::make_tuple(spot ? spot->times_given_up : 0, crowding(u), u.cut_by_workspace, u.footprint_area_m2,
                            u.size(), u.id);
   };
   const perception::SpatialUnit* best = nullptr;
@@ -180,6 +189,8 @@ int PileInteraction::selectTarget() {
       history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
     } else if (const perception::SpatialUnit* t = scene_.find(history_.target.unit_id); t && isBoxedIn(*t)) {
       history_.reset_reason = "boxed in (no clear push start): another unit first";
+    } else if (t && crowding(*t) == Crowding::kCramped) {
+      history_.reset_reason = "cramped (every push would shove a neighbour): another unit first";
     } else {
       history_.reset_reason = "the target is not in the scene";
     }
@@ -431,7 +442,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   // The new scene state replaces the old one.
   frame_ = std::move(frame_after);
   scene_ = std::move(scene_after);
-  boxed_in_.clear();
+  crowding_.clear();
   history_.records.push_back(std::move(rec));
   if (observer_) observer_->onAction(history_.records.back());
 }

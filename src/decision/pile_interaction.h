@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 #include <utility>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,12 +84,12 @@ class PileInteraction {
   /// The id of the unit to act on; a new target resets the target state.
   int selectTarget();
   /// The last target is still there, was not reset or removed, the strategy keeps
-  /// targets, it has had at most max_pushes_per_target pushes, and it is not boxed in
-  /// while another unit comes before it (unless it is to be grasped now).
+  /// targets, it has had at most max_pushes_per_target pushes, and it is not boxed in or
+  /// cramped while another unit comes before it (unless it is to be grasped now).
   bool continueTestingLastTarget() const;
   /// The unit with the smallest footprint area (ties: fewer points, then lower id), among
-  /// those away from spots where actions kept failing (all units if none is), not boxed in
-  /// (InteractionConfig::defer_boxed_in_units), then not cut by the workspace's edge.
+  /// those away from spots where actions kept failing (all units if none is), roomy before
+  /// cramped before boxed in (crowding()), then not cut by the workspace's edge.
   int highestUtilityTarget() const;
   /// ConfidentOfSingulation ? kGrasp (CompleteAction) : kPush (TestAction).
   ActionKind selectAction() const;
@@ -141,14 +142,17 @@ class PileInteraction {
   void matchAfterUntestedAction(const perception::SpatialUnit& target, const Frame& frame_after,
                                 const perception::SceneState& scene_after, const std::string& what,
                                 ActionRecord* rec) const;
-  /// No clear start for a test push and no clear grasp, for a testing strategy with
-  /// defer_boxed_in_units on. Computed once per unit of a scene (boxed_in_, by unit id:
-  /// -1 not yet, 0 no, 1 yes).
-  bool isBoxedIn(const perception::SpatialUnit& u) const;
+  /// How crowded a unit is for a testing strategy with defer_boxed_in_units on: kBoxedIn (no
+  /// clear start for a test push and no clear grasp), kCramped (clear pushes, each with less
+  /// than min_room_ahead_m room ahead) or kRoomy. Computed once per unit of a scene
+  /// (crowding_, by unit id).
+  enum class Crowding { kRoomy = 0, kCramped = 1, kBoxedIn = 2 };
+  Crowding crowding(const perception::SpatialUnit& u) const;
+  bool isBoxedIn(const perception::SpatialUnit& u) const { return crowding(u) == Crowding::kBoxedIn; }
   /// The adaptive target has passed max_pushes_per_target pushes without a grasp and
   /// grasp_at_push_cap is on: it is grasped once, then reset as usual.
   bool atPushCapGrasp(const TargetState& t) const;
-  mutable std::vector<int> boxed_in_;
+  mutable std::vector<std::optional<Crowding>> crowding_;
   /// Every remaining unit sits at a spot given up on max_give_ups_at_spot times.
   bool onlyAbandonedUnitsRemain() const;
   /// The units of the current scene the loop acts on: all but those cut by the workspace's

@@ -458,17 +458,24 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   return result;
 }
 
-int clearPushStarts(const SceneState& scene, int target_id, const PushPlannerConfig& config) {
+PushRoom pushRoom(const SceneState& scene, int target_id, const PushPlannerConfig& config) {
   std::vector<Eigen::Vector2d> avoid;
   const SpatialUnit& target = checkPlanInputs(scene, target_id, config, {}, &avoid);
   const Eigen::Vector2d centroid = target.centroid_B.head<2>();
-  int clear = 0;
+  PushRoom room;
   for (const Eigen::Vector2d& boundary : samplePerimeter(target.footprint_B, config.boundary_samples)) {
     Eigen::Vector2d d, start;
     if (candidateFrom(boundary, centroid, config, &d, &start) == 0.0) continue;
-    if (!insideConvex(target.footprint_B, start, -1e-6) && startIsClear(scene, target_id, start, config)) ++clear;
+    if (insideConvex(target.footprint_B, start, -1e-6) || !startIsClear(scene, target_id, start, config)) continue;
+    ++room.clear_starts;
+    room.most_room_ahead_m =
+        std::max(room.most_room_ahead_m, clearanceAlong(scene, target, d, config.clearance_horizon_m));
   }
-  return clear;
+  return room;
+}
+
+int clearPushStarts(const SceneState& scene, int target_id, const PushPlannerConfig& config) {
+  return pushRoom(scene, target_id, config).clear_starts;
 }
 
 PushPlanResult planInwardPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,

@@ -99,6 +99,17 @@ PushPlanResult planPush(const perception::SceneState& scene, int target_id, cons
                         const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
                         const RobotInterface* robot = nullptr);
 
+/// What room planPush's candidates around a unit have, asking no robot.
+struct PushRoom {
+  int clear_starts = 0;            ///< candidate starts clear of the other units
+  /// The largest forward clearance (to the other units and the workspace's edge, up to
+  /// clearance_horizon_m) over those candidates; 0 when none is clear. Near 0, every push
+  /// of the unit shoves a neighbour along, and most such pushes merge or split units.
+  double most_room_ahead_m = 0.0;
+};
+/// Throws InputError on the inputs planPush refuses.
+PushRoom pushRoom(const perception::SceneState& scene, int target_id, const PushPlannerConfig& config);
+
 /// How many of planPush's candidate starts around unit `target_id` are clear of the other
 /// units (no robot asked). 0: the unit is boxed in, and no test push of it can be planned
 /// until a neighbour moves. Throws InputError on the inputs planPush refuses.

@@ -328,6 +328,34 @@ TEST(PileInteraction, ABoxedInUnitWaitsForItsNeighboursInsteadOfAnUntestedGrasp)
   EXPECT_NE(g.result.actions[0].reason.find("no feasible push"), std::string::npos) << g.result.actions[0].reason;
 }
 
+// A 3 cm box (the smallest unit) with 5 cm boxes 8 mm away on its +x and +y sides (far enough
+// apart to be segmented apart): its clear test pushes all head into a neighbour.
+SyntheticScene boxInACorner() {
+  return scene({boxOnTable(0.75, 0.0, 0.0, {0.03, 0.03, 0.04}, 1),
+                boxOnTable(0.75 + 0.015 + 0.008 + 0.025, 0.0, 0.0, {0.05, 0.05, 0.04}, 2),
+                boxOnTable(0.74, 0.015 + 0.008 + 0.025, 0.0, {0.05, 0.05, 0.04}, 3)});
+}
+
+TEST(PileInteraction, ACrampedUnitWaitsForANeighbourWithRoomToBePushed) {
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 1;
+  c.min_room_ahead_m = 0.015;  // above the 8 mm gaps (and what the seen footprints make of them)
+  const Eigen::Vector3d small(0.75, 0.0, 0.0);
+  ScriptedRobot robot(boxInACorner());
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  ASSERT_EQ(r.kinds, "P");
+  EXPECT_GT((r.result.actions[0].target_centroid_B - small).head<2>().norm(), 0.03) << "a neighbour first";
+  EXPECT_GT(r.result.actions[0].push_plan->forward_clearance_m, c.min_room_ahead_m);
+
+  // With the rule off, the smallest unit is tested first, into its neighbour.
+  c.min_room_ahead_m = 0.0;
+  ScriptedRobot at_once(boxInACorner());
+  const Outcome g = runEpisode(c, at_once, constantModel(true));
+  ASSERT_EQ(g.kinds, "P");
+  EXPECT_LT((g.result.actions[0].target_centroid_B - small).head<2>().norm(), 0.01);
+  EXPECT_LT(g.result.actions[0].push_plan->forward_clearance_m, 0.015);
+}
+
 TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
   // A 6 x 5 cm box at x = 0.75 with a long neighbour 6 cm behind it: the best push is along
   // +x, towards the reach limit at x = 0.77. Unchecked, two such pushes (2 cm each) leave the

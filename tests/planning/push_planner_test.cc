@@ -219,6 +219,25 @@ TEST(PushPlanner, AUnitWithNeighboursCloseAllAroundIsBoxedIn) {
   EXPECT_THROW(clearPushStarts(open, 9, config), InputError);
 }
 
+TEST(PushPlanner, AUnitInACornerOfItsNeighboursHasClearPushesButNoRoomAhead) {
+  const PushPlannerConfig config;
+  // A 3 cm box with 5 cm boxes 3 mm away on its +x and +y sides: pushes from the free sides
+  // are clear, and every one of them heads into a neighbour.
+  const perception::SceneState corner = makeScene({makeBox(1, 0.75, 0.0, 0.03, 0.03, 0.04),
+                                                   makeBox(2, 0.75 + 0.015 + 0.003 + 0.025, 0.0, 0.05, 0.05, 0.04),
+                                                   makeBox(3, 0.74, 0.015 + 0.003 + 0.025, 0.05, 0.05, 0.04)});
+  const PushRoom room = pushRoom(corner, 1, config);
+  EXPECT_GT(room.clear_starts, 0);
+  EXPECT_EQ(room.clear_starts, clearPushStarts(corner, 1, config));
+  EXPECT_LT(room.most_room_ahead_m, 0.005);
+  // The neighbour on +x can be pushed along +y, past the other one, with the whole horizon free.
+  EXPECT_NEAR(pushRoom(corner, 2, config).most_room_ahead_m, config.clearance_horizon_m, 1e-9);
+  // Alone, the box has the horizon ahead every way.
+  const PushRoom alone = pushRoom(makeScene({makeBox(1, 0.75, 0.0, 0.03, 0.03, 0.04)}), 1, config);
+  EXPECT_EQ(alone.clear_starts, config.boundary_samples);
+  EXPECT_NEAR(alone.most_room_ahead_m, config.clearance_horizon_m, 1e-9);
+}
+
 TEST(PushPlanner, PushHeightFollowsATiltedTable) {
   const PushPlannerConfig config;
   auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.05, 0.08)});

@@ -224,6 +224,24 @@ TEST(SimulatedPr2, PlaceCarriesTheHeldItemToTheArrangementArea) {
   EXPECT_TRUE(lostItems(scene->world(), scene->spec()).empty());
 }
 
+TEST(SimulatedPr2, APlaceWithNothingInHandKeepsTheSlotForTheNextItem) {
+  // An item that slips out on the way leaves the hand empty above the slot: the slot stays
+  // free, and the next item held goes into it.
+  auto scene = Scene::build(singleItem("box_checker"), 2, ItemLibrary::shipped());
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  const PlaceReport empty = robot.place();
+  EXPECT_EQ(empty.status, ActionStatus::kDone) << empty.reason;
+  EXPECT_FALSE(empty.delivered);
+  EXPECT_EQ(robot.nextSlot(), 0);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  const PlaceReport placed = robot.place();
+  EXPECT_TRUE(placed.delivered);
+  EXPECT_EQ(robot.nextSlot(), 1);
+  scene->world().step(240);
+  const Eigen::Vector2d at = scene->world().item(1).X_BM.translation().head<2>();
+  EXPECT_LT((at - robot.arrangementSlots()[0]).norm(), 0.03);
+}
+
 // Kinematic free moves change wall time, not the robot's work: a grasp and a place put the
 // item in the same slot in about the same robot time, and the arm ends where the fully
 // simulated run leaves it. (Not exactly: a simulated arm lags its command by a few mm, a
