@@ -4,6 +4,7 @@
 add_library(singulate_core
   common/error.cc
   common/paths.cc
+  common/polygon.cc
   common/random.cc
   common/yaml_fields.cc
   frame/camera.cc

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/polygon.h"
 #include "common/yaml_fields.h"
 #include "perception/color.h"
 
@@ -107,22 +108,6 @@ std::pair<int, double> nearestOf(const SpatialUnit& unit, const SceneState& scen
   return best;
 }
 
-// Distance from p to the convex polygon `poly` on the table, 0 inside.
-double distanceToFootprint(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
-  if (poly.empty()) return std::numeric_limits<double>::infinity();
-  bool inside = poly.size() >= 3;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - a;
-    const double len2 = e.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * e - p).norm());
-    if (e.x() * (p - a).y() - e.y() * (p - a).x() < 0) inside = false;  // footprints are CCW
-  }
-  return inside ? 0.0 : best;
-}
-
 // The before unit of `ids` whose footprint lies nearest `unit`'s centroid (ties, as when the
 // centroid lies inside several: the nearest centroid); 0 when there is none. A footprint,
 // unlike a centroid, stays near a pushed small item when a large unit lies beside it.
@@ -132,7 +117,7 @@ int nearestFootprintOf(const SpatialUnit& unit, const SceneState& scene, const s
   const Eigen::Vector2d c = unit.centroid_B.head<2>();
   for (int id : ids) {
     const SpatialUnit& u = *scene.find(id);
-    const std::pair<double, double> key{distanceToFootprint(c, u.footprint_B), (u.centroid_B.head<2>() - c).norm()};
+    const std::pair<double, double> key{distanceToConvexPolygon(c, u.footprint_B), (u.centroid_B.head<2>() - c).norm()};
     if (key < best) best = key, best_id = id;
   }
   return best_id;

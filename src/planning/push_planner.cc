@@ -6,62 +6,19 @@
 #include <cmath>
 #include <limits>
 
+#include "common/polygon.h"
 #include "common/yaml_fields.h"
 
 namespace singulate::planning {
 namespace {
 
-using Polygon = std::vector<Eigen::Vector2d>;
+using Polygon = Polygon2d;
 using perception::SceneState;
 using perception::SpatialUnit;
 
 constexpr double kDegToRad = M_PI / 180.0;
 // Geometric tolerance for "on the boundary" and parallel-edge tests, metres.
 constexpr double kEps = 1e-9;
-
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-// +1 for a counter-clockwise polygon, -1 for clockwise (hand-made footprints may be either).
-double orientation(const Polygon& poly) {
-  double area2 = 0.0;
-  for (std::size_t i = 0; i < poly.size(); ++i) area2 += cross2(poly[i], poly[(i + 1) % poly.size()]);
-  return area2 < 0 ? -1.0 : 1.0;
-}
-
-
-// True when p is inside the convex polygon or on its boundary (within tol).
-bool insideConvex(const Polygon& poly, const Eigen::Vector2d& p, double tol) {
-  if (poly.size() < 3) return false;
-  const double s = orientation(poly);
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
-    const Eigen::Vector2d e = b - a;
-    const double len = e.norm();
-    if (len < kEps) continue;
-    // Signed distance to the left of the edge (inside for a CCW polygon).
-    if (s * cross2(e, p - a) / len < -tol) return false;
-  }
-  return true;
-}
-
-double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d e = b - a;
-  const double len2 = e.squaredNorm();
-  const double u = len2 < kEps * kEps ? 0.0 : std::clamp((p - a).dot(e) / len2, 0.0, 1.0);
-  return (a + u * e - p).norm();
-}
-
-// Distance from p to the polygon (0 inside); a 1- or 2-vertex footprint is a point or segment.
-double pointPolygonDistance(const Eigen::Vector2d& p, const Polygon& poly) {
-  if (poly.empty()) return std::numeric_limits<double>::infinity();
-  if (insideConvex(poly, p, 0.0)) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    best = std::min(best, pointSegmentDistance(p, poly[i], poly[(i + 1) % poly.size()]));
-  }
-  return best;
-}
 
 // Separating-axis test: do two convex polygons overlap (touching counts)?
 bool convexOverlap(const Polygon& a, const Polygon& b) {
@@ -224,7 +181,7 @@ bool startIsClear(const SceneState& scene, int target_id, const Eigen::Vector2d&
                   std::vector<int>* blocking = nullptr) {
   bool clear = true;
   for (const SpatialUnit& u : scene.units) {
-    if (u.id == target_id || pointPolygonDistance(start, u.footprint_B) >= config.gripper_clearance_m) continue;
+    if (u.id == target_id || distanceToConvexPolygon(start, u.footprint_B) >= config.gripper_clearance_m) continue;
     clear = false;
     if (blocking == nullptr) break;
     if (std::find(blocking->begin(), blocking->end(), u.id) == blocking->end()) blocking->push_back(u.id);
