@@ -158,9 +158,9 @@ bool PileInteraction::continueTestingLastTarget() const {
 int PileInteraction::highestUtilityTarget() const {
   // The smallest unit by footprint area is the likeliest single item. Cramped units (no
   // push with room ahead) and, after them, boxed-in ones (no clear push start) wait for
-  // their neighbours; units cut by the workspace's edge (pushed
-  // back in first) come after the fully seen ones; and units at spots given up on after all
-  // others, the least given up on first, so each gets its turn.
+  // their neighbours; units cut by the workspace's edge (pushed back in first) come after
+  // the fully seen ones; and units at spots given up on after all others, the least given
+  // up on first, so each gets its turn.
   const auto key = [&](const perception::SpatialUnit& u) {
     const FailedSpot* spot = failedSpotOf(u);
     return std::make_tuple(spot ? spot->times_given_up : 0, crowding(u), u.cut_by_workspace, u.footprint_area_m2,
@@ -187,10 +187,11 @@ int PileInteraction::selectTarget() {
                                           config_.max_failed_actions_at_spot);
     } else if (history_.target.pushes_on_target > config_.max_pushes_per_target) {
       history_.reset_reason = fmt::format("more than {} pushes on the target", config_.max_pushes_per_target);
-    } else if (const perception::SpatialUnit* t = scene_.find(history_.target.unit_id); t && isBoxedIn(*t)) {
-      history_.reset_reason = "boxed in (no clear push start): another unit first";
-    } else if (t && crowding(*t) == Crowding::kCramped) {
-      history_.reset_reason = "cramped (every push would shove a neighbour): another unit first";
+    } else if (const perception::SpatialUnit* t = scene_.find(history_.target.unit_id);
+               t && crowding(*t) != Crowding::kRoomy) {
+      history_.reset_reason = crowding(*t) == Crowding::kBoxedIn
+                                  ? "boxed in (no clear push start): another unit first"
+                                  : "cramped (every push would shove a neighbour): another unit first";
     } else {
       history_.reset_reason = "the target is not in the scene";
     }

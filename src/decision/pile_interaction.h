@@ -148,7 +148,6 @@ class PileInteraction {
   /// (crowding_, by unit id).
   enum class Crowding { kRoomy = 0, kCramped = 1, kBoxedIn = 2 };
   Crowding crowding(const perception::SpatialUnit& u) const;
-  bool isBoxedIn(const perception::SpatialUnit& u) const { return crowding(u) == Crowding::kBoxedIn; }
   /// The adaptive target has passed max_pushes_per_target pushes without a grasp and
   /// grasp_at_push_cap is on: it is grasped once, then reset as usual.
   bool atPushCapGrasp(const TargetState& t) const;

@@ -91,21 +91,13 @@ double workspaceClearance(const SceneState& scene, const Polygon& footprint, con
   return best;
 }
 
-// The arm's reach as the clearances see it: the robot's table reach and the margin the
-// target's centroid keeps inside it; unbounded when `reach` is null.
-struct ReachLimit {
-  const TableReach* reach = nullptr;
-  double margin_m = 0.0;
-};
-
 // Free distance ahead of the target along d, up to `horizon`: to the nearest other unit, to the
-// workspace's edge, and to where its centroid would leave the arm's reach.
+// workspace's edge, and to where its centroid would come within `reach_margin_m` of the edge of
+// the arm's `reach` (unbounded by default).
 double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon,
-                      const ReachLimit& limit = {}) {
+                      const TableReach& reach = {}, double reach_margin_m = 0.0) {
   double best = std::min(horizon, workspaceClearance(scene, target.footprint_B, d));
-  if (limit.reach != nullptr) {
-    best = std::min(best, limit.reach->freeDistance(target.centroid_B.head<2>(), d, limit.margin_m, horizon));
-  }
+  best = std::min(best, reach.freeDistance(target.centroid_B.head<2>(), d, reach_margin_m, horizon));
   const Eigen::Vector2d c = target.centroid_B.head<2>();
   for (const SpatialUnit& u : scene.units) {
     if (u.id == target.id) continue;
@@ -319,8 +311,7 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   const Eigen::Vector2d centroid = target->centroid_B.head<2>();
   const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
   const bool check_reach = robot != nullptr && config.check_reach;
-  const TableReach reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
-  const ReachLimit limit{reach.bounded() ? &reach : nullptr, config.reach_keep_margin_m};
+  const TableReach table_reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
 
   // Candidates: pushes from evenly spaced boundary points through the centroid.
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
@@ -350,8 +341,10 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
 
     // Score: room ahead, little room behind (the target moves away from its neighbours),
     // minus a penalty for repeating an earlier direction.
-    const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m, limit);
-    const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m, limit);
+    const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m, table_reach,
+                                          config.reach_keep_margin_m);
+    const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m, table_reach,
+                                           config.reach_keep_margin_m);
     double score = forward - config.backward_weight * backward;
     for (const Eigen::Vector2d& a : avoid) {
       if (d.dot(a) >= cos_repeat - 1e-12) {

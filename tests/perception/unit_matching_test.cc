@@ -35,6 +35,11 @@ Pair render(const SyntheticScene& a, const SyntheticScene& b) {
   return p;
 }
 
+// matchUnits on a rendered pair, the target a unit of its before scene.
+UnitMatchResult match(const Pair& p, int target, const UnitMatchingConfig& config = {}) {
+  return matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, config);
+}
+
 TEST(UnitMatchingConfig, DefaultsValidate) {
   Problems p;
   UnitMatchingConfig{}.validate(&p, "f", "matching");
@@ -88,7 +93,7 @@ TEST(UnitMatching, PointsCoveredOrWithoutDepthInTheOtherFrameAreLeftOut) {
 
 TEST(UnitMatching, NothingMovedIsNoMotion) {
   const Pair p = render(threeBoxes(), threeBoxes());
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, 1, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, 1);
   EXPECT_EQ(r.outcome, MatchOutcome::kNoMotion);
   EXPECT_TRUE(r.moved_before_ids.empty());
   EXPECT_TRUE(r.moved_after_ids.empty());
@@ -100,7 +105,7 @@ TEST(UnitMatching, OnlyTheTargetMoved) {
   after.boxes[1] = movedBox(after.boxes[1], 0.04, 0.0, 0.1);
   const Pair p = render(threeBoxes(), after);
   const int target = unitIdNear(p.before, 0.72, 0.0);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
   EXPECT_EQ(r.moved_before_ids, std::vector<int>{target});
   EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.76, 0.0));
@@ -114,7 +119,7 @@ TEST(UnitMatching, SmallPushOfATexturedBoxIsNotStationary) {
   after.boxes[0] = movedBox(after.boxes[0], 0.01, 0.0, 0.0);
   const Pair p = render(threeBoxes(), after);
   const int target = unitIdNear(p.before, 0.70, -0.15);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   EXPECT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
 }
 
@@ -128,7 +133,7 @@ TEST(UnitMatching, TargetSplitIsATopologyChange) {
   const Pair p = render(before, after);
   ASSERT_EQ(p.before.units.size(), 1u);
   ASSERT_EQ(p.after.units.size(), 2u);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, 1, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, 1);
   EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(r.reason.find("split"), std::string::npos) << r.reason;
 }
@@ -146,7 +151,7 @@ TEST(UnitMatching, TargetPushedAgainstAStillUnitIsAMergeNotASingleMove) {
   ASSERT_EQ(p.before.units.size(), 2u);
   ASSERT_EQ(p.after.units.size(), 1u);
   const int target = unitIdNear(p.before, 0.75, -0.07);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   EXPECT_EQ(r.moved_before_ids, std::vector<int>{target});
   EXPECT_EQ(r.moved_after_ids.size(), 1u);
   EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange) << r.reason;
@@ -157,7 +162,7 @@ TEST(UnitMatching, TargetPushedAgainstAStillUnitIsAMergeNotASingleMove) {
   apart.boxes[0] = movedBox(apart.boxes[0], 0.03, 0.0, 0.0);
   const Pair q = render(before, apart);
   ASSERT_EQ(q.after.units.size(), 2u);
-  const UnitMatchResult s = matchUnits(q.before_frame, q.before, q.after_frame, q.after, target, UnitMatchingConfig{});
+  const UnitMatchResult s = match(q, target);
   EXPECT_EQ(s.outcome, MatchOutcome::kSingleMoved) << s.reason;
 }
 
@@ -167,7 +172,7 @@ TEST(UnitMatching, AnotherUnitMovingWithTheTargetPairsAndTheTargetIsFollowed) {
   after.boxes[2] = movedBox(after.boxes[2], 0.0, 0.03, 0.0);
   const Pair p = render(threeBoxes(), after);
   const int target = unitIdNear(p.before, 0.70, -0.15);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   EXPECT_EQ(r.moved_before_ids.size(), 2u);
   ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
   EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.73, -0.15));
@@ -175,17 +180,17 @@ TEST(UnitMatching, AnotherUnitMovingWithTheTargetPairsAndTheTargetIsFollowed) {
   // The paper's rule: any other moved unit is a topology change.
   UnitMatchingConfig paper;
   paper.pair_moved_units = false;
-  const UnitMatchResult strict = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, paper);
+  const UnitMatchResult strict = match(p, target, paper);
   EXPECT_EQ(strict.outcome, MatchOutcome::kTopologyChange);
   // A neighbour pushed farther than pair_max_distance_m does not pair.
   UnitMatchingConfig near;
   near.pair_max_distance_m = 0.02;
-  const UnitMatchResult far = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, near);
+  const UnitMatchResult far = match(p, target, near);
   EXPECT_EQ(far.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(far.reason.find("pair_max_distance_m"), std::string::npos) << far.reason;
   // The target stationary while another unit moved is a topology change.
   const int still = unitIdNear(p.before, 0.72, 0.0);
-  const UnitMatchResult s = matchUnits(p.before_frame, p.before, p.after_frame, p.after, still, UnitMatchingConfig{});
+  const UnitMatchResult s = match(p, still);
   EXPECT_EQ(s.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(s.reason.find("did not move"), std::string::npos) << s.reason;
 }
@@ -203,7 +208,7 @@ TEST(UnitMatching, TheTargetIsFollowedThroughANeighboursSplitButNotThroughItsOwn
   ASSERT_EQ(p.before.units.size(), 3u);
   ASSERT_EQ(p.after.units.size(), 4u);
   const int target = unitIdNear(p.before, 0.70, -0.15);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   EXPECT_EQ(r.moved_before_ids.size(), 2u);
   EXPECT_EQ(r.moved_after_ids.size(), 3u);
   ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
@@ -211,13 +216,13 @@ TEST(UnitMatching, TheTargetIsFollowedThroughANeighboursSplitButNotThroughItsOwn
   EXPECT_NE(r.reason.find("followed among 2 before and 3 after"), std::string::npos) << r.reason;
   // The two-box unit as the target: its nearest part is half its size, so it split.
   const int pair = unitIdNear(p.before, 0.85, 0.15);
-  const UnitMatchResult split = matchUnits(p.before_frame, p.before, p.after_frame, p.after, pair, UnitMatchingConfig{});
+  const UnitMatchResult split = match(p, pair);
   EXPECT_EQ(split.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(split.reason.find("differ in size"), std::string::npos) << split.reason;
   // A size ratio loose enough to take a half for the whole still sees the other half.
   UnitMatchingConfig loose;
   loose.pair_size_ratio = 2.5;
-  const UnitMatchResult halves = matchUnits(p.before_frame, p.before, p.after_frame, p.after, pair, loose);
+  const UnitMatchResult halves = match(p, pair, loose);
   EXPECT_EQ(halves.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(halves.reason.find("the target split"), std::string::npos) << halves.reason;
 }
@@ -227,7 +232,7 @@ TEST(UnitMatching, VanishedTargetIsATopologyChange) {
   after.boxes.erase(after.boxes.begin());
   const Pair p = render(threeBoxes(), after);
   const int target = unitIdNear(p.before, 0.70, -0.15);
-  const UnitMatchResult r = matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{});
+  const UnitMatchResult r = match(p, target);
   EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(r.reason.find("vanished"), std::string::npos) << r.reason;
 }
@@ -235,7 +240,7 @@ TEST(UnitMatching, VanishedTargetIsATopologyChange) {
 TEST(UnitMatching, UnknownTargetThrowsNamingValidIds) {
   const Pair p = render(threeBoxes(), threeBoxes());
   try {
-    matchUnits(p.before_frame, p.before, p.after_frame, p.after, 42, UnitMatchingConfig{});
+    match(p, 42);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no unit with id 42"), std::string::npos) << e.what();
