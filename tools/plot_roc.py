@@ -5,7 +5,7 @@ Usage: plot_roc.py ROC_CSV AUC_CSV OUT_PNG [--title TEXT]
 
 ROC_CSV is `singulate roc`'s roc.csv (push_count, threshold, tpr, fpr); AUC_CSV its
 auc.csv (push_count, ..., auc, threshold, tpr_at_threshold, fpr_at_threshold). One curve
-per push count, the operating point of the marked threshold (the paper's r = 6) on each.
+per push count, the operating point of the marked threshold (`singulate roc --threshold`: the adaptive strategy's r) on each.
 """
 import argparse
 import csv

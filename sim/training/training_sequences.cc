@@ -212,6 +212,7 @@ void pushSequence(Scene& scene_ref, SimulatedPr2& robot, RandomGenerator& rng, F
       row.push = k;
       row.perceived = perception::toString(e.outcome);
       row.true_units = true_units;
+      row.levels_step_m = e.target_levels.step_m;
       const bool separated = target_items.size() > 1 && true_units >= 2;
       row.outcome = separated ? "topology_change" : row.perceived;
       if (e.best_candidate >= 0) {

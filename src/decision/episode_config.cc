@@ -325,6 +325,10 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   ev["registration"] = perception::toString(e.registration);
   ev["min_sparse_pairs"] = e.min_sparse_pairs;
   ev["split"] = {{"tight_radius", e.split.tight_radius}, {"min_residual_points", e.split.min_residual_points}};
+  ev["levels"] = {{"cell_m", e.levels.cell_m},
+                  {"join_step_m", e.levels.join_step_m},
+                  {"min_region_area_m2", e.levels.min_region_area_m2},
+                  {"min_points_per_cell", e.levels.min_points_per_cell}};
   ev["refinement"] = {{"max_tilt_deg", e.refinement.max_tilt_deg},
                       {"icp_iterations", e.refinement.icp_iterations},
                       {"max_correspondence_m", e.refinement.max_correspondence_m},

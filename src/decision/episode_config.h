@@ -4,7 +4,7 @@
 //
 //   strategy: adaptive              # grasp-only | fixed | adaptive
 //   pushes_before_grasp: 2          # fixed: K
-//   ratio_threshold: 6.0            # adaptive: r
+//   ratio_threshold: 12.0           # adaptive: r
 //   min_pushes_adaptive: 2
 //   max_pushes_per_target: 10
 //   max_freeing_pushes: 2
@@ -45,7 +45,10 @@ struct InteractionConfig {
   /// main runs use 2, its Sec. VI-C follow-up 5).
   int pushes_before_grasp = 2;
   /// Adaptive strategy: grasp when the accumulated likelihood ratio is at least this (r).
-  double ratio_threshold = 6.0;
+  /// Chosen, as the paper chose its 6, from the shipped model's ROC: with the target's top
+  /// levels in the evidence, 12 declares as few multi-item units single as the paper-style
+  /// model (assets/models/likelihood_paper_style.yaml) does at 6, after fewer pushes.
+  double ratio_threshold = 12.0;
   /// Adaptive strategy: pushes on a target before a grasp is considered at all.
   int min_pushes_adaptive = 2;
   /// All strategies: ContinueTestingLastTarget is false once the target has had more

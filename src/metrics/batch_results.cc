@@ -61,6 +61,10 @@ void differences(const json& a, const json& b, const std::string& path, std::vec
 
 }  // namespace
 
+std::filesystem::path episodeDir(const std::filesystem::path& batch_dir, const EpisodeKey& key) {
+  return batch_dir / "episodes" / key.scenario / key.strategy / fmt::format("{:04d}", key.episode);
+}
+
 ordered_json toJson(const EpisodeResultLine& line) {
   ordered_json j;
   j["scenario"] = line.key.scenario;

@@ -43,6 +43,9 @@ struct EpisodeResultLine {
   nlohmann::ordered_json summary;  ///< the episode's summary.json object; null when failed
 };
 
+/// Where a batch folder keeps one episode's own output: DIR/episodes/<scenario>/<strategy>/<NNNN>.
+std::filesystem::path episodeDir(const std::filesystem::path& batch_dir, const EpisodeKey& key);
+
 /// The line as JSON, keys in the fixed order scenario, strategy, episode, seed,
 /// status, [failure], wall_s, [summary]. "failure" only when failed, "summary" only
 /// when done (and not null).

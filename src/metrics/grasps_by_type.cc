@@ -115,8 +115,7 @@ GraspsByType graspsByType(const MergedBatch& batch) {
   for (std::size_t i = 0; i < batch.lines.size(); ++i) {
     const EpisodeResultLine& line = batch.lines[i];
     if (line.failed) continue;
-    const fs::path log = batch.line_dirs[i] / "episodes" / line.key.scenario / line.key.strategy /
-                         fmt::format("{:04d}", line.key.episode) / "episode.jsonl";
+    const fs::path log = episodeDir(batch.line_dirs[i], line.key) / "episode.jsonl";
     if (!fs::exists(log)) {
       ++report.episodes_without_log;
       continue;

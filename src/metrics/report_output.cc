@@ -382,8 +382,7 @@ std::string arrangementsCsv(const MergedBatch& batch) {
   for (std::size_t i = 0; i < batch.lines.size(); ++i) {
     const EpisodeResultLine& line = batch.lines[i];
     if (line.failed) continue;
-    const fs::path png = batch.line_dirs[i] / "episodes" / line.key.scenario / line.key.strategy /
-                         fmt::format("{:04d}", line.key.episode) / "arrangement.png";
+    const fs::path png = episodeDir(batch.line_dirs[i], line.key) / "arrangement.png";
     if (!fs::exists(png)) continue;
     csv += fmt::format("{},{},{},{}\n", line.key.scenario, line.key.strategy, line.key.episode,
                        csvText(fs::absolute(png).lexically_normal().string()));

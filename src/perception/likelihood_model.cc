@@ -34,9 +34,16 @@ int LikelihoodModel::bin(double score) const {
   return std::min(b, bins_ - 1);
 }
 
-double LikelihoodModel::featureValue(double dense_score, double split_gain) const {
-  if (feature == EvidenceFeature::kDenseScore) return dense_score;
-  const double unexplained = std::clamp(1.0 - dense_score + split_gain, 0.0, 1.0);
+double LikelihoodModel::featureValue(const PushScores& scores) const {
+  switch (feature) {
+    case EvidenceFeature::kDenseScore:
+      return scores.dense_score;
+    case EvidenceFeature::kTightScore:
+      return scores.tight_score;
+    case EvidenceFeature::kSingleMotion:
+      break;
+  }
+  const double unexplained = std::clamp(1.0 - scores.dense_score + scores.split_gain, 0.0, 1.0);
   return 1.0 - std::min(unexplained / unexplained_scale, 1.0);
 }
 
@@ -74,6 +81,45 @@ double LikelihoodModel::ratio(double score, MotionClass motion) const {
   return probability(score, motion, PileLabel::kSingle) / probability(score, motion, PileLabel::kMultiple);
 }
 
+int LikelihoodModel::levelsClass(double step_m) const {
+  return static_cast<int>(std::upper_bound(levels_step_edges_m.begin(), levels_step_edges_m.end(), step_m) -
+                          levels_step_edges_m.begin());
+}
+
+const std::vector<double>& LikelihoodModel::levelsCounts(PileLabel label) const {
+  return levels_counts_[static_cast<std::size_t>(label)];
+}
+
+void LikelihoodModel::setLevelsCounts(PileLabel label, std::vector<double> counts) {
+  const std::string field = fmt::format("levels.{}", kLabelKey[static_cast<int>(label)]);
+  if (counts.size() != levels_step_edges_m.size() + 1) {
+    throw InputError("<memory>", field,
+                     fmt::format("expected {} counts (step_edges_m + 1), got {}", levels_step_edges_m.size() + 1, counts.size()));
+  }
+  for (double c : counts) {
+    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
+  }
+  levels_counts_[static_cast<std::size_t>(label)] = std::move(counts);
+}
+
+void LikelihoodModel::addLevelsExample(double step_m, PileLabel label) {
+  std::vector<double>& c = levels_counts_[static_cast<std::size_t>(label)];
+  c.resize(levels_step_edges_m.size() + 1, 0.0);
+  c[static_cast<std::size_t>(levelsClass(step_m))] += 1.0;
+}
+
+double LikelihoodModel::levelsRatio(double step_m) const {
+  if (levels_step_edges_m.empty()) return 1.0;
+  const auto classes = static_cast<double>(levels_step_edges_m.size() + 1);
+  const auto k = static_cast<std::size_t>(levelsClass(step_m));
+  auto probability = [&](PileLabel label) {
+    const std::vector<double>& c = levels_counts_[static_cast<std::size_t>(label)];
+    const double total = std::accumulate(c.begin(), c.end(), 0.0);
+    return ((k < c.size() ? c[k] : 0.0) + smoothing) / (total + smoothing * classes);
+  };
+  return probability(PileLabel::kSingle) / probability(PileLabel::kMultiple);
+}
+
 void LikelihoodModel::validate(Problems* p, const std::string& file) const {
   p->check(split_translation_m > 0, file, "motion_split.translation_m",
            fmt::format("must be positive, got {}", split_translation_m));
@@ -83,6 +129,13 @@ void LikelihoodModel::validate(Problems* p, const std::string& file) const {
            fmt::format("must be positive (a zero count would give a zero or infinite ratio), got {}", smoothing));
   p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
            fmt::format("must be in (0, 1], got {}", unexplained_scale));
+  p->check(levels_step_edges_m.size() <= 20, file, "levels.step_edges_m",
+           fmt::format("at most 20 edges, got {}", levels_step_edges_m.size()));
+  for (std::size_t i = 0; i < levels_step_edges_m.size(); ++i) {
+    const double e = levels_step_edges_m[i];
+    p->check(e > 0 && e <= 1 && (i == 0 || e > levels_step_edges_m[i - 1]), file, "levels.step_edges_m",
+             fmt::format("must be ascending in (0, 1] m, got {}", levels_step_edges_m));
+  }
 }
 
 std::string LikelihoodModel::toYaml(const std::string& header) const {
@@ -97,8 +150,10 @@ std::string LikelihoodModel::toYaml(const std::string& header) const {
       start = end + 1;
     }
   }
-  if (feature != EvidenceFeature::kDenseScore) {
+  if (feature == EvidenceFeature::kSingleMotion) {
     out += fmt::format("feature: {}\nunexplained_scale: {}\n", toString(feature), unexplained_scale);
+  } else if (feature != EvidenceFeature::kDenseScore) {
+    out += fmt::format("feature: {}\n", toString(feature));
   }
   out += fmt::format("score_bins: {}\nsmoothing: {}\nmotion_split:\n  translation_m: {}\n  rotation_deg: {}\n", bins_,
                      smoothing, split_translation_m, split_rotation_deg);
@@ -106,6 +161,14 @@ std::string LikelihoodModel::toYaml(const std::string& header) const {
     out += fmt::format("{}:\n", kMotionKey[m]);
     for (int l = 0; l < 2; ++l) {
       out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)]));
+    }
+  }
+  if (!levels_step_edges_m.empty()) {
+    out += fmt::format("levels:\n  step_edges_m: {}\n", formatCounts(levels_step_edges_m));
+    for (int l = 0; l < 2; ++l) {
+      std::vector<double> c = levels_counts_[static_cast<std::size_t>(l)];
+      c.resize(levels_step_edges_m.size() + 1, 0.0);
+      out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(c));
     }
   }
   return out;
@@ -128,7 +191,8 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
     if (const auto f = parseEvidenceFeature(feature)) {
       model.feature = *f;
     } else {
-      problems.add(source, "feature", fmt::format("expected 'dense_score' or 'single_motion', got '{}'", feature));
+      problems.add(source, "feature",
+                   fmt::format("expected 'dense_score', 'tight_score' or 'single_motion', got '{}'", feature));
     }
   }
   y.read("unexplained_scale", &model.unexplained_scale);
@@ -158,6 +222,30 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
       model.counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)] = std::move(c);
     }
     motion.finish();
+  }
+  if (y.has("levels")) {
+    YamlFields levels = y.child("levels");
+    levels.read("step_edges_m", &model.levels_step_edges_m);
+    for (int l = 0; l < 2; ++l) {
+      std::vector<double> c;
+      const std::string field = levels.fieldPath(kLabelKey[l]);
+      if (!levels.has(kLabelKey[l])) {
+        problems.add(source, field, "missing histogram counts");
+        continue;
+      }
+      levels.read(kLabelKey[l], &c);
+      if (c.size() != model.levels_step_edges_m.size() + 1) {
+        problems.add(source, field,
+                     fmt::format("expected {} counts (step_edges_m + 1), got {}", model.levels_step_edges_m.size() + 1, c.size()));
+        continue;
+      }
+      if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
+        problems.add(source, field, fmt::format("counts must not be negative, got {}", c));
+        continue;
+      }
+      model.levels_counts_[static_cast<std::size_t>(l)] = std::move(c);
+    }
+    levels.finish();
   }
   y.finish();
   model.validate(&problems, source);
@@ -196,11 +284,20 @@ double LikelihoodAccumulator::ratio() const { return std::exp(log_sum_); }
 std::string toString(MotionClass motion) { return motion == MotionClass::kSmall ? "small" : "large"; }
 
 std::string toString(EvidenceFeature feature) {
-  return feature == EvidenceFeature::kDenseScore ? "dense_score" : "single_motion";
+  switch (feature) {
+    case EvidenceFeature::kDenseScore:
+      return "dense_score";
+    case EvidenceFeature::kTightScore:
+      return "tight_score";
+    case EvidenceFeature::kSingleMotion:
+      break;
+  }
+  return "single_motion";
 }
 
 std::optional<EvidenceFeature> parseEvidenceFeature(const std::string& text) {
   if (text == "dense_score") return EvidenceFeature::kDenseScore;
+  if (text == "tight_score") return EvidenceFeature::kTightScore;
   if (text == "single_motion") return EvidenceFeature::kSingleMotion;
   return std::nullopt;
 }

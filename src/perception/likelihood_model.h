@@ -4,9 +4,10 @@
 // from smoothed histograms of a feature in [0, 1], one pair per motion class (small or
 // large motion of the best transform), and its accumulation over the pushes of one
 // target as a sum of logs. The feature is the paper's dense score of the best motion,
-// or the single-motion score (EvidenceFeature::kSingleMotion), which also counts what a
-// second motion explains (split_evidence.h) and spreads the few per cent a single item
-// leaves unexplained over the bins.
+// the same score at the tight radius (EvidenceFeature::kTightScore), or the single-motion
+// score (EvidenceFeature::kSingleMotion), which also counts what a second motion explains
+// (split_evidence.h) and spreads the few per cent a single item leaves unexplained over
+// the bins.
 
 #include <array>
 #include <optional>
@@ -25,6 +26,18 @@ enum class EvidenceFeature {
   /// gain is the fraction of the unit one rigid motion leaves unexplained. Single items'
   /// dense scores sit in [0.94, 1]: on the dense score one bin of ten holds most of both labels.
   kSingleMotion,
+  /// `tight_score`: the best motion's dense score at the tight radius (3 mm, split_evidence.h).
+  /// A single item's surface comes back within the sensor's noise; one compromise motion over
+  /// parts that moved a few millimetres apart leaves them outside 3 mm but inside the 6 mm of
+  /// the dense score, so the two labels spread over several bins instead of sharing the top one.
+  kTightScore,
+};
+
+/// What one push's evaluation gives the feature (PushEvaluation's best motion).
+struct PushScores {
+  double dense_score = 0.0;  ///< at the dense check's match radius
+  double tight_score = 0.0;  ///< at the split evidence's tight radius
+  double split_gain = 0.0;   ///< before points a second motion explains and the best does not
 };
 /// Histogram counts per label.
 enum class PileLabel { kSingle, kMultiple };
@@ -41,8 +54,8 @@ class LikelihoodModel {
   EvidenceFeature feature = EvidenceFeature::kDenseScore;
   double unexplained_scale = 0.1;     ///< kSingleMotion: the unexplained fraction that maps to 0
 
-  /// The feature of one push from its best motion's dense score and its split gain.
-  double featureValue(double dense_score, double split_gain) const;
+  /// The feature of one push.
+  double featureValue(const PushScores& scores) const;
 
   int bins() const { return bins_; }
   /// Bin of a dense score in [0, 1] (clamped).
@@ -61,6 +74,21 @@ class LikelihoodModel {
   /// The per-push likelihood ratio single / multiple.
   double ratio(double score, MotionClass motion) const;
 
+  /// Evidence beyond motion, taken once per target (surface_levels.h): the height step in
+  /// the target's top surface, in classes split at these edges (ascending, metres). Empty:
+  /// no such evidence (files without a `levels` section), every levels ratio is 1.
+  std::vector<double> levels_step_edges_m;
+  /// Class of a step: the number of edges at or below it.
+  int levelsClass(double step_m) const;
+  /// Counts of the levels histogram of one label, (edges + 1) entries.
+  const std::vector<double>& levelsCounts(PileLabel label) const;
+  /// Replaces one levels histogram; throws InputError when the size is not edges + 1 or a count is negative.
+  void setLevelsCounts(PileLabel label, std::vector<double> counts);
+  /// Adds one target's step to the levels histogram of its label (sized to the edges first).
+  void addLevelsExample(double step_m, PileLabel label);
+  /// Smoothed P(step class | single) / P(step class | multiple); 1 without edges.
+  double levelsRatio(double step_m) const;
+
   /// Appends a problem for each invalid field.
   void validate(Problems* problems, const std::string& file) const;
   /// YAML text of the model; byte-identical for identical models. `header` is written as leading comments.
@@ -75,10 +103,13 @@ class LikelihoodModel {
   int bins_;
   // [motion][label] -> counts
   std::array<std::array<std::vector<double>, 2>, 2> counts_;
+  // [label] -> counts per step class
+  std::array<std::vector<double>, 2> levels_counts_;
 };
 
-/// Evidence accumulated for one target: the product of per-push ratios, kept as a sum
-/// of logs so long sequences neither overflow nor underflow.
+/// Evidence accumulated for one target: the product of per-push ratios (the first one with
+/// the target's levels ratio), kept as a sum of logs so long sequences neither overflow nor
+/// underflow.
 class LikelihoodAccumulator {
  public:
   /// Multiplies in one push's ratio; throws InputError when ratio is not positive and finite.
@@ -96,7 +127,7 @@ class LikelihoodAccumulator {
 
 std::string toString(MotionClass motion);
 std::string toString(EvidenceFeature feature);
-/// Parses `dense_score` or `single_motion`; nullopt for anything else.
+/// Parses `dense_score`, `tight_score` or `single_motion`; nullopt for anything else.
 std::optional<EvidenceFeature> parseEvidenceFeature(const std::string& text);
 
 }  // namespace singulate::perception

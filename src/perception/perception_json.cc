@@ -77,6 +77,9 @@ nlohmann::ordered_json toJson(const PushEvaluation& e) {
   j["registration"] = e.registration_used;
   j["num_corners"] = e.num_corners;
   j["num_sparse_pairs"] = e.num_sparse_pairs;
+  j["target_levels"] = {{"levels", e.target_levels.levels},
+                        {"step_m", round(e.target_levels.step_m, 1e-4)},
+                        {"top_area_m2", round(e.target_levels.top_area_m2, 1e-6)}};
   j["candidates"] = nlohmann::ordered_json::array();
   for (const RigidCandidate& c : e.candidates) {
     nlohmann::ordered_json jc = motionToJson(c.motion_B, e.target_centroid_B);
@@ -102,6 +105,7 @@ nlohmann::ordered_json toJson(const PushEvaluation& e) {
   }
   if (e.likelihood_ratio) {
     j["likelihood_ratio"] = round(*e.likelihood_ratio, 1e-4);
+    j["levels_ratio"] = round(e.levels_ratio, 1e-4);
   } else {
     j["likelihood_ratio"] = nullptr;
   }

@@ -64,6 +64,7 @@ void PushEvaluationConfig::validate(Problems* p, const std::string& file, const 
   shape.validate(p, file, f("shape"));
   refinement.validate(p, file, f("refinement"));
   split.validate(p, file, f("split"));
+  levels.validate(p, file, f("levels"));
   // Checked only where both radii are valid on their own, so one bad value is one problem.
   const bool radii_valid = dense.match_radius > 0 && split.tight_radius > 0;
   p->check(!radii_valid || split.tight_radius <= dense.match_radius, file, f("split.tight_radius"),
@@ -84,6 +85,7 @@ void PushEvaluationConfig::load(YamlFields& y) {
   section("shape", &shape);
   section("refinement", &refinement);
   section("split", &split);
+  section("levels", &levels);
   std::string method;
   y.read("registration", &method);
   if (method == "sparse_then_shape") {
@@ -103,7 +105,8 @@ void accumulate(const PushEvaluation& evaluation, LikelihoodAccumulator* accumul
   if (evaluation.outcome == PushOutcome::kTopologyChange) {
     accumulator->reset();
   } else if (evaluation.outcome == PushOutcome::kEvaluated && evaluation.likelihood_ratio) {
-    accumulator->add(*evaluation.likelihood_ratio);
+    const double levels = accumulator->numPushes() == 0 ? evaluation.levels_ratio : 1.0;
+    accumulator->add(levels * *evaluation.likelihood_ratio);
   }
 }
 
@@ -151,6 +154,7 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
   e.moved_before_ids = match.moved_before_ids;
   e.moved_after_ids = match.moved_after_ids;
   e.reason = match.reason;
+  e.target_levels = surfaceLevels(*before_scene.find(target_id), before_scene.table, config.levels);
   if (match.outcome == MatchOutcome::kNoMotion) {
     e.outcome = PushOutcome::kNoMotion;
     return e;
@@ -239,8 +243,9 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
 
   // 8. Per-push likelihood ratio.
   e.motion_class = model.classify(e.translation_m, e.rotation_deg);
-  e.feature_value = model.featureValue(e.best_score, e.split_gain);
+  e.feature_value = model.featureValue({e.best_score, e.tight_score, e.split_gain});
   e.likelihood_ratio = model.ratio(e.feature_value, e.motion_class);
+  e.levels_ratio = model.levelsRatio(e.target_levels.step_m);
   e.outcome = PushOutcome::kEvaluated;
   e.reason = fmt::format("{}; best of {} {} candidates scores {:.3f} ({} motion)", match.reason, e.candidates.size(),
                          e.registration_used, e.best_score, toString(e.motion_class));

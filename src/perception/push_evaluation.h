@@ -22,6 +22,7 @@
 #include "perception/shape_registration.h"
 #include "perception/sparse_correspondences.h"
 #include "perception/split_evidence.h"
+#include "perception/surface_levels.h"
 #include "perception/unit_matching.h"
 
 namespace singulate {
@@ -45,6 +46,7 @@ struct PushEvaluationConfig {
   ShapeRegistrationConfig shape;
   MotionRefinementConfig refinement;  ///< the motion model and ICP on the best candidates
   SplitEvidenceConfig split;          ///< what the best motion leaves unexplained
+  SurfaceLevelsConfig levels;         ///< height steps in the target's top surface (evidence beyond motion)
   RegistrationMethod registration = RegistrationMethod::kSparseThenShape;
   int min_sparse_pairs = 8;   ///< fewer pairs than this counts as "textureless"
 
@@ -80,11 +82,15 @@ struct PushEvaluation {
   double tight_score = 0.0;  ///< the best motion's dense score at split.tight_radius (split_evidence.h)
   double split_gain = 0.0;   ///< before points a second motion explains and the best does not, fraction
   double feature_value = 0.0;  ///< what the model's histograms count (LikelihoodModel::featureValue)
+  /// The before target's top-surface levels: set whenever the target was found, whatever the outcome.
+  SurfaceLevels target_levels;
   Eigen::Vector3d target_centroid_B = Eigen::Vector3d::Zero();  ///< before centroid, where motions are measured
   double translation_m = 0.0;  ///< displacement of the target's before centroid under the best motion, m
   double rotation_deg = 0.0;   ///< rotation angle of the best motion, degrees
   MotionClass motion_class = MotionClass::kSmall;
   std::optional<double> likelihood_ratio;  ///< set only when kEvaluated
+  /// The model's levels ratio of target_levels (LikelihoodModel::levelsRatio); taken once per target.
+  double levels_ratio = 1.0;
 };
 
 /// Evaluates a push of target `target_id` (a unit of before_scene). The scenes must be
@@ -95,7 +101,9 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
                             const LikelihoodModel& model, RandomGenerator& rng);
 
 /// Folds one push into a target's evidence: a topology change resets it (the target is
-/// gone), an evaluated push multiplies in its ratio, anything else leaves it unchanged.
+/// gone), an evaluated push multiplies in its ratio, and the first on the target its levels
+/// ratio too (the target's top looks the same push after push, so that evidence counts
+/// once); anything else leaves it unchanged.
 void accumulate(const PushEvaluation& evaluation, LikelihoodAccumulator* accumulator);
 
 std::string toString(PushOutcome outcome);

@@ -14,6 +14,7 @@ target_sources(singulate_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/shape_registration.cc
   ${CMAKE_CURRENT_LIST_DIR}/sparse_correspondences.cc
   ${CMAKE_CURRENT_LIST_DIR}/split_evidence.cc
+  ${CMAKE_CURRENT_LIST_DIR}/surface_levels.cc
   ${CMAKE_CURRENT_LIST_DIR}/training_data.cc
   ${CMAKE_CURRENT_LIST_DIR}/unit_matching.cc
 )

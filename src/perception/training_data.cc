@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "common/error.h"
@@ -15,11 +17,12 @@
 namespace singulate::perception {
 namespace {
 
-constexpr std::array<const char*, 15> kColumns = {
-    "sequence",   "segment",       "label",        "items", "item_types",   "push",        "outcome",   "perceived",
-    "true_units", "translation_m", "rotation_deg", "score", "motion_class", "tight_score", "split_gain"};
-// The header of files written before tight_score and split_gain: its first columns.
-constexpr std::size_t kOldColumnCount = 13;
+constexpr std::array<const char*, 16> kColumns = {
+    "sequence",   "segment",    "label",        "items",        "item_types", "push",
+    "outcome",    "perceived",  "true_units",   "translation_m", "rotation_deg", "score",
+    "motion_class", "tight_score", "split_gain", "levels_step_m"};
+// Headers of files written before the last columns existed: their first columns.
+constexpr std::array<std::size_t, 2> kOldColumnCounts = {13, 15};
 
 const std::vector<std::string>& outcomeNames() {
   static const std::vector<std::string> names = {"evaluated", "topology_change", "no_motion", "no_transform"};
@@ -88,15 +91,16 @@ std::string trainingCsvHeader() {
 }
 
 namespace {
-std::string oldTrainingCsvHeader() {
-  return fmt::format("{}", fmt::join(kColumns.begin(), kColumns.begin() + kOldColumnCount, ","));
+std::string headerOf(std::size_t columns) {
+  return fmt::format("{}", fmt::join(kColumns.begin(), kColumns.begin() + static_cast<std::ptrdiff_t>(columns), ","));
 }
 }  // namespace
 
 std::string toCsvLine(const TrainingPush& p) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{:.6f},{:.4f},{:.6f},{},{:.6f},{:.6f}", p.sequence, p.segment,
+  return fmt::format("{},{},{},{},{},{},{},{},{},{:.6f},{:.4f},{:.6f},{},{:.6f},{:.6f},{:.4f}", p.sequence, p.segment,
                      toString(p.label), p.items, p.item_types, p.push, p.outcome, p.perceived, p.true_units,
-                     p.translation_m, p.rotation_deg, p.score, p.motion_class, p.tight_score, p.split_gain);
+                     p.translation_m, p.rotation_deg, p.score, p.motion_class, p.tight_score, p.split_gain,
+                     p.levels_step_m);
 }
 
 std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::string& source) {
@@ -111,8 +115,10 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (!header_seen) {
-      if (line == oldTrainingCsvHeader()) {
-        columns = kOldColumnCount;
+      const auto old = std::find_if(kOldColumnCounts.begin(), kOldColumnCounts.end(),
+                                    [&](std::size_t n) { return line == headerOf(n); });
+      if (old != kOldColumnCounts.end()) {
+        columns = *old;
       } else if (line != trainingCsvHeader()) {
         throw InputError(source, fmt::format("line {}", number),
                          fmt::format("expected the header '{}', got '{}'", trainingCsvHeader(), line));
@@ -141,11 +147,17 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
     p.score = r.number(11);
     if (p.score < 0.0 || p.score > 1.0) r.fail(11, fmt::format("must be in [0, 1], got {}", p.score));
     p.motion_class = r.oneOf(12, {"small", "large"});
-    if (columns == kColumns.size()) {
+    if (columns >= 15) {
       p.tight_score = r.number(13);
       if (p.tight_score < 0.0 || p.tight_score > 1.0) r.fail(13, fmt::format("must be in [0, 1], got {}", p.tight_score));
       p.split_gain = r.number(14);
       if (p.split_gain < 0.0 || p.split_gain > 1.0) r.fail(14, fmt::format("must be in [0, 1], got {}", p.split_gain));
+    }
+    if (columns >= 16) {
+      p.levels_step_m = r.number(15);
+      if (p.levels_step_m < 0.0 || p.levels_step_m > 1.0) {
+        r.fail(15, fmt::format("must be in [0, 1] m, got {}", p.levels_step_m));
+      }
     }
     if (p.label == PileLabel::kSingle && p.items != 1) r.fail(3, fmt::format("a single pile has 1 item, got {}", p.items));
     if (p.label == PileLabel::kMultiple && p.items < 2) {
@@ -173,15 +185,21 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
   model.split_translation_m = prototype.split_translation_m;
   model.split_rotation_deg = prototype.split_rotation_deg;
   model.smoothing = prototype.smoothing;
+  model.levels_step_edges_m = prototype.levels_step_edges_m;
   FitCounts c;
+  std::set<std::pair<int, int>> segments_seen;
   for (const TrainingPush& p : pushes) {
     if (p.outcome == "topology_change") ++c.topology_change;
     if (p.outcome == "no_motion") ++c.no_motion;
     if (p.outcome == "no_transform") ++c.no_transform;
     if (!p.evaluated()) continue;
+    if (!model.levels_step_edges_m.empty() && segments_seen.insert({p.sequence, p.segment}).second) {
+      model.addLevelsExample(p.levels_step_m, p.label);
+      ++c.levels_used[static_cast<std::size_t>(p.label)];
+    }
     // The class comes from the model's own split, as at run time (evaluatePush).
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
-    model.addExample(model.featureValue(p.score, p.split_gain), motion, p.label);
+    model.addExample(model.featureValue(p.scores()), motion, p.label);
     ++c.used[static_cast<std::size_t>(motion)][static_cast<std::size_t>(p.label)];
   }
   if (counts) *counts = c;
@@ -194,7 +212,7 @@ double meanLogLikelihood(const std::vector<TrainingPush>& pushes, const Likeliho
   for (const TrainingPush& p : pushes) {
     if (!p.evaluated()) continue;
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
-    sum += std::log(model.probability(model.featureValue(p.score, p.split_gain), motion, p.label) * model.bins());
+    sum += std::log(model.probability(model.featureValue(p.scores()), motion, p.label) * model.bins());
     ++n;
   }
   return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
@@ -212,7 +230,7 @@ PushEvidenceRates pushEvidenceRates(const std::vector<TrainingPush>& pushes, con
     if (!p.evaluated()) continue;
     const auto i = static_cast<std::size_t>(p.label);
     ++rates.evaluated[i];
-    if (model.ratio(model.featureValue(p.score, p.split_gain), model.classify(p.translation_m, p.rotation_deg)) > 1.0) ++rates.ratio_above_one[i];
+    if (model.ratio(model.featureValue(p.scores()), model.classify(p.translation_m, p.rotation_deg)) > 1.0) ++rates.ratio_above_one[i];
   }
   return rates;
 }
@@ -235,7 +253,8 @@ std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush
     }
     if (!p.evaluated()) continue;
     LikelihoodAccumulator& acc = accumulators[it->second];
-    acc.add(model.ratio(model.featureValue(p.score, p.split_gain), model.classify(p.translation_m, p.rotation_deg)));
+    const double levels = acc.numPushes() == 0 ? model.levelsRatio(p.levels_step_m) : 1.0;
+    acc.add(levels * model.ratio(model.featureValue(p.scores()), model.classify(p.translation_m, p.rotation_deg)));
     s.log_ratio_after.push_back(acc.logRatio());
   }
   return out;

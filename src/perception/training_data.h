@@ -24,7 +24,8 @@
 //   motion_class  small | large (the generating model's split)
 //   tight_score   the best transform's dense score at the tight radius (split_evidence.h)
 //   split_gain    before points a second motion explains and the best does not, fraction
-// Files written before the last two columns existed (13 columns) are read with both 0.
+//   levels_step_m height step in the target's top surface before the push (surface_levels.h), m
+// Files written before the last columns existed (13 or 15 columns) are read with them 0.
 // Numbers are 0 when outcome has no transform. Only outcome == evaluated rows enter the
 // histograms; topology changes are recorded but kept out.
 
@@ -52,7 +53,10 @@ struct TrainingPush {
   std::string motion_class = "small";
   double tight_score = 0.0;
   double split_gain = 0.0;
+  double levels_step_m = 0.0;
 
+  /// What the model's feature is computed from.
+  PushScores scores() const { return {score, tight_score, split_gain}; }
   /// Whether the row enters the histograms and the accumulated ratios.
   bool evaluated() const { return outcome == "evaluated"; }
 };
@@ -73,15 +77,18 @@ std::string toString(PileLabel label);
 struct FitCounts {
   /// Examples per [motion class][label] (MotionClass, PileLabel order).
   std::array<std::array<int, 2>, 2> used{};
+  std::array<int, 2> levels_used{};  ///< segments in the levels histograms, per PileLabel
   int topology_change = 0;  ///< rows kept out: topology change
   int no_motion = 0;        ///< rows kept out: nothing moved
   int no_transform = 0;     ///< rows kept out: no candidate motion
 };
 
 /// Fits the histogram model: every evaluated row adds its feature (the prototype's, from
-/// the row's score and split gain) to the histogram of its label and of the motion class
-/// the model's split gives its translation and rotation. `prototype` supplies the feature,
-/// bins, split and smoothing (its counts are ignored).
+/// the row's scores) to the histogram of its label and of the motion class the model's
+/// split gives its translation and rotation. When the prototype has levels step edges, the
+/// first evaluated row of each (sequence, segment) adds its levels step to the levels
+/// histogram of its label: the loop takes that evidence once per target. `prototype`
+/// supplies the feature, bins, split, smoothing and levels edges (its counts are ignored).
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,
                               FitCounts* counts = nullptr);
 
@@ -111,7 +118,8 @@ struct SequenceEvidence {
 };
 
 /// One entry per (sequence, segment), in order of first appearance, with its accumulated
-/// log ratios under `model`. Throws InputError when a segment's rows disagree on the label.
+/// log ratios under `model`; the first evaluated push also brings in the levels ratio, as in
+/// the loop (perception::accumulate). Throws InputError when a segment's rows disagree on the label.
 std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush>& pushes,
                                                   const LikelihoodModel& model);
 

@@ -23,7 +23,7 @@ TEST(InteractionConfig, DefaultsValidateAndMatchThePaper) {
   EXPECT_TRUE(p.empty()) << (p.empty() ? "" : p.list()[0].str());
   EXPECT_EQ(c.strategy, "adaptive");
   EXPECT_EQ(c.pushes_before_grasp, 2);
-  EXPECT_EQ(c.ratio_threshold, 6.0);
+  EXPECT_EQ(c.ratio_threshold, 12.0);
   EXPECT_EQ(c.min_pushes_adaptive, 2);
   EXPECT_EQ(c.max_pushes_per_target, 10);
   EXPECT_EQ(c.max_actions, 400);
@@ -47,7 +47,7 @@ perception:
                                                      "mem.yaml");
   EXPECT_EQ(c.strategy, "fixed");
   EXPECT_EQ(c.pushes_before_grasp, 5);
-  EXPECT_EQ(c.ratio_threshold, 6.0);
+  EXPECT_EQ(c.ratio_threshold, 12.0);
   EXPECT_EQ(c.push.max_push_length_m, 0.03);
   EXPECT_EQ(c.grasp.pregrasp_height_m, 0.12);
   EXPECT_EQ(c.perception.segmentation.cluster_tolerance, 0.012);

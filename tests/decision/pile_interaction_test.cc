@@ -128,7 +128,9 @@ TEST(PileInteraction, AdaptiveGraspsOnceTheRatioPassesAndAgainAfterAFurtherPush)
   robot.push_scale = 0.3;
   robot.grasp_succeeds = {false, true};
   const perception::LikelihoodModel model = constantModel(true);
-  const Outcome r = runEpisode(config("adaptive"), robot, model);
+  InteractionConfig c = config("adaptive");
+  c.ratio_threshold = 6.0;
+  const Outcome r = runEpisode(c, robot, model);
   // 1.98^2 = 3.9 < 6 <= 1.98^3 = 7.8: the third push makes it; after the empty grasp
   // the ratio is still above r, so one push and grasp again.
   EXPECT_EQ(r.kinds, "PPPGPG");

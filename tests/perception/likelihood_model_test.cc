@@ -69,13 +69,13 @@ TEST(LikelihoodModel, YamlRoundTripIsExact) {
 TEST(LikelihoodModel, TheSingleMotionFeatureSpreadsWhatOneMotionLeavesUnexplained) {
   LikelihoodModel m(10);
   EXPECT_EQ(m.feature, EvidenceFeature::kDenseScore);  // the paper's, and a file without the key
-  EXPECT_EQ(m.featureValue(0.93, 0.2), 0.93);
+  EXPECT_EQ(m.featureValue({.dense_score = 0.93, .tight_score = 0.6, .split_gain = 0.2}), 0.93);
   m.feature = EvidenceFeature::kSingleMotion;
   m.unexplained_scale = 0.1;
-  EXPECT_DOUBLE_EQ(m.featureValue(1.0, 0.0), 1.0);
-  EXPECT_NEAR(m.featureValue(0.97, 0.0), 0.7, 1e-12);   // 3 % unexplained
-  EXPECT_NEAR(m.featureValue(0.97, 0.02), 0.5, 1e-12);  // and 2 % that a second motion explains
-  EXPECT_EQ(m.featureValue(0.5, 0.0), 0.0);             // beyond the scale
+  EXPECT_DOUBLE_EQ(m.featureValue({.dense_score = 1.0}), 1.0);
+  EXPECT_NEAR(m.featureValue({.dense_score = 0.97}), 0.7, 1e-12);                      // 3 % unexplained
+  EXPECT_NEAR(m.featureValue({.dense_score = 0.97, .split_gain = 0.02}), 0.5, 1e-12);  // and 2 % a second motion explains
+  EXPECT_EQ(m.featureValue({.dense_score = 0.5}), 0.0);                                // beyond the scale
   m.addExample(0.97, MotionClass::kLarge, PileLabel::kSingle);
   const LikelihoodModel back = LikelihoodModel::fromYaml(m.toYaml(), "mem");
   EXPECT_EQ(back.feature, EvidenceFeature::kSingleMotion);
@@ -83,6 +83,57 @@ TEST(LikelihoodModel, TheSingleMotionFeatureSpreadsWhatOneMotionLeavesUnexplaine
   EXPECT_EQ(back.toYaml(), m.toYaml());
   EXPECT_NE(m.toYaml().find("feature: single_motion\n"), std::string::npos);
   EXPECT_EQ(LikelihoodModel(10).toYaml().find("feature:"), std::string::npos);  // dense-score files stay as they were
+}
+
+TEST(LikelihoodModel, TheTightScoreFeatureCountsTheTightRadiusScore) {
+  LikelihoodModel m(20);
+  m.feature = EvidenceFeature::kTightScore;
+  EXPECT_EQ(m.featureValue({.dense_score = 0.97, .tight_score = 0.61, .split_gain = 0.1}), 0.61);
+  m.addExample(0.61, MotionClass::kLarge, PileLabel::kSingle);
+  EXPECT_EQ(m.counts(MotionClass::kLarge, PileLabel::kSingle)[12], 1.0);
+  const std::string yaml = m.toYaml();
+  EXPECT_NE(yaml.find("feature: tight_score\n"), std::string::npos);
+  EXPECT_EQ(yaml.find("unexplained_scale"), std::string::npos);  // only the single-motion score has a scale
+  const LikelihoodModel back = LikelihoodModel::fromYaml(yaml, "mem");
+  EXPECT_EQ(back.feature, EvidenceFeature::kTightScore);
+  EXPECT_EQ(back.toYaml(), yaml);
+  EXPECT_EQ(parseEvidenceFeature("tight_score"), EvidenceFeature::kTightScore);
+  EXPECT_EQ(toString(EvidenceFeature::kTightScore), "tight_score");
+}
+
+TEST(LikelihoodModel, TheLevelsHistogramsRoundTripAndAModelWithoutThemGivesRatioOne) {
+  LikelihoodModel m(10);
+  EXPECT_EQ(m.levelsRatio(0.05), 1.0);  // no levels section: no such evidence
+  EXPECT_EQ(m.toYaml().find("levels:"), std::string::npos);
+  m.levels_step_edges_m = {0.005, 0.02};
+  EXPECT_EQ(m.levelsClass(0.0), 0);
+  EXPECT_EQ(m.levelsClass(0.005), 1);  // an edge belongs to the class above it
+  EXPECT_EQ(m.levelsClass(0.05), 2);
+  m.setLevelsCounts(PileLabel::kSingle, {97, 2, 1});
+  m.setLevelsCounts(PileLabel::kMultiple, {30, 30, 40});
+  // Smoothing 1 over 3 classes: (97+1)/103 against (30+1)/103.
+  EXPECT_NEAR(m.levelsRatio(0.001), 98.0 / 31.0, 1e-12);
+  EXPECT_NEAR(m.levelsRatio(0.03), 2.0 / 41.0, 1e-12);
+  const std::string yaml = m.toYaml();
+  EXPECT_NE(yaml.find("levels:\n  step_edges_m: [0.005, 0.02]\n  single: [97, 2, 1]\n  multiple: [30, 30, 40]\n"),
+            std::string::npos)
+      << yaml;
+  const LikelihoodModel back = LikelihoodModel::fromYaml(yaml, "mem");
+  EXPECT_EQ(back.toYaml(), yaml);
+  EXPECT_EQ(back.levelsRatio(0.03), m.levelsRatio(0.03));
+  EXPECT_THROW(m.setLevelsCounts(PileLabel::kSingle, {1, 2}), InputError);
+
+  std::string short_counts = yaml;
+  short_counts.replace(short_counts.find("single: [97, 2, 1]"), 18, "single: [97, 2]");
+  try {
+    LikelihoodModel::fromYaml(short_counts, "m.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("levels.single"), std::string::npos) << e.what();
+  }
+  std::string descending = yaml;
+  descending.replace(descending.find("[0.005, 0.02]"), 13, "[0.02, 0.005]");
+  EXPECT_THROW(LikelihoodModel::fromYaml(descending, "m.yaml"), InputError);
 }
 
 TEST(LikelihoodModel, BadYamlNamesTheField) {

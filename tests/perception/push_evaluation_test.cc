@@ -237,6 +237,24 @@ TEST(PushEvaluation, AccumulateAddsEvaluatedPushesAndResetsOnTopologyChange) {
   EXPECT_EQ(acc.ratio(), 1.0);
 }
 
+TEST(PushEvaluation, TheLevelsRatioCountsOnceForEachTarget) {
+  LikelihoodAccumulator acc;
+  PushEvaluation e;
+  e.outcome = PushOutcome::kEvaluated;
+  e.likelihood_ratio = 2.0;
+  e.levels_ratio = 3.0;
+  accumulate(e, &acc);
+  EXPECT_DOUBLE_EQ(acc.ratio(), 6.0);
+  accumulate(e, &acc);
+  EXPECT_DOUBLE_EQ(acc.ratio(), 12.0);  // the second push on the target: motion only
+  EXPECT_EQ(acc.numPushes(), 2);
+  PushEvaluation topology;
+  topology.outcome = PushOutcome::kTopologyChange;
+  accumulate(topology, &acc);
+  accumulate(e, &acc);
+  EXPECT_DOUBLE_EQ(acc.ratio(), 6.0);  // a new target: its levels count again
+}
+
 TEST(PushEvaluation, UnknownTargetThrows) {
   const SyntheticBox box = boxOnTable(0.72, 0.0, 0.2, {0.10, 0.06, 0.05}, 5);
   Push p = makePush(scene({box}), scene({box}), 0.72, 0.0);

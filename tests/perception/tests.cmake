@@ -15,6 +15,7 @@ singulate_test(test_perception
   perception/shape_registration_test.cc
   perception/sparse_correspondences_test.cc
   perception/split_evidence_test.cc
+  perception/surface_levels_test.cc
   perception/training_data_test.cc
   perception/unit_matching_test.cc
   LIBS singulate_core)

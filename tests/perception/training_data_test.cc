@@ -47,6 +47,7 @@ TEST(TrainingData, CsvLineRoundTrips) {
   p.motion_class = "large";
   p.tight_score = 0.25;
   p.split_gain = 0.125;
+  p.levels_step_m = 0.0215;
   const std::vector<TrainingPush> rows = parseTrainingCsv(trainingCsvHeader() + "\n" + toCsvLine(p) + "\n", "<test>");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(toCsvLine(rows[0]), toCsvLine(p));
@@ -55,6 +56,43 @@ TEST(TrainingData, CsvLineRoundTrips) {
   EXPECT_FALSE(rows[0].evaluated());
   EXPECT_EQ(rows[0].tight_score, 0.25);
   EXPECT_EQ(rows[0].split_gain, 0.125);
+  EXPECT_EQ(rows[0].levels_step_m, 0.0215);
+}
+
+TEST(TrainingData, FilesWithoutTheLevelsColumnReadItAsZero) {
+  const std::string header15 = kOldHeader + ",tight_score,split_gain";
+  const std::vector<TrainingPush> rows =
+      parseTrainingCsv(header15 + "\n0,0,single,1,toy_t,1,evaluated,evaluated,1,0.03,5.0,0.95,large,0.8,0.01\n", "<test>");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].tight_score, 0.8);
+  EXPECT_EQ(rows[0].levels_step_m, 0.0);
+}
+
+TEST(TrainingData, TheLevelsStepCountsOncePerSegmentInTheFitAndTheAccumulation) {
+  std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
+  for (TrainingPush& p : rows) p.levels_step_m = p.label == PileLabel::kSingle ? 0.0 : 0.02;
+  LikelihoodModel prototype(10);
+  prototype.levels_step_edges_m = {0.005};
+  FitCounts c;
+  const LikelihoodModel m = fitLikelihood(rows, prototype, &c);
+  // One example per segment, not per push: the single segment has two evaluated pushes.
+  EXPECT_EQ(m.levelsCounts(PileLabel::kSingle), (std::vector<double>{1, 0}));
+  EXPECT_EQ(m.levelsCounts(PileLabel::kMultiple), (std::vector<double>{0, 1}));
+  EXPECT_EQ(c.levels_used[0], 1);
+  EXPECT_EQ(c.levels_used[1], 1);
+  // Smoothing 1 over 2 classes: no step (1+1)/3 against 1/3, a step 1/3 against 2/3.
+  EXPECT_NEAR(m.levelsRatio(0.001), 2.0, 1e-12);
+  EXPECT_NEAR(m.levelsRatio(0.03), 0.5, 1e-12);
+  const std::vector<SequenceEvidence> e = accumulateSequences(rows, m);
+  const LikelihoodModel motion_only = fitLikelihood(rows, LikelihoodModel(10));
+  const std::vector<SequenceEvidence> base = accumulateSequences(rows, motion_only);
+  ASSERT_EQ(e.size(), 2u);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double levels = std::log(s == 0 ? 2.0 : 0.5);
+    ASSERT_EQ(e[s].log_ratio_after.size(), 2u);
+    EXPECT_NEAR(e[s].log_ratio_after[0], base[s].log_ratio_after[0] + levels, 1e-12);  // the first push brings it in
+    EXPECT_NEAR(e[s].log_ratio_after[1], base[s].log_ratio_after[1] + levels, 1e-12);  // and only the first
+  }
 }
 
 TEST(TrainingData, FilesWithoutTheSplitColumnsReadThemAsZero) {
@@ -133,11 +171,13 @@ void expectParseError(const std::string& text, const std::vector<std::string>& f
 TEST(TrainingData, MalformedCsvNamesFileLineAndColumn) {
   const std::string h = kOldHeader + "\n";
   const std::string h_new = trainingCsvHeader() + "\n";
-  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small\n", {"line 2", "15 columns, got 13"});
-  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,1.2,0\n",
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small\n", {"line 2", "16 columns, got 13"});
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,1.2,0,0\n",
                    {"column tight_score", "[0, 1]"});
-  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,0.5,nan\n",
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,0.5,nan,0\n",
                    {"column split_gain", "'nan'"});
+  expectParseError(h_new + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5,small,0.5,0,-0.01\n",
+                   {"column levels_step_m", "[0, 1]"});
   expectParseError("", {"empty file"});
   expectParseError("sequence,label\n", {"line 1", "header"});
   expectParseError(h + "0,0,single,1,a,1,evaluated,evaluated,1,0.1,2,0.5\n", {"line 2", "13 columns, got 12"});

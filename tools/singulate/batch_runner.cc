@@ -476,7 +476,7 @@ BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options
         }
         job.seed = deriveSeed(specs[s].seed, static_cast<std::uint64_t>(i));
         job.scenario_file = fs::absolute(def.scenario_files[s]).string();
-        job.dir = out / "episodes" / specs[s].name / strategy / fmt::format("{:04d}", i);
+        job.dir = metrics::episodeDir(out, job.key);
         queue.push_back(std::move(job));
       }
     }

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/batch_folder.h"
 #include "support/run_singulate.h"
 
 namespace {
@@ -89,7 +90,7 @@ TEST(CmdTraining, TrainSequencesIsDeterministicAndLabelsFromGroundTruth) {
   ASSERT_GE(pushes.size(), 2u);
   bool seen[2] = {false, false};
   for (const auto& row : pushes) {
-    ASSERT_EQ(row.size(), 15u);
+    ASSERT_EQ(row.size(), 16u);
     if (row[1] != "0" || row[5] != "1") continue;  // segment 0, push 1
     if (row[0] == "0") {
       seen[0] = true;
@@ -179,8 +180,8 @@ TEST(CmdTraining, RocOfHandMadeSetMatchesHandComputedAuc) {
   // neither reaches r = 6 (TPR = FPR = 0 there). Nothing has 3 evaluated pushes.
   const auto auc = csvRows(readFile(out / "auc.csv"));
   ASSERT_EQ(auc.size(), 2u) << readFile(out / "auc.csv");
-  EXPECT_EQ(auc[0], (std::vector<std::string>{"1", "1", "1", "1.0000", "6", "0.0000", "0.0000"}));
-  EXPECT_EQ(auc[1], (std::vector<std::string>{"2", "1", "1", "1.0000", "6", "0.0000", "0.0000"}));
+  EXPECT_EQ(auc[0], (std::vector<std::string>{"1", "1", "1", "1.0000", "12", "0.0000", "0.0000"}));
+  EXPECT_EQ(auc[1], (std::vector<std::string>{"2", "1", "1", "1.0000", "12", "0.0000", "0.0000"}));
   const auto roc = csvRows(readFile(out / "roc.csv"));
   ASSERT_EQ(roc.size(), 6u);  // per push count: +inf, the single score, the multiple score
   EXPECT_EQ(roc[0], (std::vector<std::string>{"1", "inf", "0.000000", "0.000000"}));
@@ -223,6 +224,64 @@ TEST(CmdTraining, RocDrawsItsFigureWithDebiansPythonWhenThePathsPythonLacksMatpl
   ASSERT_EQ(named.exit_code, 0) << named.output;
   EXPECT_FALSE(fs::exists(dir / "roc_named" / "roc.png"));
   EXPECT_NE(named.output.find("roc.png not drawn"), std::string::npos) << named.output;
+  fs::remove_all(dir);
+}
+
+// A batch folder of two episodes: a single item pushed twice (tight scores 0.82, 0.88), then
+// two items pushed once (0.41) and split by the next push.
+fs::path handMadeBatch(const std::string& name) {
+  namespace t = singulate::testing;
+  const fs::path dir = tempDir(name);
+  fs::create_directories(dir);
+  t::writeFile(dir / "manifest.json", t::manifestText(2, 0, 1, {"paper_b"}, {"adaptive"}));
+  const t::EpisodeCounts some = {10, 8, 9, 20, 7, 1, 0, 0, 1, 0, 0, 600};
+  t::writeFile(dir / "results.jsonl", t::doneLine("paper_b", "adaptive", 0, some) + t::doneLine("paper_b", "adaptive", 1, some));
+  auto push = [](int items, const std::string& outcome, double tight, int after_evaluated) {
+    const std::string truth = items == 1 ? R"({"target_item_ids": [3], "target_item_types": ["toy_t"], "target_item_count": 1})"
+                                         : R"({"target_item_ids": [1, 2], "target_item_types": ["toy_t", "box_flat"], "target_item_count": 2})";
+    const std::string motion = outcome == "evaluated"
+        ? fmt::format(R"("best_candidate": 0, "best_score": 0.95, "tight_score": {}, "split_gain": 0.0, "translation_m": 0.03, "rotation_deg": 2.0, "motion_class": "large")", tight)
+        : std::string(R"("best_candidate": -1)");
+    return fmt::format(R"({{"kind": "push", "push_evaluation": {{"outcome": "{}", {}}}, "target_after": {{"evaluated_pushes": {}}}, "truth": {}}})"
+                       "\n", outcome, motion, after_evaluated, truth);
+  };
+  t::writeFile(t::episodeLogPath(dir, "paper_b", "adaptive", 0), push(1, "evaluated", 0.82, 1) + push(1, "evaluated", 0.88, 2));
+  t::writeFile(t::episodeLogPath(dir, "paper_b", "adaptive", 1), push(2, "evaluated", 0.41, 1) + push(2, "topology_change", 0, 0));
+  return dir;
+}
+
+TEST(CmdTraining, FitLikelihoodAndRocReadTheLabelledPushesOfABatchsEpisodeLogs) {
+  const fs::path dir = handMadeBatch("batch");
+  const fs::path model = dir / "model.yaml";
+  const Result fit = run("fit-likelihood " + dir.string() + " --out " + model.string() + " --feature tight_score");
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  EXPECT_NE(fit.output.find("large motion: single 2, multiple 1; kept out: topology change 1"), std::string::npos)
+      << fit.output;
+  const std::string text = readFile(model);
+  EXPECT_NE(text.find("feature: tight_score\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("single: [0, 0, 0, 0, 0, 0, 0, 0, 2, 0]"), std::string::npos) << text;  // 0.82 and 0.88
+  EXPECT_NE(text.find("multiple: [0, 0, 0, 0, 1, 0, 0, 0, 0, 0]"), std::string::npos) << text;  // 0.41
+  EXPECT_NE(text.find("episode logs of 2 episodes of `singulate batch` " + dir.string() +
+                      ": --scenarios scenarios/paper_b.yaml (seed 0) --strategies adaptive --episodes 2"),
+            std::string::npos)
+      << text;
+
+  const Result roc = run("roc " + dir.string() + " --model " + model.string() + " --out " + (dir / "roc").string());
+  ASSERT_EQ(roc.exit_code, 0) << roc.output;
+  const auto auc = csvRows(readFile(dir / "roc" / "auc.csv"));
+  ASSERT_GE(auc.size(), 1u);
+  EXPECT_EQ(auc[0][0], "1");
+  EXPECT_EQ(auc[0][1], "1");  // one single segment
+  EXPECT_EQ(auc[0][2], "1");  // one multiple segment
+  EXPECT_EQ(auc[0][3], "1.0000");
+
+  // A batch folder and a training folder do not mix.
+  const fs::path training = handMadeSet("batch_and_training");
+  const Result mixed = run("fit-likelihood " + dir.string() + " " + training.string() + " --out " +
+                           (dir / "m2.yaml").string());
+  EXPECT_EQ(mixed.exit_code, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("not a batch folder"), std::string::npos) << mixed.output;
+  fs::remove_all(training);
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,134 @@
+#include "perception/surface_levels.h"
+
+#include <fmt/format.h>
+
+#include "common/yaml_fields.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+namespace singulate::perception {
+namespace {
+
+// One occupied cell of the grid: its place and its height (its highest point's).
+struct Cell {
+  int ix = 0;
+  int iy = 0;
+  double height_m = 0.0;
+  int region = -1;
+};
+
+std::int64_t cellKey(int ix, int iy) { return (static_cast<std::int64_t>(ix) << 32) ^ static_cast<std::uint32_t>(iy); }
+
+}  // namespace
+
+void SurfaceLevelsConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(cell_m >= 0.002 && cell_m <= 0.05, file, f("cell_m"), fmt::format("must be in [0.002, 0.05], got {}", cell_m));
+  p->check(join_step_m > 0 && join_step_m <= 0.05, file, f("join_step_m"),
+           fmt::format("must be in (0, 0.05], got {}", join_step_m));
+  p->check(min_region_area_m2 >= 0 && min_region_area_m2 <= 0.01, file, f("min_region_area_m2"),
+           fmt::format("must be in [0, 0.01], got {}", min_region_area_m2));
+  p->check(min_points_per_cell >= 1 && min_points_per_cell <= 100, file, f("min_points_per_cell"),
+           fmt::format("must be in [1, 100], got {}", min_points_per_cell));
+}
+
+void SurfaceLevelsConfig::load(YamlFields& y) {
+  y.read("cell_m", &cell_m);
+  y.read("join_step_m", &join_step_m);
+  y.read("min_region_area_m2", &min_region_area_m2);
+  y.read("min_points_per_cell", &min_points_per_cell);
+}
+
+SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, const SurfaceLevelsConfig& config) {
+  Problems problems;
+  config.validate(&problems, "<config>", "surface_levels");
+  problems.throwIfAny();
+
+  // Heights of the points per cell of the table's (x, y) grid.
+  std::unordered_map<std::int64_t, std::size_t> index;
+  std::vector<Cell> cells;
+  std::vector<std::vector<double>> heights;
+  for (int i = 0; i < unit.size(); ++i) {
+    const Eigen::Vector3d p = unit.points_B.row(i).transpose();
+    const int ix = static_cast<int>(std::floor(p.x() / config.cell_m));
+    const int iy = static_cast<int>(std::floor(p.y() / config.cell_m));
+    const auto [it, inserted] = index.try_emplace(cellKey(ix, iy), cells.size());
+    if (inserted) {
+      cells.push_back({ix, iy, 0.0, -1});
+      heights.emplace_back();
+    }
+    heights[it->second].push_back(table.height(p));
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const std::vector<double>& h = heights[c];
+    if (static_cast<int>(h.size()) < config.min_points_per_cell) continue;
+    cells[c].height_m = *std::max_element(h.begin(), h.end());
+    kept.push_back(c);
+  }
+  auto keptCell = [&](int ix, int iy) -> Cell* {
+    const auto it = index.find(cellKey(ix, iy));
+    if (it == index.end() || static_cast<int>(heights[it->second].size()) < config.min_points_per_cell) return nullptr;
+    return &cells[it->second];
+  };
+  constexpr int kNeighbours[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+
+  // Regions: flood fill over neighbours whose heights differ by at most join_step_m.
+  std::vector<int> region_cells;
+  std::vector<double> region_height_sum;
+  for (std::size_t start : kept) {
+    if (cells[start].region >= 0) continue;
+    const int r = static_cast<int>(region_cells.size());
+    region_cells.push_back(0);
+    region_height_sum.push_back(0.0);
+    std::vector<Cell*> stack = {&cells[start]};
+    cells[start].region = r;
+    while (!stack.empty()) {
+      Cell* c = stack.back();
+      stack.pop_back();
+      ++region_cells[static_cast<std::size_t>(r)];
+      region_height_sum[static_cast<std::size_t>(r)] += c->height_m;
+      for (const auto& d : kNeighbours) {
+        Cell* n = keptCell(c->ix + d[0], c->iy + d[1]);
+        if (n && n->region < 0 && std::abs(n->height_m - c->height_m) <= config.join_step_m) {
+          n->region = r;
+          stack.push_back(n);
+        }
+      }
+    }
+  }
+
+  // Levels, and the largest height difference between two levels that touch.
+  SurfaceLevels out;
+  const double cell_area = config.cell_m * config.cell_m;
+  out.top_area_m2 = static_cast<double>(kept.size()) * cell_area;
+  // A region's interior: its cells whose four neighbours are in it too. A strip one cell
+  // wide (a flank, a side face's edge) has none.
+  std::vector<int> interior(region_cells.size(), 0);
+  for (std::size_t c : kept) {
+    const Cell& a = cells[c];
+    bool inside = true;
+    for (const auto& d : kNeighbours) {
+      const Cell* b = keptCell(a.ix + d[0], a.iy + d[1]);
+      inside = inside && b && b->region == a.region;
+    }
+    interior[static_cast<std::size_t>(a.region)] += inside;
+  }
+  std::vector<bool> is_level(region_cells.size());
+  for (std::size_t r = 0; r < region_cells.size(); ++r) is_level[r] = interior[r] > 0 && interior[r] * cell_area >= config.min_region_area_m2 - 1e-12;
+  double lowest = 0.0, highest = 0.0;
+  for (std::size_t r = 0; r < region_cells.size(); ++r) {
+    if (!is_level[r]) continue;
+    const double h = region_height_sum[r] / region_cells[r];
+    ++out.levels;
+    if (out.levels == 1 || h < lowest) lowest = h;
+    if (out.levels == 1 || h > highest) highest = h;
+  }
+  out.step_m = out.levels >= 2 ? highest - lowest : 0.0;
+  return out;
+}
+
+}  // namespace singulate::perception
