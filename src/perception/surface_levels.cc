@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -101,7 +102,7 @@ SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, co
     }
   }
 
-  // Levels, and the largest height difference between two levels that touch.
+  // Levels, and the step between the highest and the lowest.
   SurfaceLevels out;
   const double cell_area = config.cell_m * config.cell_m;
   out.top_area_m2 = static_cast<double>(kept.size()) * cell_area;
@@ -118,7 +119,9 @@ SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, co
     interior[static_cast<std::size_t>(a.region)] += inside;
   }
   std::vector<bool> is_level(region_cells.size());
-  for (std::size_t r = 0; r < region_cells.size(); ++r) is_level[r] = interior[r] > 0 && interior[r] * cell_area >= config.min_region_area_m2 - 1e-12;
+  for (std::size_t r = 0; r < region_cells.size(); ++r) {
+    is_level[r] = interior[r] > 0 && interior[r] * cell_area >= config.min_region_area_m2 - 1e-12;
+  }
   double lowest = 0.0, highest = 0.0;
   for (std::size_t r = 0; r < region_cells.size(); ++r) {
     if (!is_level[r]) continue;

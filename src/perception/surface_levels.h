@@ -14,7 +14,8 @@
 // and no step; two items of different heights side by side give a step of their height
 // difference.
 //
-// Frames: base frame B, metres.
+// Frames: base frame B, metres. The cells lie on B's x-y plane, which the table nearly is;
+// heights are measured from the table plane.
 
 #include <Eigen/Core>
 
