@@ -33,6 +33,11 @@ class LineFields {
     if (!v.is_number_integer()) fail(path, key, "must be an integer", v);
     return v.get<int>();
   }
+  bool boolean(const json& parent, const std::string& path, const std::string& key) const {
+    const json& v = at(parent, path, key);
+    if (!v.is_boolean()) fail(path, key, "must be true or false", v);
+    return v.get<bool>();
+  }
   std::string text(const json& parent, const std::string& path, const std::string& key) const {
     const json& v = at(parent, path, key);
     if (!v.is_string()) fail(path, key, "must be a string", v);
@@ -89,10 +94,10 @@ std::vector<perception::TrainingPush> readEpisodePushes(const fs::path& file_pat
     // The loop's evidence on the target after this action: a run goes on while it is kept.
     const bool followed =
         line.contains("target_after") && f.integer(f.object(line, "", "target_after"), "target_after", "evaluated_pushes") > 0;
-    const bool is_push = line.value("kind", "") == "push";
+    const bool is_push = f.text(line, "", "kind") == "push";
     if (is_push) ++push_index;
-    if (!is_push || line.value("inward_push", false) || !line.contains("push_evaluation") ||
-        line["push_evaluation"].is_null()) {
+    const bool inward = line.contains("inward_push") && f.boolean(line, "", "inward_push");
+    if (!is_push || inward || !line.contains("push_evaluation") || line["push_evaluation"].is_null()) {
       run_open = run_open && followed;
       continue;
     }

@@ -31,8 +31,8 @@ namespace singulate::metrics {
 
 /// The labelled pushes of one episode.jsonl, with `sequence` as their sequence index.
 /// Throws InputError naming `file`, the line and the field when the file cannot be read,
-/// a line is not a JSON object, or a push line's truth or push_evaluation lacks a field
-/// or has the wrong type.
+/// a line is not a JSON object or has no kind, or a push line's truth or push_evaluation
+/// lacks a field or has the wrong type.
 std::vector<perception::TrainingPush> readEpisodePushes(const std::filesystem::path& file, int sequence);
 
 /// What a batch's logs gave.

@@ -169,6 +169,10 @@ TEST_F(EpisodePushesTest, AMalformedLogNamesTheLineAndTheField) {
   EXPECT_NE(errorOf("{\"kind\": \"push\", \"push_evaluation\": {\"outcome\": \"evaluated\"}}\n").find("line 1: truth"),
             std::string::npos);
   EXPECT_NE(errorOf("not json\n").find("line 1"), std::string::npos);
+  EXPECT_NE(errorOf("{\"kind\": 5}\n").find("line 1: kind"), std::string::npos);
+  std::string bad_inward = pushLine({});
+  bad_inward.replace(bad_inward.find("\"inward_push\":false"), 19, "\"inward_push\":\"no\"");
+  EXPECT_NE(errorOf(bad_inward).find("line 1: inward_push"), std::string::npos) << errorOf(bad_inward);
   EXPECT_NE(errorOf("[1, 2]\n").find("not a JSON object"), std::string::npos);
   EXPECT_THROW(readEpisodePushes(root_ / "missing.jsonl", 0), InputError);
 }

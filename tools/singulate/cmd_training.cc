@@ -114,6 +114,27 @@ bool isBatchDir(const fs::path& dir) {
          !fs::exists(dir / "pushes.csv");
 }
 
+// What a batch ran, as `singulate batch` options, so a model's header says how to make its
+// training set again. InputError naming the manifest when a field has an unexpected type.
+std::string batchDescription(const metrics::MergedBatch& batch, const std::string& dir) {
+  try {
+    std::vector<std::string> scenarios;
+    for (const auto& sc : batch.manifest["batch"]["scenarios"]) {
+      scenarios.push_back(fmt::format("{} (seed {})", sc.value("file", "?"), sc.value("seed", std::uint64_t{0})));
+    }
+    std::vector<std::string> overrides;
+    for (const auto& o : batch.manifest["batch"].value("overrides", nlohmann::ordered_json::array())) {
+      overrides.push_back("--set " + o.get<std::string>());
+    }
+    return fmt::format("{}: --scenarios {} --strategies {} --episodes {}{}{} (executable hash {})", dir,
+                       fmt::join(scenarios, " "), fmt::join(batch.strategies, " "), batch.episodes,
+                       overrides.empty() ? "" : " ", fmt::join(overrides, " "),
+                       batch.manifest["build"].value("executable_hash", "not recorded"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError((fs::path(dir) / "manifest.json").string(), "batch", fmt::format("unexpected field type: {}", e.what()));
+  }
+}
+
 TrainingRows loadTrainingRows(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw InputError("<cli>", "DIR", "give a training folder or a batch folder");
   for (const std::string& dir : dirs) {
@@ -139,19 +160,7 @@ TrainingRows loadTrainingRows(const std::vector<std::string>& dirs) {
         rows.pushes.push_back(std::move(p));
       }
       episodes += b.episodes_read;
-      // What the batch ran, as `singulate batch` options, so the header says how to make it again.
-      std::vector<std::string> scenarios;
-      for (const auto& sc : batch.manifest["batch"]["scenarios"]) {
-        scenarios.push_back(fmt::format("{} (seed {})", sc.value("file", "?"), sc.value("seed", std::uint64_t{0})));
-      }
-      std::vector<std::string> overrides;
-      for (const auto& o : batch.manifest["batch"].value("overrides", nlohmann::ordered_json::array())) {
-        overrides.push_back("--set " + o.get<std::string>());
-      }
-      runs.push_back(fmt::format("{}: --scenarios {} --strategies {} --episodes {}{}{} (executable hash {})", dir,
-                                 fmt::join(scenarios, " "), fmt::join(batch.strategies, " "), batch.episodes,
-                                 overrides.empty() ? "" : " ", fmt::join(overrides, " "),
-                                 batch.manifest["build"].value("executable_hash", "not recorded")));
+      runs.push_back(batchDescription(batch, dir));
     }
     rows.source = fmt::format("episode logs of {} episodes of `singulate batch` {}", episodes, fmt::join(runs, "; "));
     return rows;
