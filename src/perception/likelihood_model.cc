@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <optional>
 
 #include "common/yaml_fields.h"
 
@@ -20,6 +21,44 @@ std::string formatCounts(const std::vector<double>& c) {
   std::string out = "[";
   for (std::size_t i = 0; i < c.size(); ++i) out += fmt::format("{}{}", i ? ", " : "", c[i]);
   return out + "]";
+}
+
+// Smoothed probability of entry k of a histogram with `entries` entries (counts may be shorter: zeros).
+double smoothedProbability(const std::vector<double>& counts, std::size_t k, std::size_t entries, double smoothing) {
+  const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
+  return ((k < counts.size() ? counts[k] : 0.0) + smoothing) / (total + smoothing * static_cast<double>(entries));
+}
+
+// Throws InputError naming `field` unless `counts` has `size` entries (`size_name` says why), none negative.
+void checkCounts(const std::vector<double>& counts, std::size_t size, const std::string& size_name,
+                 const std::string& field) {
+  if (counts.size() != size) {
+    throw InputError("<memory>", field, fmt::format("expected {} counts ({}), got {}", size, size_name, counts.size()));
+  }
+  for (double c : counts) {
+    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
+  }
+}
+
+// One histogram `key` of `parent`: present, `size` long, none negative; otherwise a problem and nullopt.
+std::optional<std::vector<double>> readCounts(YamlFields& parent, const char* key, std::size_t size,
+                                              const std::string& size_name, Problems* problems, const std::string& source) {
+  const std::string field = parent.fieldPath(key);
+  if (!parent.has(key)) {
+    problems->add(source, field, "missing histogram counts");
+    return std::nullopt;
+  }
+  std::vector<double> c;
+  parent.read(key, &c);
+  if (c.size() != size) {
+    problems->add(source, field, fmt::format("expected {} counts ({}), got {}", size, size_name, c.size()));
+    return std::nullopt;
+  }
+  if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
+    problems->add(source, field, fmt::format("counts must not be negative, got {}", c));
+    return std::nullopt;
+  }
+  return c;
 }
 
 }  // namespace
@@ -57,13 +96,8 @@ const std::vector<double>& LikelihoodModel::counts(MotionClass motion, PileLabel
 }
 
 void LikelihoodModel::setCounts(MotionClass motion, PileLabel label, std::vector<double> counts) {
-  const std::string field = fmt::format("{}.{}", kMotionKey[static_cast<int>(motion)], kLabelKey[static_cast<int>(label)]);
-  if (static_cast<int>(counts.size()) != bins_) {
-    throw InputError("<memory>", field, fmt::format("expected {} counts (score_bins), got {}", bins_, counts.size()));
-  }
-  for (double c : counts) {
-    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
-  }
+  checkCounts(counts, static_cast<std::size_t>(bins_), "score_bins",
+              fmt::format("{}.{}", kMotionKey[static_cast<int>(motion)], kLabelKey[static_cast<int>(label)]));
   counts_[static_cast<std::size_t>(motion)][static_cast<std::size_t>(label)] = std::move(counts);
 }
 
@@ -72,9 +106,8 @@ void LikelihoodModel::addExample(double score, MotionClass motion, PileLabel lab
 }
 
 double LikelihoodModel::probability(double score, MotionClass motion, PileLabel label) const {
-  const std::vector<double>& c = counts(motion, label);
-  const double total = std::accumulate(c.begin(), c.end(), 0.0);
-  return (c[static_cast<std::size_t>(bin(score))] + smoothing) / (total + smoothing * bins_);
+  return smoothedProbability(counts(motion, label), static_cast<std::size_t>(bin(score)), static_cast<std::size_t>(bins_),
+                             smoothing);
 }
 
 double LikelihoodModel::ratio(double score, MotionClass motion) const {
@@ -91,14 +124,8 @@ const std::vector<double>& LikelihoodModel::levelsCounts(PileLabel label) const 
 }
 
 void LikelihoodModel::setLevelsCounts(PileLabel label, std::vector<double> counts) {
-  const std::string field = fmt::format("levels.{}", kLabelKey[static_cast<int>(label)]);
-  if (counts.size() != levels_step_edges_m.size() + 1) {
-    throw InputError("<memory>", field,
-                     fmt::format("expected {} counts (step_edges_m + 1), got {}", levels_step_edges_m.size() + 1, counts.size()));
-  }
-  for (double c : counts) {
-    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
-  }
+  checkCounts(counts, levels_step_edges_m.size() + 1, "step_edges_m + 1",
+              fmt::format("levels.{}", kLabelKey[static_cast<int>(label)]));
   levels_counts_[static_cast<std::size_t>(label)] = std::move(counts);
 }
 
@@ -110,14 +137,10 @@ void LikelihoodModel::addLevelsExample(double step_m, PileLabel label) {
 
 double LikelihoodModel::levelsRatio(double step_m) const {
   if (levels_step_edges_m.empty()) return 1.0;
-  const auto classes = static_cast<double>(levels_step_edges_m.size() + 1);
+  const std::size_t classes = levels_step_edges_m.size() + 1;
   const auto k = static_cast<std::size_t>(levelsClass(step_m));
-  auto probability = [&](PileLabel label) {
-    const std::vector<double>& c = levels_counts_[static_cast<std::size_t>(label)];
-    const double total = std::accumulate(c.begin(), c.end(), 0.0);
-    return ((k < c.size() ? c[k] : 0.0) + smoothing) / (total + smoothing * classes);
-  };
-  return probability(PileLabel::kSingle) / probability(PileLabel::kMultiple);
+  return smoothedProbability(levelsCounts(PileLabel::kSingle), k, classes, smoothing) /
+         smoothedProbability(levelsCounts(PileLabel::kMultiple), k, classes, smoothing);
 }
 
 void LikelihoodModel::validate(Problems* p, const std::string& file) const {
@@ -204,22 +227,9 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
   for (int m = 0; m < 2; ++m) {
     YamlFields motion = y.child(kMotionKey[m]);
     for (int l = 0; l < 2; ++l) {
-      std::vector<double> c;
-      const std::string field = motion.fieldPath(kLabelKey[l]);
-      if (!motion.has(kLabelKey[l])) {
-        problems.add(source, field, "missing histogram counts");
-        continue;
+      if (auto c = readCounts(motion, kLabelKey[l], static_cast<std::size_t>(bins), "score_bins", &problems, source)) {
+        model.counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)] = std::move(*c);
       }
-      motion.read(kLabelKey[l], &c);
-      if (static_cast<int>(c.size()) != bins) {
-        problems.add(source, field, fmt::format("expected {} counts (score_bins), got {}", bins, c.size()));
-        continue;
-      }
-      if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
-        problems.add(source, field, fmt::format("counts must not be negative, got {}", c));
-        continue;
-      }
-      model.counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)] = std::move(c);
     }
     motion.finish();
   }
@@ -227,23 +237,10 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
     YamlFields levels = y.child("levels");
     levels.read("step_edges_m", &model.levels_step_edges_m);
     for (int l = 0; l < 2; ++l) {
-      std::vector<double> c;
-      const std::string field = levels.fieldPath(kLabelKey[l]);
-      if (!levels.has(kLabelKey[l])) {
-        problems.add(source, field, "missing histogram counts");
-        continue;
+      if (auto c = readCounts(levels, kLabelKey[l], model.levels_step_edges_m.size() + 1, "step_edges_m + 1",
+                              &problems, source)) {
+        model.levels_counts_[static_cast<std::size_t>(l)] = std::move(*c);
       }
-      levels.read(kLabelKey[l], &c);
-      if (c.size() != model.levels_step_edges_m.size() + 1) {
-        problems.add(source, field,
-                     fmt::format("expected {} counts (step_edges_m + 1), got {}", model.levels_step_edges_m.size() + 1, c.size()));
-        continue;
-      }
-      if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
-        problems.add(source, field, fmt::format("counts must not be negative, got {}", c));
-        continue;
-      }
-      model.levels_counts_[static_cast<std::size_t>(l)] = std::move(c);
     }
     levels.finish();
   }
