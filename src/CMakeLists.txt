@@ -3,6 +3,7 @@
 # cmake/Layering.cmake fails the configure step if it ever links the simulator.
 add_library(singulate_core
   common/error.cc
+  common/file_io.cc
   common/paths.cc
   common/polygon.cc
   common/random.cc

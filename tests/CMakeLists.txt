@@ -15,7 +15,8 @@ function(singulate_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-singulate_test(test_common common/error_test.cc common/polygon_test.cc common/random_test.cc common/yaml_fields_test.cc
+singulate_test(test_common common/error_test.cc common/file_io_test.cc common/polygon_test.cc common/random_test.cc
+  common/yaml_fields_test.cc
                LIBS singulate_core)
 singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS singulate_core)
 singulate_test(test_robot robot/table_reach_test.cc LIBS singulate_core)

@@ -7,11 +7,11 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "common/error.h"
+#include "common/file_io.h"
 #include "common/paths.h"
 #include "common/random.h"
 #include "decision/strategy.h"
@@ -29,14 +29,6 @@
 
 namespace singulate::sim {
 namespace {
-
-std::string readText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "", "cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -87,7 +79,7 @@ void writeArrangementPicture(const Scene& scene, const std::filesystem::path& pa
 }
 
 std::string fileHash(const std::filesystem::path& path) {
-  return fmt::format("{:016x}", decision::fnv1a64(readText(path)));
+  return fmt::format("{:016x}", decision::fnv1a64(readInputFile(path, "file")));
 }
 
 // The EpisodeResult of an episode cut short, counted like PileInteraction::run().

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/error.h"
+#include "common/file_io.h"
 
 namespace singulate::sim {
 namespace {
@@ -42,8 +43,15 @@ std::pair<Eigen::Vector3f, Eigen::Vector3f> TriMesh::bounds() const {
   return {lo, hi};
 }
 
+namespace {
+// Meshes (with their textures) of table-top items and robot links are far below these:
+// the bounds keep a hostile file from costing minutes of hull building or gigabytes.
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{64} << 20;
+constexpr std::size_t kMaxMeshTriangles = 200000;
+}  // namespace
+
 std::vector<TriMesh> loadMeshFile(const std::filesystem::path& path, double scale) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string(), "", "mesh file does not exist");
+  requireInputFile(path, "mesh file", kMaxMeshFileBytes);
   Assimp::Importer importer;
   // No vertex joining: it would reorder vertices in a way we do not control.
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_GenSmoothNormals |
@@ -52,9 +60,14 @@ std::vector<TriMesh> loadMeshFile(const std::filesystem::path& path, double scal
     throw InputError(path.string(), "", fmt::format("cannot read mesh: {}", importer.GetErrorString()));
   }
   std::vector<TriMesh> parts;
+  std::size_t total_faces = 0;
   for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
     const aiMesh* src = scene->mMeshes[mi];
     if (!(src->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // stray points or lines
+    total_faces += src->mNumFaces;
+    if (total_faces > kMaxMeshTriangles) {
+      throw InputError(path.string(), "", fmt::format("mesh has more than {} triangles", kMaxMeshTriangles));
+    }
     TriMesh m;
     const float s = static_cast<float>(scale);
     for (unsigned v = 0; v < src->mNumVertices; ++v) {
@@ -84,7 +97,12 @@ std::vector<TriMesh> loadMeshFile(const std::filesystem::path& path, double scal
       aiString tex;
       if (mat->GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS) {
         const std::filesystem::path tex_path = path.parent_path() / tex.C_Str();
-        m.texture = cv::imread(tex_path.string(), cv::IMREAD_COLOR);
+        requireInputFile(tex_path, "texture image of mesh " + path.string(), kMaxMeshFileBytes);
+        try {
+          m.texture = cv::imread(tex_path.string(), cv::IMREAD_COLOR);
+        } catch (const cv::Exception& e) {
+          throw InputError(tex_path.string(), "", "cannot decode texture image: " + e.err);
+        }
         if (m.texture.empty()) throw InputError(tex_path.string(), "", "cannot read texture image of mesh " + path.string());
         if (m.uvs.size() != m.positions.size()) throw InputError(path.string(), "", "textured mesh has no texture coordinates");
       }

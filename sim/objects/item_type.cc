@@ -30,12 +30,14 @@ ItemType loadItemType(const std::filesystem::path& item_yaml, const std::string&
   y.read("tags", &item.tags);
   y.finish();
   problems.check(!mesh.empty(), file, "mesh", "is required (the mesh file name)");
-  problems.check(item.mass > 0, file, "mass", fmt::format("must be positive, got {}", item.mass));
-  problems.check(item.friction >= 0, file, "friction", fmt::format("must be non-negative, got {}", item.friction));
+  problems.check(item.mass > 0 && item.mass <= 10, file, "mass",
+                 fmt::format("must be in (0, 10] kg, got {}", item.mass));
+  problems.check(item.friction >= 0 && item.friction <= 10, file, "friction",
+                 fmt::format("must be in [0, 10], got {}", item.friction));
   problems.check(item.restitution >= 0 && item.restitution <= 1, file, "restitution",
                  fmt::format("must be in [0, 1], got {}", item.restitution));
-  problems.check(item.rolling_friction >= 0, file, "rolling_friction",
-                 fmt::format("must be non-negative, got {}", item.rolling_friction));
+  problems.check(item.rolling_friction >= 0 && item.rolling_friction <= 1, file, "rolling_friction",
+                 fmt::format("must be in [0, 1], got {}", item.rolling_friction));
   if (collision == "convex_hull") {
     item.collision = ItemType::Collision::kConvexHull;
   } else if (collision == "convex_parts") {
@@ -55,9 +57,10 @@ ItemType loadItemType(const std::filesystem::path& item_yaml, const std::string&
   }
   item.extents = (hi - lo).cast<double>();
   // The library is for table-top items: reject meshes in the wrong units.
-  if (item.extents.maxCoeff() > 0.5 || item.extents.minCoeff() <= 0) {
+  if (!item.extents.allFinite() || item.extents.maxCoeff() > 0.5 || item.extents.minCoeff() < 0.002) {
     throw InputError((item_yaml.parent_path() / mesh).string(), "",
-                     fmt::format("mesh size {:.3f} x {:.3f} x {:.3f} m is not a table-top item (units must be metres)",
+                     fmt::format("mesh size {:.3f} x {:.3f} x {:.3f} m is not a table-top item (every side in [0.002, "
+                                 "0.5] m: units must be metres)",
                                  item.extents.x(), item.extents.y(), item.extents.z()));
   }
   return item;
@@ -71,14 +74,19 @@ ItemLibrary& ItemLibrary::shipped() {
 }
 
 bool ItemLibrary::has(const std::string& name) const {
-  return std::filesystem::exists(root_ / name / "item.yaml");
+  if (name.empty() || name.size() > 64 || name.find('/') != std::string::npos || name == "." || name == "..")
+    return false;
+  std::error_code ec;
+  return std::filesystem::is_regular_file(root_ / name / "item.yaml", ec);
 }
 
 std::vector<std::string> ItemLibrary::names() const {
   std::vector<std::string> out;
-  if (!std::filesystem::is_directory(root_)) return out;
-  for (const auto& entry : std::filesystem::directory_iterator(root_)) {
-    if (std::filesystem::exists(entry.path() / "item.yaml")) out.push_back(entry.path().filename().string());
+  std::error_code ec;
+  if (!std::filesystem::is_directory(root_, ec)) return out;
+  for (const auto& entry : std::filesystem::directory_iterator(root_, ec)) {
+    if (std::filesystem::is_regular_file(entry.path() / "item.yaml", ec))
+      out.push_back(entry.path().filename().string());
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -259,24 +259,23 @@ void KinectNoiseConfig::load(YamlFields& y) {
 
 void KinectNoiseConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  auto non_negative = [&](double value, const char* name) {
-    p->check(value >= 0 && std::isfinite(value), file, f(name), fmt::format("must be non-negative, got {}", value));
-  };
-  non_negative(axial_base_m, "axial_base_m");
-  non_negative(axial_quadratic_per_m, "axial_quadratic_per_m");
-  p->check(std::isfinite(axial_offset_m), file, f("axial_offset_m"), fmt::format("must be finite, got {}", axial_offset_m));
-  non_negative(axial_angle_m_sqrt_m, "axial_angle_m_sqrt_m");
+  p->checkRange(axial_base_m, 0, 0.1, file, f("axial_base_m"), "m");
+  p->checkRange(axial_quadratic_per_m, 0, 0.1, file, f("axial_quadratic_per_m"), "1/m");
+  p->checkRange(axial_offset_m, 0, 4, file, f("axial_offset_m"), "m");
+  p->checkRange(axial_angle_m_sqrt_m, 0, 0.01, file, f("axial_angle_m_sqrt_m"));
   p->check(max_incidence_angle_rad >= 0 && max_incidence_angle_rad < std::numbers::pi / 2, file,
            f("max_incidence_angle_rad"), fmt::format("must be in [0, pi/2), got {}", max_incidence_angle_rad));
   p->check(lateral_stddev_px >= 0 && lateral_stddev_px <= 20, file, f("lateral_stddev_px"),
            fmt::format("must be in [0, 20] pixels, got {}", lateral_stddev_px));
-  p->check(baseline_m > 0 && std::isfinite(baseline_m), file, f("baseline_m"),
-           fmt::format("must be positive, got {}", baseline_m));
-  non_negative(disparity_step_px, "disparity_step_px");
+  // The disparity quantisation divides by the step: a tiny step or a huge baseline gives
+  // integer disparities beyond any range.
+  p->checkRange(baseline_m, 0.01, 0.5, file, f("baseline_m"), "m");
+  p->check(disparity_step_px == 0 || (disparity_step_px >= 0.01 && disparity_step_px <= 1), file,
+           f("disparity_step_px"), fmt::format("must be 0 (off) or in [0.01, 1] px, got {}", disparity_step_px));
   p->check(projector_side == "right" || projector_side == "left", file, f("projector_side"),
            fmt::format("must be 'right' or 'left', got '{}'", projector_side));
-  p->check(edge_jump_ratio > 0 && std::isfinite(edge_jump_ratio), file, f("edge_jump_ratio"),
-           fmt::format("must be positive, got {}", edge_jump_ratio));
+  p->check(edge_jump_ratio > 0 && edge_jump_ratio <= 1, file, f("edge_jump_ratio"),
+           fmt::format("must be in (0, 1], got {}", edge_jump_ratio));
   p->check(edge_dropout_probability >= 0 && edge_dropout_probability <= 1, file, f("edge_dropout_probability"),
            fmt::format("must be in [0, 1], got {}", edge_dropout_probability));
   p->check(rgb_noise_stddev >= 0 && rgb_noise_stddev <= 100, file, f("rgb_noise_stddev"),

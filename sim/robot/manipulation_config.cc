@@ -40,40 +40,42 @@ void ManipulationConfig::load(YamlFields& y) {
 }
 
 void ManipulationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto positive = [&](double v, const char* name) {
-    p->check(v > 0, file, path + "." + name, fmt::format("must be positive, got {}", v));
+  // Each range bounds the work of a motion: speeds and the waypoint spacing set the physics
+  // steps and IK solves per metre, heights and settle times the metres and seconds moved.
+  auto range = [&](double v, double lo, double hi, const char* name, const char* unit) {
+    p->checkRange(v, lo, hi, file, path + "." + name, unit);
   };
-  positive(cartesian_speed, "cartesian_speed");
-  positive(push_speed, "push_speed");
-  positive(waypoint_spacing_m, "waypoint_spacing_m");
-  positive(gripper_effort_n, "gripper_effort_n");
-  positive(gripper_speed, "gripper_speed");
-  positive(empty_gap_m, "empty_gap_m");
-  positive(lift_height_m, "lift_height_m");
-  positive(approach_height_m, "approach_height_m");
-  positive(push_retry_backoff_m, "push_retry_backoff_m");
-  positive(transfer_height_m, "transfer_height_m");
-  positive(grasp_retry_shift_m, "grasp_retry_shift_m");
-  positive(grasp_opening_margin_m, "grasp_opening_margin_m");
-  positive(release_opening_margin_m, "release_opening_margin_m");
-  positive(grasp_retry_rise_m, "grasp_retry_rise_m");
-  p->check(grasp_descent_retries >= 1 && grasp_descent_retries <= 10, file, path + ".grasp_descent_retries",
-           fmt::format("must be in [1, 10], got {}", grasp_descent_retries));
-  positive(transfer_speed, "transfer_speed");
-  positive(kinematic_clearance_m, "kinematic_clearance_m");
-  positive(kinematic_rest_speed, "kinematic_rest_speed");
-  positive(kinematic_rest_angular_speed, "kinematic_rest_angular_speed");
-  p->check(kinematic_rest_time_s >= 0, file, path + ".kinematic_rest_time_s", "must be non-negative");
-  p->check(staging_B.allFinite(), file, path + ".staging_B", "must be finite");
-  p->check(push_descent_retries >= 0 && push_descent_retries <= 10, file, path + ".push_descent_retries",
-           fmt::format("must be in [0, 10], got {}", push_descent_retries));
-  positive(arrangement_spacing_m, "arrangement_spacing_m");
-  p->check(joint_speed_fraction > 0 && joint_speed_fraction <= 1, file, path + ".joint_speed_fraction",
-           fmt::format("must be in (0, 1], got {}", joint_speed_fraction));
-  p->check(settle_time_s >= 0, file, path + ".settle_time_s", "must be non-negative");
-  p->check(release_height_m >= 0, file, path + ".release_height_m", "must be non-negative");
-  p->check(arrangement_columns >= 1 && arrangement_rows >= 1, file, path + ".arrangement_columns",
-           "columns and rows must be at least 1");
+  range(cartesian_speed, 0.01, 0.5, "cartesian_speed", "m/s");
+  range(push_speed, 0.01, 0.5, "push_speed", "m/s");
+  range(transfer_speed, 0.02, 1.0, "transfer_speed", "m/s");
+  range(joint_speed_fraction, 0.05, 1, "joint_speed_fraction", "");
+  range(waypoint_spacing_m, 0.001, 0.05, "waypoint_spacing_m", "m");
+  range(settle_time_s, 0, 2, "settle_time_s", "s");
+  range(kinematic_clearance_m, 0.005, 0.2, "kinematic_clearance_m", "m");
+  range(kinematic_rest_speed, 1e-5, 0.1, "kinematic_rest_speed", "m/s");
+  range(kinematic_rest_angular_speed, 1e-4, 1, "kinematic_rest_angular_speed", "rad/s");
+  range(kinematic_rest_time_s, 0, 10, "kinematic_rest_time_s", "s");
+  range(gripper_effort_n, 0.5, 100, "gripper_effort_n", "N");
+  range(gripper_speed, 0.005, 0.2, "gripper_speed", "m/s");
+  range(empty_gap_m, 0.001, 0.02, "empty_gap_m", "m");
+  range(lift_height_m, 0.01, 0.5, "lift_height_m", "m");
+  range(approach_height_m, 0.01, 0.5, "approach_height_m", "m");
+  range(transfer_height_m, 0.01, 0.5, "transfer_height_m", "m");
+  range(push_retry_backoff_m, 0.001, 0.1, "push_retry_backoff_m", "m");
+  range(grasp_retry_shift_m, 0.001, 0.1, "grasp_retry_shift_m", "m");
+  range(grasp_retry_rise_m, 0.001, 0.1, "grasp_retry_rise_m", "m");
+  range(grasp_opening_margin_m, 0.001, 0.09, "grasp_opening_margin_m", "m");
+  range(release_opening_margin_m, 0.001, 0.09, "release_opening_margin_m", "m");
+  range(release_height_m, 0, 0.1, "release_height_m", "m");
+  range(arrangement_spacing_m, 0.02, 0.3, "arrangement_spacing_m", "m");
+  p->checkRange(grasp_descent_retries, 1, 10, file, path + ".grasp_descent_retries");
+  p->checkRange(push_descent_retries, 0, 10, file, path + ".push_descent_retries");
+  p->checkRange(arrangement_columns, 1, 10, file, path + ".arrangement_columns");
+  p->checkRange(arrangement_rows, 1, 10, file, path + ".arrangement_rows");
+  p->check(staging_B.allFinite() && staging_B.cwiseAbs().maxCoeff() <= 2, file, path + ".staging_B",
+           "must be within 2 m of the robot base on every axis");
+  p->check(arrangement_origin_B.allFinite() && arrangement_origin_B.cwiseAbs().maxCoeff() <= 2, file,
+           path + ".arrangement_origin_B", "must be within 2 m of the robot base on every axis");
 }
 
 }  // namespace singulate::sim

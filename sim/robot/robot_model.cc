@@ -1,16 +1,17 @@
 #include "sim/robot/robot_model.h"
 
-#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/file_io.h"
 
 namespace singulate::sim {
 namespace {
@@ -20,8 +21,10 @@ class CapturingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
   }
   std::vector<std::string> messages;
+  std::vector<std::string> errors;
 };
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
@@ -100,11 +103,7 @@ Geometry convertGeometry(const urdf::GeometrySharedPtr& g, const urdf::Pose& ori
 }  // namespace
 
 RobotModel RobotModel::fromFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot open URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return fromString(text.str(), path.string(), path.parent_path());
+  return fromString(readInputFile(path, "URDF file"), path.string(), path.parent_path());
 }
 
 RobotModel RobotModel::fromString(const std::string& urdf_text, const std::string& source,
@@ -124,6 +123,11 @@ RobotModel RobotModel::fromString(const std::string& urdf_text, const std::strin
     }
     console_bridge::restorePreviousOutputHandler();
     messages = handler.messages;
+    // urdfdom logs an element it cannot parse (a size of "nan", a bad number) as an error
+    // and drops it, returning a model without that link's geometry: refuse such a file.
+    if (parsed && !handler.errors.empty()) {
+      throw InputError(source, "", "cannot parse URDF: " + handler.errors.front());
+    }
   }
   if (!parsed) {
     std::string why = messages.empty() ? std::string("not a valid URDF document") : messages.back();
@@ -212,19 +216,30 @@ RobotModel RobotModel::fromString(const std::string& urdf_text, const std::strin
       if (j->limits) {
         spec.effort = j->limits->effort;
         spec.velocity = j->limits->velocity;
-        if (!(spec.effort > 0) || !(spec.velocity > 0)) {
-          throw InputError(source, where, fmt::format("effort and velocity limits must be positive, got {} and {}",
-                                                      spec.effort, spec.velocity));
+        // A joint move lasts |dq| / velocity: the velocity's lower end bounds its physics steps.
+        if (!(spec.effort > 0 && spec.effort <= 1e5) || !(spec.velocity >= 1e-3 && spec.velocity <= 100)) {
+          throw InputError(source, where,
+                           fmt::format("effort must be in (0, 1e5] and velocity in [0.001, 100], got {} and {}",
+                                       spec.effort, spec.velocity));
         }
         if (spec.hasLimits()) {
           spec.lower = j->limits->lower;
           spec.upper = j->limits->upper;
+          if (!(std::abs(spec.lower) <= 100 && std::abs(spec.upper) <= 100)) {
+            throw InputError(source, where,
+                             fmt::format("limits must be in [-100, 100], got {} and {}", spec.lower, spec.upper));
+          }
           if (!(spec.lower <= spec.upper)) {
             throw InputError(source, where, fmt::format("lower limit {} exceeds upper limit {}", spec.lower, spec.upper));
           }
         }
       }
-      if (j->dynamics) spec.damping = j->dynamics->damping;
+      if (j->dynamics) {
+        spec.damping = j->dynamics->damping;
+        if (!(spec.damping >= 0 && spec.damping <= 1e3)) {
+          throw InputError(source, where, fmt::format("damping must be in [0, 1000], got {}", spec.damping));
+        }
+      }
     }
     const int index = static_cast<int>(model.joints_.size());
     model.joint_index_[spec.name] = index;

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
+
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 #include "sim/objects/item_type.h"
@@ -9,6 +12,14 @@
 
 namespace singulate::sim {
 namespace {
+
+// Item type and scenario names are folder names (the object library, a batch's episodes):
+// a short name of safe characters.
+bool isFolderName(const std::string& name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
 
 void loadTable(YamlFields y, TableSpec* t) {
   y.read("centre", &t->centre);
@@ -72,6 +83,9 @@ void loadItems(const YAML::Node& node, const std::string& file, Problems* p, std
     y.read("count", &item.count);
     y.finish();
     p->check(!item.type.empty(), file, path + ".type", "is required");
+    p->check(item.type.empty() || isFolderName(item.type), file, path + ".type",
+             fmt::format("'{}' is not an item type name (1-64 letters, digits, '_' or '-')",
+                         item.type.substr(0, 80) + (item.type.size() > 80 ? "..." : "")));
     p->check(item.count >= 1 && item.count <= 100, file, path + ".count",
              fmt::format("must be between 1 and 100, got {}", item.count));
     items->push_back(item);
@@ -81,22 +95,51 @@ void loadItems(const YAML::Node& node, const std::string& file, Problems* p, std
 void validate(const ScenarioSpec& s, Problems* p) {
   const std::string& f = s.file;
   const TableSpec& t = s.table;
-  p->check(t.size.minCoeff() > 0, f, "table.size", fmt::format("must be positive, got [{}, {}]", t.size.x(), t.size.y()));
+  // Every range bounds the work it causes: the table and the pile bound the scene, the
+  // times bound the simulated seconds of building it, max_attempts the rebuilds.
+  p->check(t.size.minCoeff() >= 0.1 && t.size.maxCoeff() <= 5, f, "table.size",
+           fmt::format("must be in [0.1, 5] m on both axes, got [{}, {}]", t.size.x(), t.size.y()));
+  p->check(t.centre.cwiseAbs().maxCoeff() <= 5, f, "table.centre",
+           fmt::format("must be within 5 m of the robot on both axes, got [{}, {}]", t.centre.x(), t.centre.y()));
   p->check(t.height > 0 && t.height < 2, f, "table.height", fmt::format("must be in (0, 2) m, got {}", t.height));
-  p->check(t.thickness > 0, f, "table.thickness", fmt::format("must be positive, got {}", t.thickness));
-  p->check(t.friction >= 0, f, "table.friction", fmt::format("must be non-negative, got {}", t.friction));
+  p->check(t.thickness >= 0.005 && t.thickness <= 0.5, f, "table.thickness",
+           fmt::format("must be in [0.005, 0.5] m, got {}", t.thickness));
+  p->check(t.friction >= 0 && t.friction <= 10, f, "table.friction",
+           fmt::format("must be in [0, 10], got {}", t.friction));
+  // The name is a folder of a batch (episodes/<name>/...): a path there would write, and
+  // clear, folders outside the batch.
+  p->check(isFolderName(s.name), f, "name",
+           fmt::format("'{}' is not a scenario name (1-64 letters, digits, '_' or '-')", s.name.substr(0, 80)));
   p->check(!s.items.empty(), f, "items", "must list at least one item");
+  p->check(s.itemCount() <= kMaxPileItems, f, "items",
+           fmt::format("must total at most {} items, got {}", kMaxPileItems, s.itemCount()));
   const PileSpec& pile = s.pile;
-  p->check(pile.spread >= 0, f, "pile.spread", fmt::format("must be non-negative, got {}", pile.spread));
-  p->check(pile.drop_height >= 0, f, "pile.drop_height", fmt::format("must be non-negative, got {}", pile.drop_height));
-  p->check(pile.drop_interval >= 0, f, "pile.drop_interval",
-           fmt::format("must be non-negative, got {}", pile.drop_interval));
-  p->check(pile.settle_time_max > 0, f, "pile.settle_time_max",
-           fmt::format("must be positive, got {}", pile.settle_time_max));
-  p->check(pile.rest_linear_speed > 0, f, "pile.rest_linear_speed", "must be positive");
-  p->check(pile.rest_angular_speed > 0, f, "pile.rest_angular_speed", "must be positive");
-  p->check(pile.rest_duration >= 0, f, "pile.rest_duration", "must be non-negative");
-  p->check(pile.max_attempts >= 1, f, "pile.max_attempts", fmt::format("must be at least 1, got {}", pile.max_attempts));
+  p->check(pile.spread >= 0 && pile.spread <= 1, f, "pile.spread",
+           fmt::format("must be in [0, 1] m, got {}", pile.spread));
+  p->check(pile.drop_height >= 0 && pile.drop_height <= 1, f, "pile.drop_height",
+           fmt::format("must be in [0, 1] m, got {}", pile.drop_height));
+  p->check(pile.drop_interval >= 0 && pile.drop_interval <= 5, f, "pile.drop_interval",
+           fmt::format("must be in [0, 5] s, got {}", pile.drop_interval));
+  p->check(pile.settle_time_max > 0 && pile.settle_time_max <= 60, f, "pile.settle_time_max",
+           fmt::format("must be in (0, 60] s, got {}", pile.settle_time_max));
+  p->check(pile.rest_linear_speed > 0 && pile.rest_linear_speed <= 1, f, "pile.rest_linear_speed",
+           fmt::format("must be in (0, 1] m/s, got {}", pile.rest_linear_speed));
+  p->check(pile.rest_angular_speed > 0 && pile.rest_angular_speed <= 10, f, "pile.rest_angular_speed",
+           fmt::format("must be in (0, 10] rad/s, got {}", pile.rest_angular_speed));
+  p->checkRange(pile.rest_duration, 0, 10, f, "pile.rest_duration", "s");
+  p->check(pile.max_attempts >= 1 && pile.max_attempts <= 100, f, "pile.max_attempts",
+           fmt::format("must be in [1, 100], got {}", pile.max_attempts));
+  // The pile fields bound a build together: at worst every attempt drops every item and
+  // waits the whole settle time.
+  const double worst_build_steps = pile.max_attempts * (s.itemCount() * pile.drop_interval + pile.settle_time_max) /
+                                   std::max(s.physics.time_step, 1e-6);
+  const bool parts_valid = s.physics.time_step >= 0.001 && s.physics.time_step <= 0.02 && pile.max_attempts >= 1 &&
+                           pile.max_attempts <= 100 && pile.drop_interval >= 0 && pile.drop_interval <= 5 &&
+                           pile.settle_time_max > 0 && pile.settle_time_max <= 60 && s.itemCount() <= kMaxPileItems;
+  p->check(!parts_valid || worst_build_steps <= kMaxPileBuildSteps, f, "pile",
+           fmt::format("max_attempts x (items x drop_interval + settle_time_max) / physics.time_step = {:.0f} physics "
+                       "steps at worst, more than the {:.0f} a pile build may take",
+                       worst_build_steps, kMaxPileBuildSteps));
   const Eigen::Vector2d half = 0.5 * t.size;
   const bool pile_on_table = ((pile.centre - t.centre).cwiseAbs().array() <= half.array()).all();
   p->check(pile_on_table, f, "pile.centre",
@@ -106,6 +149,8 @@ void validate(const ScenarioSpec& s, Problems* p) {
            "min must be below max on every axis");
   p->check(s.robot.torso_lift >= 0 && s.robot.torso_lift <= 0.33, f, "robot.torso_lift",
            fmt::format("must be within the joint limits [0, 0.33] m, got {}", s.robot.torso_lift));
+  p->check(s.robot.head_pan >= -3.007 && s.robot.head_pan <= 3.007, f, "robot.head_pan",
+           fmt::format("must be within the joint limits [-3.007, 3.007] rad, got {}", s.robot.head_pan));
   p->check(s.robot.head_tilt >= -0.471238 && s.robot.head_tilt <= 1.39626, f, "robot.head_tilt",
            fmt::format("must be within the joint limits [-0.471, 1.396] rad, got {}", s.robot.head_tilt));
   s.camera.validate(p, f, "camera");

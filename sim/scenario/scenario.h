@@ -30,6 +30,13 @@ struct TableSpec {
   double friction = 0.9;
 };
 
+/// Most items a pile may hold: building and settling a pile grows faster than its item
+/// count, and a table-top pile beyond this does not fit the reach of one arm.
+inline constexpr int kMaxPileItems = 40;
+/// Most physics steps one pile build may take when every attempt fails (a few minutes of
+/// CPU at 40 items); the shipped scenarios need at most a tenth of it.
+inline constexpr double kMaxPileBuildSteps = 500000;
+
 struct ItemCount {
   std::string type;  ///< name of an item type in the object library
   int count = 1;

@@ -23,21 +23,18 @@ void PhysicsConfig::load(YamlFields& y) {
 
 void PhysicsConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path + "." + name; };
-  p->check(time_step > 0 && time_step <= 0.05, file, f("time_step"),
-           fmt::format("must be in (0, 0.05] seconds, got {}", time_step));
-  p->check(solver_iterations >= 1 && solver_iterations <= 1000, file, f("solver_iterations"),
-           fmt::format("must be in [1, 1000], got {}", solver_iterations));
-  p->check(gravity >= 0, file, f("gravity"), fmt::format("must be non-negative, got {}", gravity));
-  p->check(max_linear_speed > 0, file, f("max_linear_speed"), fmt::format("must be positive, got {}", max_linear_speed));
-  p->check(max_angular_speed > 0, file, f("max_angular_speed"),
-           fmt::format("must be positive, got {}", max_angular_speed));
-  p->check(workspace_radius > 0, file, f("workspace_radius"), fmt::format("must be positive, got {}", workspace_radius));
-  p->check(sleep_linear_speed >= 0, file, f("sleep_linear_speed"),
-           fmt::format("must be non-negative, got {}", sleep_linear_speed));
-  p->check(sleep_angular_speed >= 0, file, f("sleep_angular_speed"),
-           fmt::format("must be non-negative, got {}", sleep_angular_speed));
-  p->check(motor_kp > 0, file, f("motor_kp"), fmt::format("must be positive, got {}", motor_kp));
-  p->check(motor_kd >= 0, file, f("motor_kd"), fmt::format("must be non-negative, got {}", motor_kd));
+  // time_step bounds the steps per simulated second (at most 1000); the speeds and radius
+  // are blow-up limits, the gains those of the joint motors.
+  p->checkRange(time_step, 0.001, 0.02, file, f("time_step"), "s");
+  p->checkRange(solver_iterations, 1, 1000, file, f("solver_iterations"));
+  p->checkRange(gravity, 0, 20, file, f("gravity"), "m/s^2");
+  p->checkRange(max_linear_speed, 0.01, 100, file, f("max_linear_speed"), "m/s");
+  p->checkRange(max_angular_speed, 0.01, 1000, file, f("max_angular_speed"), "rad/s");
+  p->checkRange(workspace_radius, 0.5, 50, file, f("workspace_radius"), "m");
+  p->checkRange(sleep_linear_speed, 0, 1, file, f("sleep_linear_speed"), "m/s");
+  p->checkRange(sleep_angular_speed, 0, 10, file, f("sleep_angular_speed"), "rad/s");
+  p->checkRange(motor_kp, 1e-6, 100, file, f("motor_kp"));
+  p->checkRange(motor_kd, 0, 100, file, f("motor_kd"));
 }
 
 }  // namespace singulate::sim

@@ -107,23 +107,50 @@ std::string Scene::checkReach(const World& world, const ArmKinematics& arm) {
   return {};
 }
 
+void Scene::checkResources(const ScenarioSpec& spec, ItemLibrary& library) {
+  std::shared_ptr<const RobotModel> robot;
+  try {
+    robot = loadRobotModel(dataPath(spec.robot.urdf));
+  } catch (const InputError& e) {
+    throw InputError(spec.file, "robot.urdf", fmt::format("cannot load the robot: {}", e.what()));
+  }
+  Problems problems;
+  for (const auto& [name, value] : spec.robotJoints()) {
+    const std::string field = name == "torso_lift_joint"  ? "robot.torso_lift"
+                              : name == "head_pan_joint"  ? "robot.head_pan"
+                              : name == "head_tilt_joint" ? "robot.head_tilt"
+                                                          : "robot.joints." + name;
+    if (!robot->hasJoint(name) || !robot->joints()[static_cast<std::size_t>(robot->jointIndex(name))].movable()) {
+      problems.add(spec.file, field,
+                   fmt::format("the robot ({}) has no movable joint '{}'", spec.robot.urdf.string(), name));
+      continue;
+    }
+    const JointSpec& joint = robot->joints()[static_cast<std::size_t>(robot->jointIndex(name))];
+    problems.check(!joint.hasLimits() || (value >= joint.lower && value <= joint.upper), spec.file, field,
+                   fmt::format("must be within the joint limits [{}, {}], got {}", joint.lower, joint.upper, value));
+    problems.check(joint.hasLimits() || std::abs(value) <= 100, spec.file, field,
+                   fmt::format("must be in [-100, 100] rad, got {}", value));
+  }
+  for (std::size_t i = 0; i < spec.items.size(); ++i) {
+    try {
+      library.get(spec.items[i].type);
+    } catch (const InputError& e) {
+      problems.add(spec.file, fmt::format("items[{}].type", i),
+                   "cannot load item type '" + spec.items[i].type + "': " + e.what());
+    }
+  }
+  problems.throwIfAny();
+}
+
 std::unique_ptr<Scene> Scene::build(const ScenarioSpec& spec, std::uint64_t seed, ItemLibrary& library) {
   std::unique_ptr<Scene> scene(new Scene());
   scene->spec_ = spec;
   scene->report_.seed = seed;
+  checkResources(spec, library);
   scene->robot_model_ = loadRobotModel(dataPath(spec.robot.urdf));
-
-  // Resolve item types first so an unknown type is reported before any physics.
   std::vector<const ItemType*> items;
-  for (std::size_t i = 0; i < spec.items.size(); ++i) {
-    const ItemType* type = nullptr;
-    try {
-      type = &library.get(spec.items[i].type);
-    } catch (const InputError& e) {
-      throw InputError(spec.file, fmt::format("items[{}].type", i),
-                       "unknown item type '" + spec.items[i].type + "': " + e.what());
-    }
-    for (int c = 0; c < spec.items[i].count; ++c) items.push_back(type);
+  for (const ItemCount& item : spec.items) {
+    for (int c = 0; c < item.count; ++c) items.push_back(&library.get(item.type));
   }
 
   std::unique_ptr<ArmKinematics> arm;

@@ -42,6 +42,12 @@ class Scene {
   const PileReport& pileReport() const { return report_; }
   const RobotModel& robotModel() const { return *robot_model_; }
 
+  /// Loads everything `spec` names without simulating: the robot's URDF (its joint names
+  /// and limits checked against robot.joints, head_pan, head_tilt and torso_lift) and every
+  /// item type with its mesh. Throws InputError naming the scenario and field. build()
+  /// runs it first; `singulate scenario check` runs it alone.
+  static void checkResources(const ScenarioSpec& spec, ItemLibrary& library);
+
   /// Why a settled pile is unacceptable, or empty when it is fine.
   static std::string checkPile(const World& world, const ScenarioSpec& spec);
   /// Why an item of the settled pile is out of the right arm's top-down reach (the grasp

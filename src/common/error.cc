@@ -1,5 +1,7 @@
 #include "common/error.h"
 
+#include <fmt/format.h>
+
 namespace singulate {
 namespace {
 
@@ -33,6 +35,14 @@ void Problems::add(std::string file, std::string field, std::string message) {
 
 bool Problems::check(bool ok, const std::string& file, const std::string& field, std::string message) {
   if (!ok) add(file, field, std::move(message));
+  return ok;
+}
+
+bool Problems::checkRange(double value, double lo, double hi, const std::string& file, const std::string& field,
+                          const std::string& unit) {
+  const bool ok = value >= lo && value <= hi;
+  if (!ok)
+    add(file, field, fmt::format("must be in [{}, {}]{}{}, got {}", lo, hi, unit.empty() ? "" : " ", unit, value));
   return ok;
 }
 

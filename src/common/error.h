@@ -44,6 +44,10 @@ class Problems {
   void add(std::string file, std::string field, std::string message);
   /// Adds a problem when `ok` is false; returns ok.
   bool check(bool ok, const std::string& file, const std::string& field, std::string message);
+  /// Adds "must be in [lo, hi] <unit>, got <value>" unless lo <= value <= hi (NaN fails); returns
+  /// whether it held. Every numeric setting has such a range: its ends bound the work it causes.
+  bool checkRange(double value, double lo, double hi, const std::string& file, const std::string& field,
+                  const std::string& unit = "");
   void append(const Problems& other);
   bool empty() const { return list_.empty(); }
   const std::vector<Problem>& list() const { return list_; }

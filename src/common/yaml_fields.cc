@@ -1,7 +1,12 @@
 #include "common/yaml_fields.h"
 
+#include <fmt/format.h>
+
 #include <fstream>
+#include <map>
 #include <sstream>
+
+#include "common/file_io.h"
 
 namespace singulate {
 namespace {
@@ -13,19 +18,48 @@ std::string describe(const YAML::Node& node) {
   return "nothing";
 }
 
+// Nesting deeper than this is no config of ours, and walking it recursively could
+// overflow the stack.
+constexpr int kMaxYamlDepth = 64;
+
+// A map that names one key twice is refused: yaml-cpp keeps both entries and a lookup
+// returns the first, so the second value would be dropped without a word. Keys must be
+// plain scalars, compared as written; `path` is the dotted path of `node`.
+void rejectDuplicateKeys(const YAML::Node& node, const std::string& source, const std::string& path, int depth) {
+  if (depth > kMaxYamlDepth) {
+    throw InputError(source, path, fmt::format("nested more than {} levels deep", kMaxYamlDepth));
+  }
+  if (node.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      const int line = kv.first.Mark().line + 1;
+      if (!kv.first.IsScalar()) {
+        throw InputError(source, path, fmt::format("a key must be a plain name, not a list or map (line {})", line));
+      }
+      const std::string& key = kv.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      const auto [it, inserted] = first_line.emplace(key, line);
+      if (!inserted) {
+        throw InputError(source, child, fmt::format("duplicate key (line {}; first at line {})", line, it->second));
+      }
+      rejectDuplicateKeys(kv.second, source, child, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      rejectDuplicateKeys(node[i], source, fmt::format("{}[{}]", path, i), depth + 1);
+    }
+  }
+}
+
 }  // namespace
 
-YAML::Node loadYamlFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseYaml(buffer.str(), path);
-}
+YAML::Node loadYamlFile(const std::string& path) { return parseYaml(readInputFile(path, "YAML file"), path); }
 
 YAML::Node parseYaml(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(text);
+    YAML::Node root = YAML::Load(text);
+    rejectDuplicateKeys(root, source, "", 0);
+    return root;
   } catch (const YAML::Exception& e) {
     throw InputError(source, "", "malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                                      std::to_string(e.mark.column + 1) + ": " + e.msg);

@@ -22,7 +22,8 @@ namespace singulate {
 
 /// Loads a YAML file; a missing or unparsable file throws InputError naming it.
 YAML::Node loadYamlFile(const std::string& path);
-/// Parses YAML text; `source` names it in errors.
+/// Parses YAML text; `source` names it in errors. A map naming a key twice, a key that is
+/// not a plain scalar, and nesting beyond 64 levels are InputErrors naming the path.
 YAML::Node parseYaml(const std::string& text, const std::string& source);
 
 class YamlFields {

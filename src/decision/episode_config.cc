@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "common/file_io.h"
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 
@@ -85,26 +86,21 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
   const auto& names = strategyNames();
   p->check(std::find(names.begin(), names.end(), strategy) != names.end(), file, "strategy",
            fmt::format("expected 'grasp-only', 'fixed' or 'adaptive', got '{}'", strategy));
-  p->check(pushes_before_grasp >= 0, file, "pushes_before_grasp",
-           fmt::format("must not be negative, got {}", pushes_before_grasp));
-  p->check(std::isfinite(ratio_threshold) && ratio_threshold > 0, file, "ratio_threshold",
-           fmt::format("must be positive and finite, got {}", ratio_threshold));
-  p->check(min_pushes_adaptive >= 0, file, "min_pushes_adaptive",
-           fmt::format("must not be negative, got {}", min_pushes_adaptive));
-  p->check(max_failed_actions_at_spot >= 1, file, "max_failed_actions_at_spot",
-           fmt::format("must be at least 1, got {}", max_failed_actions_at_spot));
+  // Counts bound the actions of an episode; max_actions bounds them all.
+  p->checkRange(pushes_before_grasp, 0, 100, file, "pushes_before_grasp");
+  p->check(ratio_threshold > 0 && ratio_threshold <= 1e6, file, "ratio_threshold",
+           fmt::format("must be in (0, 1e6], got {}", ratio_threshold));
+  p->checkRange(min_pushes_adaptive, 0, 100, file, "min_pushes_adaptive");
+  p->checkRange(max_failed_actions_at_spot, 1, 1000, file, "max_failed_actions_at_spot");
   p->check(max_freeing_pushes >= 0 && max_freeing_pushes <= 10, file, "max_freeing_pushes",
            fmt::format("must be in [0, 10], got {}", max_freeing_pushes));
   p->check(min_room_ahead_m >= 0 && min_room_ahead_m <= 0.1, file, "min_room_ahead_m",
            fmt::format("must be in [0, 0.1] m (0: off), got {}", min_room_ahead_m));
-  p->check(edge_unit_min_inside_m <= 0.5, file, "edge_unit_min_inside_m",
-           fmt::format("must be at most 0.5 m (negative: never), got {}", edge_unit_min_inside_m));
-  p->check(max_give_ups_at_spot >= 1, file, "max_give_ups_at_spot",
-           fmt::format("must be at least 1, got {}", max_give_ups_at_spot));
-  p->check(failed_spot_radius_m >= 0, file, "failed_spot_radius_m",
-           fmt::format("must not be negative, got {}", failed_spot_radius_m));
-  if (p->check(max_pushes_per_target >= 1, file, "max_pushes_per_target",
-               fmt::format("must be at least 1, got {}", max_pushes_per_target))) {
+  p->check(edge_unit_min_inside_m >= -1 && edge_unit_min_inside_m <= 0.5, file, "edge_unit_min_inside_m",
+           fmt::format("must be in [-1, 0.5] m (negative: never), got {}", edge_unit_min_inside_m));
+  p->checkRange(max_give_ups_at_spot, 1, 1000, file, "max_give_ups_at_spot");
+  p->checkRange(failed_spot_radius_m, 0, 0.2, file, "failed_spot_radius_m", "m");
+  if (p->checkRange(max_pushes_per_target, 1, 100, file, "max_pushes_per_target")) {
     // A target is reset after max_pushes_per_target + 1 pushes, before any later grasp:
     // a strategy that needs more pushes than that would never grasp.
     p->check(pushes_before_grasp <= max_pushes_per_target + 1, file, "pushes_before_grasp",
@@ -114,10 +110,8 @@ void InteractionConfig::validate(Problems* p, const std::string& file) const {
              fmt::format("must be at most max_pushes_per_target + 1 = {} or the adaptive strategy never grasps, got {}",
                          max_pushes_per_target + 1, min_pushes_adaptive));
   }
-  p->check(max_actions >= 1, file, "max_actions", fmt::format("must be at least 1, got {}", max_actions));
-  p->check(std::isfinite(perception_time_per_observation_s) && perception_time_per_observation_s >= 0, file,
-           "perception_time_per_observation_s",
-           fmt::format("must be finite and not negative, got {}", perception_time_per_observation_s));
+  p->checkRange(max_actions, 1, 5000, file, "max_actions");
+  p->checkRange(perception_time_per_observation_s, 0, 60, file, "perception_time_per_observation_s", "s");
   p->check(!likelihood_model.empty(), file, "likelihood_model", "must name a likelihood model file, got ''");
   push.validate(p, file, "push_planner");
   grasp.validate(p, file, "grasp_planner");
@@ -156,9 +150,11 @@ void applyOverrides(InteractionConfig* config, const std::vector<std::string>& o
     }
     YAML::Node value_node;
     try {
-      value_node = YAML::Load(value);
-    } catch (const YAML::Exception& e) {
-      problems.add(cli, key, fmt::format("malformed value '{}': {}", value, e.msg));
+      value_node = parseYaml(value, cli);
+    } catch (const InputError& e) {
+      const Problem& why = e.problems().front();
+      problems.add(cli, why.field.empty() ? key : key + "." + why.field,
+                   fmt::format("malformed value '{}': {}", value, why.message));
       continue;
     }
     if (!insertOverride(root, parts, 0, value_node)) {
@@ -198,10 +194,7 @@ InteractionConfig loadInteractionConfig(const std::string& path, const std::vect
     applyOverrides(&config, overrides);
     return config;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open interaction config file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parseInteractionConfig(text, path, overrides);
+  return parseInteractionConfig(readInputFile(path, "interaction config file"), path, overrides);
 }
 
 std::filesystem::path likelihoodModelPath(const InteractionConfig& config) { return dataPath(config.likelihood_model); }

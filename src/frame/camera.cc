@@ -9,15 +9,19 @@ namespace singulate {
 
 void CameraIntrinsics::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(width > 0, file, f("width"), fmt::format("must be positive, got {}", width));
-  p->check(height > 0, file, f("height"), fmt::format("must be positive, got {}", height));
-  p->check(fx > 0 && std::isfinite(fx), file, f("fx"), fmt::format("must be positive, got {}", fx));
-  p->check(fy > 0 && std::isfinite(fy), file, f("fy"), fmt::format("must be positive, got {}", fy));
-  p->check(std::isfinite(cx), file, f("cx"), fmt::format("must be finite, got {}", cx));
-  p->check(std::isfinite(cy), file, f("cy"), fmt::format("must be finite, got {}", cy));
-  p->check(min_range > 0, file, f("min_range"), fmt::format("must be positive, got {}", min_range));
-  p->check(min_range < max_range, file, f("max_range"),
-           fmt::format("must exceed min_range ({}), got {}", min_range, max_range));
+  // The image size bounds the render, noise and segmentation work per frame; 4096 covers
+  // every depth camera in use, 16 is the least the noise model's windows need.
+  p->check(width >= 16 && width <= 4096, file, f("width"), fmt::format("must be in [16, 4096] pixels, got {}", width));
+  p->check(height >= 16 && height <= 4096, file, f("height"),
+           fmt::format("must be in [16, 4096] pixels, got {}", height));
+  p->check(fx > 0 && fx <= 1e5, file, f("fx"), fmt::format("must be in (0, 1e5] pixels, got {}", fx));
+  p->check(fy > 0 && fy <= 1e5, file, f("fy"), fmt::format("must be in (0, 1e5] pixels, got {}", fy));
+  p->check(cx >= -1e5 && cx <= 1e5, file, f("cx"), fmt::format("must be in [-1e5, 1e5] pixels, got {}", cx));
+  p->check(cy >= -1e5 && cy <= 1e5, file, f("cy"), fmt::format("must be in [-1e5, 1e5] pixels, got {}", cy));
+  p->check(min_range > 0 && min_range <= 10, file, f("min_range"),
+           fmt::format("must be in (0, 10] m, got {}", min_range));
+  p->check(max_range > min_range && max_range <= 20, file, f("max_range"),
+           fmt::format("must be in (min_range = {}, 20] m, got {}", min_range, max_range));
 }
 
 void CameraIntrinsics::load(YamlFields& y) {

@@ -2,18 +2,54 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/file_io.h"
 #include "common/yaml_fields.h"
 
 namespace singulate {
 namespace fs = std::filesystem;
 namespace {
 
-cv::Mat readImage(const fs::path& path, int expected_type, const char* what) {
-  if (!fs::exists(path)) throw InputError(path.string(), "", fmt::format("missing {} image", what));
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+// The width and height a PNG file's header states, read before decoding so that a header
+// claiming a huge image is refused without allocating it.
+std::pair<int, int> pngSize(const fs::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[24] = {};
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != static_cast<std::streamsize>(sizeof header) || !std::equal(kSignature, kSignature + 8, header) ||
+      !std::equal(header + 12, header + 16, "IHDR")) {
+    throw InputError(path.string(), "", fmt::format("{} image is not a PNG file", what));
+  }
+  auto be32 = [&](int at) {
+    return (std::uint32_t{header[at]} << 24) | (std::uint32_t{header[at + 1]} << 16) |
+           (std::uint32_t{header[at + 2]} << 8) | std::uint32_t{header[at + 3]};
+  };
+  const std::uint32_t w = be32(16), h = be32(20);
+  if (w > 1u << 20 || h > 1u << 20) {
+    throw InputError(path.string(), "", fmt::format("{} image header claims {}x{} pixels", what, w, h));
+  }
+  return {static_cast<int>(w), static_cast<int>(h)};
+}
+
+cv::Mat readImage(const fs::path& path, int expected_type, const char* what, const CameraIntrinsics& k) {
+  requireInputFile(path, fmt::format("{} image", what));
+  const auto [w, h] = pngSize(path, what);
+  if (w != k.width || h != k.height) {
+    throw InputError(path.string(), "",
+                     fmt::format("image is {}x{} but camera.yaml says {}x{}", w, h, k.width, k.height));
+  }
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string(), "", fmt::format("cannot decode {} image: {}", what, e.err));
+  }
   if (image.empty()) throw InputError(path.string(), "", fmt::format("corrupt or unreadable {} image", what));
   if (image.type() != expected_type) {
     throw InputError(path.string(), "",
@@ -64,30 +100,48 @@ void readPose(YamlFields y, Eigen::Isometry3d* X) {
 }  // namespace
 
 Frame readFrame(const fs::path& dir) {
-  if (!fs::is_directory(dir)) throw InputError(dir.string(), "", "frame folder does not exist");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir.string(), "",
+                     ec ? "frame folder cannot be read: " + ec.message() : "frame folder does not exist");
+  }
   Frame frame;
 
-  // camera.yaml first: the images are checked against it.
+  // camera.yaml first: the images are checked against it. Every key is required: a frame
+  // read with default intrinsics or an identity pose would be processed in the wrong frame.
   const fs::path camera_path = dir / "camera.yaml";
-  if (!fs::exists(camera_path)) throw InputError(camera_path.string(), "", "missing camera.yaml");
+  if (!fs::exists(fs::symlink_status(camera_path, ec)))
+    throw InputError(camera_path.string(), "", "missing camera.yaml");
   const YAML::Node root = loadYamlFile(camera_path.string());
   Problems problems;
+  if (!root.IsMap()) throw InputError(camera_path.string(), "", "is empty or not a map of keys");
+  for (const char* key : {"width", "height", "fx", "fy", "cx", "cy", "min_range", "max_range", "depth_scale", "X_BC"}) {
+    problems.check(root[key] && !root[key].IsNull(), camera_path.string(), key,
+                   "missing (every camera.yaml key is required)");
+  }
+  if (root["X_BC"] && root["X_BC"].IsMap()) {
+    const YAML::Node pose = root["X_BC"];
+    problems.check(pose["xyz"] && !pose["xyz"].IsNull(), camera_path.string(), "X_BC.xyz", "missing");
+    problems.check((pose["rotation"] && !pose["rotation"].IsNull()) ||
+                       (pose["quaternion_wxyz"] && !pose["quaternion_wxyz"].IsNull()),
+                   camera_path.string(), "X_BC", "needs a rotation (3x3 list) or a quaternion_wxyz");
+  }
   YamlFields y(root, camera_path.string(), "", &problems);
   frame.intrinsics.load(y);
   y.read("depth_scale", &frame.depth_scale);
   readPose(y.child("X_BC"), &frame.X_BC);
   y.finish();
   frame.intrinsics.validate(&problems, camera_path.string(), "");
-  problems.check(frame.depth_scale > 0, camera_path.string(), "depth_scale",
-                 fmt::format("must be positive, got {}", frame.depth_scale));
+  problems.check(frame.depth_scale > 0 && frame.depth_scale <= 1, camera_path.string(), "depth_scale",
+                 fmt::format("must be in (0, 1] m per unit, got {}", frame.depth_scale));
   problems.throwIfAny();
 
-  frame.rgb = readImage(dir / "rgb.png", CV_8UC3, "colour");
+  frame.rgb = readImage(dir / "rgb.png", CV_8UC3, "colour", frame.intrinsics);
   checkSize(frame.rgb, frame.intrinsics, dir / "rgb.png");
-  frame.depth = readImage(dir / "depth.png", CV_16UC1, "16-bit depth");
+  frame.depth = readImage(dir / "depth.png", CV_16UC1, "16-bit depth", frame.intrinsics);
   checkSize(frame.depth, frame.intrinsics, dir / "depth.png");
-  if (fs::exists(dir / "labels.png")) {
-    frame.labels = readImage(dir / "labels.png", CV_16UC1, "16-bit label");
+  if (fs::exists(fs::symlink_status(dir / "labels.png", ec))) {
+    frame.labels = readImage(dir / "labels.png", CV_16UC1, "16-bit label", frame.intrinsics);
     checkSize(frame.labels, frame.intrinsics, dir / "labels.png");
   }
   return frame;

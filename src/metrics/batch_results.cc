@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "common/file_io.h"
 
 namespace singulate::metrics {
 namespace {
@@ -113,11 +114,7 @@ ResultsFile readResultsFile(const std::filesystem::path& results_jsonl) {
   std::error_code ec;
   if (!std::filesystem::exists(results_jsonl, ec)) return out;
   const std::string file = results_jsonl.string();
-  std::ifstream in(results_jsonl, std::ios::binary);
-  if (!in) throw InputError(file, "", "cannot open for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = readInputFile(results_jsonl, "batch results file");
 
   // Split into lines; the piece after the last '\n' (if any) is an unterminated line.
   std::size_t start = 0;
@@ -172,11 +169,11 @@ void appendResultLine(const std::filesystem::path& results_jsonl, const EpisodeR
 ordered_json readManifest(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "manifest.json";
   const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file, "", "missing or unreadable: not a batch folder (no manifest.json)");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  ordered_json m = ordered_json::parse(buffer.str(), nullptr, /*allow_exceptions=*/false);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError(file, "", "missing or unreadable: not a batch folder (no manifest.json)");
+  }
+  ordered_json m = ordered_json::parse(readInputFile(path, "batch manifest"), nullptr, /*allow_exceptions=*/false);
   if (m.is_discarded()) throw InputError(file, "", "not valid JSON");
   if (!m.is_object()) throw InputError(file, "", "not a JSON object");
   for (const char* key : {"format", "batch", "shard", "build"}) {

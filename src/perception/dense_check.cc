@@ -13,9 +13,8 @@ namespace singulate::perception {
 
 void DenseCheckConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(match_radius > 0, file, f("match_radius"), fmt::format("must be positive, got {}", match_radius));
-  p->check(color_threshold >= 0, file, f("color_threshold"),
-           fmt::format("must not be negative, got {}", color_threshold));
+  p->checkRange(match_radius, 0.001, 0.03, file, f("match_radius"), "m");
+  p->checkRange(color_threshold, 0, 200, file, f("color_threshold"));
 }
 
 void DenseCheckConfig::load(YamlFields& y) {

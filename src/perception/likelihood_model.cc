@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 
+#include "common/file_io.h"
 #include "common/yaml_fields.h"
 
 namespace singulate::perception {
@@ -30,13 +31,19 @@ double smoothedProbability(const std::vector<double>& counts, std::size_t k, std
 }
 
 // Throws InputError naming `field` unless `counts` has `size` entries (`size_name` says why), none negative.
+// Counts are numbers of training pushes: a billion is far beyond any training set, and
+// sums of counts near the double range would lose the smoothing and give ratios of 0.
+constexpr double kMaxCount = 1e9;
+
 void checkCounts(const std::vector<double>& counts, std::size_t size, const std::string& size_name,
                  const std::string& field) {
   if (counts.size() != size) {
     throw InputError("<memory>", field, fmt::format("expected {} counts ({}), got {}", size, size_name, counts.size()));
   }
   for (double c : counts) {
-    if (!(c >= 0) || !std::isfinite(c)) throw InputError("<memory>", field, fmt::format("counts must be >= 0, got {}", c));
+    if (!(c >= 0 && c <= kMaxCount)) {
+      throw InputError("<memory>", field, fmt::format("counts must be in [0, {}], got {}", kMaxCount, c));
+    }
   }
 }
 
@@ -54,8 +61,8 @@ std::optional<std::vector<double>> readCounts(YamlFields& parent, const char* ke
     problems->add(source, field, fmt::format("expected {} counts ({}), got {}", size, size_name, c.size()));
     return std::nullopt;
   }
-  if (std::any_of(c.begin(), c.end(), [](double v) { return v < 0; })) {
-    problems->add(source, field, fmt::format("counts must not be negative, got {}", c));
+  if (std::any_of(c.begin(), c.end(), [](double v) { return !(v >= 0 && v <= kMaxCount); })) {
+    problems->add(source, field, fmt::format("counts must be in [0, {}], got {}", kMaxCount, c));
     return std::nullopt;
   }
   return c;
@@ -144,12 +151,13 @@ double LikelihoodModel::levelsRatio(double step_m) const {
 }
 
 void LikelihoodModel::validate(Problems* p, const std::string& file) const {
-  p->check(split_translation_m > 0, file, "motion_split.translation_m",
-           fmt::format("must be positive, got {}", split_translation_m));
-  p->check(split_rotation_deg > 0, file, "motion_split.rotation_deg",
-           fmt::format("must be positive, got {}", split_rotation_deg));
-  p->check(smoothing > 0, file, "smoothing",
-           fmt::format("must be positive (a zero count would give a zero or infinite ratio), got {}", smoothing));
+  p->check(split_translation_m > 0 && split_translation_m <= 1, file, "motion_split.translation_m",
+           fmt::format("must be in (0, 1] m, got {}", split_translation_m));
+  p->check(split_rotation_deg > 0 && split_rotation_deg <= 180, file, "motion_split.rotation_deg",
+           fmt::format("must be in (0, 180] degrees, got {}", split_rotation_deg));
+  p->check(smoothing > 0 && smoothing <= kMaxCount, file, "smoothing",
+           fmt::format("must be in (0, {}] (a zero count would give a zero or infinite ratio), got {}", kMaxCount,
+                       smoothing));
   p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
            fmt::format("must be in (0, 1], got {}", unexplained_scale));
   p->check(levels_step_edges_m.size() <= 20, file, "levels.step_edges_m",
@@ -251,10 +259,7 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
 }
 
 LikelihoodModel LikelihoodModel::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open likelihood model file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return fromYaml(text, path);
+  return fromYaml(readInputFile(path, "likelihood model file"), path);
 }
 
 void LikelihoodModel::save(const std::string& path, const std::string& header) const {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/file_io.h"
 #include "common/yaml_fields.h"
 
 namespace singulate::perception {
@@ -32,10 +33,7 @@ PerceptionConfig parsePerceptionConfig(const std::string& text, const std::strin
 }
 
 PerceptionConfig loadPerceptionConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open perception config file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  PerceptionConfig config = parsePerceptionConfig(text, path);
+  PerceptionConfig config = parsePerceptionConfig(readInputFile(path, "perception config file"), path);
   if (!config.likelihood_model.empty() && std::filesystem::path(config.likelihood_model).is_relative()) {
     config.likelihood_model = (std::filesystem::path(path).parent_path() / config.likelihood_model).string();
   }

@@ -13,12 +13,11 @@ using Points = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
 void RigidRansacConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(max_candidates >= 1, file, f("max_candidates"), fmt::format("must be at least 1, got {}", max_candidates));
-  p->check(iterations >= 1, file, f("iterations"), fmt::format("must be at least 1, got {}", iterations));
-  p->check(inlier_threshold > 0, file, f("inlier_threshold"), fmt::format("must be positive, got {}", inlier_threshold));
-  p->check(min_inliers >= 3, file, f("min_inliers"), fmt::format("must be at least 3, got {}", min_inliers));
-  p->check(min_sample_spread >= 0, file, f("min_sample_spread"),
-           fmt::format("must not be negative, got {}", min_sample_spread));
+  p->checkRange(max_candidates, 1, 20, file, f("max_candidates"));
+  p->checkRange(iterations, 1, 10000, file, f("iterations"));
+  p->checkRange(inlier_threshold, 0.0001, 0.05, file, f("inlier_threshold"), "m");
+  p->checkRange(min_inliers, 3, 1000, file, f("min_inliers"));
+  p->checkRange(min_sample_spread, 0, 0.05, file, f("min_sample_spread"), "m");
 }
 
 void RigidRansacConfig::load(YamlFields& y) {

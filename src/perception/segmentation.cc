@@ -240,26 +240,21 @@ void SegmentationConfig::validate(Problems* p, const std::string& file, const st
              fmt::format("must exceed workspace_min_B on every axis; axis {} has min {} and max {}", "xyz"[i],
                          workspace_min_B[i], workspace_max_B[i]));
   }
-  p->check(plane_distance_threshold > 0, file, f("plane_distance_threshold"),
-           fmt::format("must be positive, got {}", plane_distance_threshold));
-  p->check(plane_iterations > 0, file, f("plane_iterations"), fmt::format("must be positive, got {}", plane_iterations));
-  p->check(plane_sample_points >= 3, file, f("plane_sample_points"),
-           fmt::format("must be at least 3, got {}", plane_sample_points));
+  p->checkRange(plane_distance_threshold, 0.0001, 0.1, file, f("plane_distance_threshold"), "m");
+  p->checkRange(plane_iterations, 1, 10000, file, f("plane_iterations"));
+  p->checkRange(plane_sample_points, 3, 100000, file, f("plane_sample_points"));
   p->check(plane_max_tilt_deg > 0 && plane_max_tilt_deg < 90, file, f("plane_max_tilt_deg"),
            fmt::format("must be in (0, 90), got {}", plane_max_tilt_deg));
   p->check(plane_min_inlier_fraction > 0 && plane_min_inlier_fraction <= 1, file, f("plane_min_inlier_fraction"),
            fmt::format("must be in (0, 1], got {}", plane_min_inlier_fraction));
-  p->check(min_height_above_plane >= 0, file, f("min_height_above_plane"),
-           fmt::format("must not be negative, got {}", min_height_above_plane));
-  p->check(cluster_tolerance > 0, file, f("cluster_tolerance"), fmt::format("must be positive, got {}", cluster_tolerance));
-  p->check(min_cluster_points >= 1, file, f("min_cluster_points"),
-           fmt::format("must be at least 1, got {}", min_cluster_points));
+  p->checkRange(min_height_above_plane, 0, 0.1, file, f("min_height_above_plane"), "m");
+  p->checkRange(cluster_tolerance, 0.001, 0.05, file, f("cluster_tolerance"), "m");
+  p->checkRange(min_cluster_points, 1, 1000000, file, f("min_cluster_points"));
   p->check(min_cluster_area_m2 >= 0 && min_cluster_area_m2 <= 0.1, file, f("min_cluster_area_m2"),
            fmt::format("must be in [0, 0.1] square metres, got {}", min_cluster_area_m2));
   p->check(min_cluster_width_m >= 0 && min_cluster_width_m <= 0.1, file, f("min_cluster_width_m"),
            fmt::format("must be in [0, 0.1] m, got {}", min_cluster_width_m));
-  p->check(workspace_edge_margin_m >= 0, file, f("workspace_edge_margin_m"),
-           fmt::format("must not be negative, got {}", workspace_edge_margin_m));
+  p->checkRange(workspace_edge_margin_m, 0, 0.1, file, f("workspace_edge_margin_m"), "m");
   p->check(max_cluster_points >= min_cluster_points, file, f("max_cluster_points"),
            fmt::format("must be at least min_cluster_points ({}), got {}", min_cluster_points, max_cluster_points));
 }

@@ -40,12 +40,11 @@ Eigen::Matrix3d randomRotation(RandomGenerator& rng, double max_rad) {
 
 void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(yaw_candidates >= 0, file, f("yaw_candidates"), fmt::format("must not be negative, got {}", yaw_candidates));
-  p->check(num_perturbations >= 0, file, f("num_perturbations"),
-           fmt::format("must not be negative, got {}", num_perturbations));
+  p->checkRange(yaw_candidates, 0, 360, file, f("yaw_candidates"));
+  p->checkRange(num_perturbations, 0, 200, file, f("num_perturbations"));
   p->check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, file, f("max_perturbation_deg"),
            fmt::format("must be in [0, 90], got {}", max_perturbation_deg));
-  p->check(max_candidates >= 1, file, f("max_candidates"), fmt::format("must be at least 1, got {}", max_candidates));
+  p->checkRange(max_candidates, 1, 20, file, f("max_candidates"));
 }
 
 void ShapeRegistrationConfig::load(YamlFields& y) {

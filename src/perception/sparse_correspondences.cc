@@ -44,24 +44,20 @@ cv::Point2f pixelCentroid(const std::vector<int>& pixels, int width) {
 
 void SparseCorrespondenceConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(max_corners > 0, file, f("max_corners"), fmt::format("must be positive, got {}", max_corners));
+  p->checkRange(max_corners, 1, 2000, file, f("max_corners"));
   p->check(quality_level > 0 && quality_level < 1, file, f("quality_level"),
            fmt::format("must be in (0, 1), got {}", quality_level));
-  p->check(min_corner_distance_px >= 0, file, f("min_corner_distance_px"),
-           fmt::format("must not be negative, got {}", min_corner_distance_px));
-  p->check(harris_block_size >= 2, file, f("harris_block_size"),
-           fmt::format("must be at least 2, got {}", harris_block_size));
+  p->checkRange(min_corner_distance_px, 0, 100, file, f("min_corner_distance_px"), "px");
+  p->checkRange(harris_block_size, 2, 31, file, f("harris_block_size"));
   p->check(harris_k > 0 && harris_k < 0.25, file, f("harris_k"), fmt::format("must be in (0, 0.25), got {}", harris_k));
-  p->check(mask_erosion_px >= 0, file, f("mask_erosion_px"), fmt::format("must not be negative, got {}", mask_erosion_px));
-  p->check(lk_window_px >= 3 && lk_window_px % 2 == 1, file, f("lk_window_px"),
+  p->checkRange(mask_erosion_px, 0, 20, file, f("mask_erosion_px"), "px");
+  p->check(lk_window_px >= 3 && lk_window_px <= 51 && lk_window_px % 2 == 1, file, f("lk_window_px"),
            fmt::format("must be odd and at least 3, got {}", lk_window_px));
   p->check(lk_pyramid_levels >= 0 && lk_pyramid_levels <= 8, file, f("lk_pyramid_levels"),
            fmt::format("must be in [0, 8], got {}", lk_pyramid_levels));
-  p->check(lk_max_iterations > 0, file, f("lk_max_iterations"),
-           fmt::format("must be positive, got {}", lk_max_iterations));
-  p->check(lk_epsilon > 0, file, f("lk_epsilon"), fmt::format("must be positive, got {}", lk_epsilon));
-  p->check(forward_backward_max_px >= 0, file, f("forward_backward_max_px"),
-           fmt::format("must not be negative, got {}", forward_backward_max_px));
+  p->checkRange(lk_max_iterations, 1, 100, file, f("lk_max_iterations"));
+  p->checkRange(lk_epsilon, 0.0001, 1, file, f("lk_epsilon"));
+  p->checkRange(forward_backward_max_px, 0, 20, file, f("forward_backward_max_px"), "px");
 }
 
 void SparseCorrespondenceConfig::load(YamlFields& y) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/file_io.h"
 
 namespace singulate::perception {
 namespace {
@@ -170,11 +171,7 @@ std::vector<TrainingPush> parseTrainingCsv(const std::string& text, const std::s
 }
 
 std::vector<TrainingPush> loadTrainingCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot read the training pushes file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parseTrainingCsv(s.str(), path);
+  return parseTrainingCsv(readInputFile(path, "training pushes file"), path);
 }
 
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,

@@ -172,21 +172,16 @@ double UnitMatchingConfig::nearDistance(double z_m, double fx_px) const {
 
 void UnitMatchingConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(stationary_distance > 0, file, f("stationary_distance"),
-           fmt::format("must be positive, got {}", stationary_distance));
-  p->check(stationary_quantisation_steps >= 0, file, f("stationary_quantisation_steps"),
-           fmt::format("must not be negative, got {}", stationary_quantisation_steps));
-  p->check(disparity_step_px > 0, file, f("disparity_step_px"),
-           fmt::format("must be positive, got {}", disparity_step_px));
-  p->check(baseline_m > 0, file, f("baseline_m"), fmt::format("must be positive, got {}", baseline_m));
-  p->check(stationary_color_distance >= 0, file, f("stationary_color_distance"),
-           fmt::format("must not be negative, got {}", stationary_color_distance));
+  p->checkRange(stationary_distance, 0.0001, 0.1, file, f("stationary_distance"), "m");
+  p->checkRange(stationary_quantisation_steps, 0, 10, file, f("stationary_quantisation_steps"));
+  p->checkRange(disparity_step_px, 0.001, 1, file, f("disparity_step_px"), "px");
+  p->checkRange(baseline_m, 0.01, 0.5, file, f("baseline_m"), "m");
+  p->checkRange(stationary_color_distance, 0, 200, file, f("stationary_color_distance"));
   p->check(stationary_window_px >= 0 && stationary_window_px <= 10, file, f("stationary_window_px"),
            fmt::format("must be in [0, 10], got {}", stationary_window_px));
   p->check(stationary_min_fraction > 0 && stationary_min_fraction <= 1, file, f("stationary_min_fraction"),
            fmt::format("must be in (0, 1], got {}", stationary_min_fraction));
-  p->check(max_match_distance > 0, file, f("max_match_distance"),
-           fmt::format("must be positive, got {}", max_match_distance));
+  p->checkRange(max_match_distance, 0.001, 1, file, f("max_match_distance"), "m");
   p->check(merged_min_fraction > 0 && merged_min_fraction <= 1, file, f("merged_min_fraction"),
            fmt::format("must be in (0, 1], got {}", merged_min_fraction));
   p->check(pair_max_distance_m > 0 && pair_max_distance_m <= 0.5, file, f("pair_max_distance_m"),

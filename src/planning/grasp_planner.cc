@@ -114,12 +114,10 @@ void GraspPlannerConfig::load(YamlFields& y) {
 
 void GraspPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(pregrasp_height_m > 0, file, f("pregrasp_height_m"),
-           fmt::format("must be positive, got {}", pregrasp_height_m));
+  p->checkRange(pregrasp_height_m, 0.02, 0.3, file, f("pregrasp_height_m"), "m");
   p->check(grasp_depth_fraction > 0 && grasp_depth_fraction <= 1, file, f("grasp_depth_fraction"),
            fmt::format("must be in (0, 1], got {}", grasp_depth_fraction));
-  p->check(min_grasp_height_m >= 0, file, f("min_grasp_height_m"),
-           fmt::format("must not be negative, got {}", min_grasp_height_m));
+  p->checkRange(min_grasp_height_m, 0, 0.1, file, f("min_grasp_height_m"), "m");
   p->check(max_grasp_height_m >= min_grasp_height_m, file, f("max_grasp_height_m"),
            fmt::format("must be at least min_grasp_height_m ({}), got {}", min_grasp_height_m, max_grasp_height_m));
   p->check(method == "seen_points" || method == "footprint" || method == "centroid", file, f("method"),

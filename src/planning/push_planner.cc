@@ -265,29 +265,21 @@ void PushPlannerConfig::load(YamlFields& y) {
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(boundary_samples >= 3, file, f("boundary_samples"),
-           fmt::format("must be at least 3, got {}", boundary_samples));
-  p->check(min_push_length_m > 0, file, f("min_push_length_m"),
-           fmt::format("must be positive, got {}", min_push_length_m));
+  p->checkRange(boundary_samples, 3, 360, file, f("boundary_samples"));
+  p->checkRange(min_push_length_m, 0.001, 0.1, file, f("min_push_length_m"), "m");
   p->check(max_push_length_m >= min_push_length_m, file, f("max_push_length_m"),
            fmt::format("must be at least min_push_length_m ({}), got {}", min_push_length_m, max_push_length_m));
   p->check(push_height_fraction > 0 && push_height_fraction <= 1, file, f("push_height_fraction"),
            fmt::format("must be in (0, 1], got {}", push_height_fraction));
-  p->check(min_push_height_m >= 0, file, f("min_push_height_m"),
-           fmt::format("must not be negative, got {}", min_push_height_m));
-  p->check(gripper_clearance_m >= 0, file, f("gripper_clearance_m"),
-           fmt::format("must not be negative, got {}", gripper_clearance_m));
-  p->check(start_offset_m > 0, file, f("start_offset_m"), fmt::format("must be positive, got {}", start_offset_m));
-  p->check(clearance_horizon_m > 0, file, f("clearance_horizon_m"),
-           fmt::format("must be positive, got {}", clearance_horizon_m));
-  p->check(backward_weight >= 0, file, f("backward_weight"),
-           fmt::format("must not be negative, got {}", backward_weight));
-  p->check(std::isfinite(reach_margin_m) && reach_margin_m >= 0, file, f("reach_margin_m"),
-           fmt::format("must not be negative, got {}", reach_margin_m));
+  p->checkRange(min_push_height_m, 0, 0.1, file, f("min_push_height_m"), "m");
+  p->checkRange(gripper_clearance_m, 0, 1, file, f("gripper_clearance_m"), "m");
+  p->checkRange(start_offset_m, 0.001, 0.2, file, f("start_offset_m"), "m");
+  p->checkRange(clearance_horizon_m, 0.001, 2, file, f("clearance_horizon_m"), "m");
+  p->checkRange(backward_weight, 0, 100, file, f("backward_weight"));
+  p->checkRange(reach_margin_m, 0, 0.2, file, f("reach_margin_m"), "m");
   p->check(repeat_penalty_angle_deg >= 0 && repeat_penalty_angle_deg <= 180, file, f("repeat_penalty_angle_deg"),
            fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
-  p->check(repeat_penalty_m >= 0, file, f("repeat_penalty_m"),
-           fmt::format("must not be negative, got {}", repeat_penalty_m));
+  p->checkRange(repeat_penalty_m, 0, 10, file, f("repeat_penalty_m"), "m");
   p->check(inward_reach_out_m >= 0 && inward_reach_out_m <= 0.2, file, f("inward_reach_out_m"),
            fmt::format("must be in [0, 0.2] m, got {}", inward_reach_out_m));
   p->check(inward_push_length_m > 0 && inward_push_length_m <= 0.2, file, f("inward_push_length_m"),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace singulate {
 namespace {
 
@@ -24,6 +26,19 @@ TEST(Problems, CollectsEveryProblemAndThrowsThemTogether) {
 TEST(Problems, EmptyDoesNotThrow) {
   Problems p;
   EXPECT_NO_THROW(p.throwIfAny());
+}
+
+TEST(Problems, CheckRangeStatesBothEndsAndTheValue) {
+  Problems p;
+  EXPECT_TRUE(p.checkRange(0.5, 0, 1, "s.yaml", "x", "m"));
+  EXPECT_TRUE(p.checkRange(1, 0, 1, "s.yaml", "x"));
+  EXPECT_FALSE(p.checkRange(2e9, 1, 100, "s.yaml", "pile.max_attempts"));
+  EXPECT_FALSE(p.checkRange(1e-7, 0.001, 0.02, "s.yaml", "physics.time_step", "s"));
+  EXPECT_FALSE(p.checkRange(std::nan(""), 0, 1, "s.yaml", "y"));
+  ASSERT_EQ(p.list().size(), 3u);
+  EXPECT_EQ(p.list()[0].str(), "s.yaml: pile.max_attempts: must be in [1, 100], got 2000000000");
+  EXPECT_EQ(p.list()[1].str(), "s.yaml: physics.time_step: must be in [0.001, 0.02] s, got 1e-07");
+  EXPECT_EQ(p.list()[2].field, "y");
 }
 
 TEST(InputError, MessageNamesFileFieldAndValue) {

@@ -73,6 +73,35 @@ TEST(ParseYaml, MalformedTextNamesSourceAndLine) {
   }
 }
 
+std::string parseError(const std::string& text) {
+  try {
+    parseYaml(text, "dup.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParseYaml, ADuplicateKeyIsRefusedWithItsPathAndLines) {
+  EXPECT_EQ(parseError("a: 1\nb: 2\na: 3\n"), "dup.yaml: a: duplicate key (line 3; first at line 1)");
+  EXPECT_EQ(parseError("pile: {spread: 0.1, spread: 0.2}\n"),
+            "dup.yaml: pile.spread: duplicate key (line 1; first at line 1)");
+  EXPECT_EQ(parseError("items:\n  - {type: a}\n  - {type: b, type: c}\n"),
+            "dup.yaml: items[1].type: duplicate key (line 3; first at line 3)");
+  // The same key in two different maps is fine.
+  EXPECT_EQ(parseError("a: {x: 1}\nb: {x: 2}\n"), "");
+}
+
+TEST(ParseYaml, DeepNestingIsRefusedNotRecursedInto) {
+  EXPECT_EQ(parseError(std::string(60, '[') + std::string(60, ']')), "");
+  EXPECT_NE(parseError(std::string(100, '[') + std::string(100, ']')).find("nested more than 64 levels"),
+            std::string::npos);
+}
+
+TEST(ParseYaml, AListOrMapAsAKeyIsRefused) {
+  EXPECT_NE(parseError("? [a, b]\n: 3\n").find("a key must be a plain name"), std::string::npos);
+}
+
 TEST(LoadYamlFile, MissingFileIsAnInputError) {
   EXPECT_THROW(loadYamlFile("/nonexistent/x.yaml"), InputError);
 }

@@ -15,8 +15,11 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
-inline CommandResult runSingulate(const std::string& args) {
-  const std::string command = std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
+/// Runs `singulate args` through the shell. With `prefix` (e.g. "timeout 60" or a setpriv
+/// call) the binary runs under it.
+inline CommandResult runSingulate(const std::string& args, const std::string& prefix = "") {
+  const std::string command =
+      (prefix.empty() ? "" : prefix + " ") + std::string(SINGULATE_BINARY) + " " + args + " 2>&1";
   CommandResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;

@@ -11,3 +11,6 @@ add_dependencies(test_report_cli singulate)
 # `singulate train-sequences`, `fit-likelihood` and `roc` (issue 7).
 singulate_test(test_cli_training ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_training_test.cc LIBS singulate_core)
 add_dependencies(test_cli_training singulate)
+# Hostile input end to end: exit 2 naming file, field and range; retry, resume and --force lose nothing.
+singulate_test(test_hostile_input ${CMAKE_CURRENT_LIST_DIR}/hostile_input_test.cc LIBS singulate_core)
+add_dependencies(test_hostile_input singulate)

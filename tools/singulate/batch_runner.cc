@@ -439,8 +439,20 @@ BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options
   // One batch process per folder: a second one would run the same episodes again.
   const std::string lock_file = (out / ".lock").string();
   const int lock_fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd < 0 || ::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+  if (lock_fd < 0) {
+    throw InputError(out.string(), "--out", fmt::format("cannot create {}: {}", lock_file, std::strerror(errno)));
+  }
+  if (::flock(lock_fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd);
     throw InputError(out.string(), "--out", "another singulate batch is running in this folder (it holds .lock)");
+  }
+  // Results are appended as episodes finish: a folder or results file that cannot be
+  // written is refused now, not after the first episode's work.
+  for (const fs::path& p : {out, out / "results.jsonl"}) {
+    if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) {
+      ::close(lock_fd);
+      throw InputError(p.string(), "--out", fmt::format("is not writable: {}", std::strerror(errno)));
+    }
   }
   struct LockRelease {
     int fd;
@@ -457,11 +469,36 @@ BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options
   }
   std::set<metrics::EpisodeKey> finished;
   for (const metrics::EpisodeResultLine& line : previous.lines) finished.insert(line.key);
+  BatchOutcome outcome;
+  if (options.retry_failed) {
+    // The failed lines of this shard go, the rest stay byte for byte; the new file replaces
+    // the old one in one rename, so an interruption leaves one or the other, never a mix.
+    std::string kept;
+    for (const metrics::EpisodeResultLine& line : previous.lines) {
+      if (line.failed && line.key.episode % options.shard_count == options.shard_index) {
+        finished.erase(line.key);
+        ++outcome.retried;
+        continue;
+      }
+      kept += metrics::toJson(line).dump() + "\n";
+    }
+    if (outcome.retried > 0) {
+      const fs::path tmp = out / "results.jsonl.retry";
+      {
+        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        f << kept;
+        if (!f.flush()) throw InputError(tmp.string(), "--retry-failed", "cannot write");
+      }
+      fs::rename(tmp, results, ec);
+      if (ec) throw InputError(results.string(), "--retry-failed", "cannot replace: " + ec.message());
+      spdlog::info("{}: {} failed episode(s) dropped from {}; they run again", options.log_prefix, outcome.retried,
+                   results.string());
+    }
+  }
 
   // The episodes of this shard, by index first so that strategies progress together (paired).
   std::vector<sim::ScenarioSpec> specs;
   for (const std::string& file : def.scenario_files) specs.push_back(sim::loadScenario(fs::absolute(file).string()));
-  BatchOutcome outcome;
   std::vector<Job> queue;
   for (int i = 0; i < def.episodes; ++i) {
     if (i % options.shard_count != options.shard_index) continue;

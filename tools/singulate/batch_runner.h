@@ -44,6 +44,9 @@ struct BatchRunOptions {
   std::filesystem::path out;  ///< batch folder
   int jobs = 1;               ///< concurrent workers, >= 1
   bool resume = false;        ///< continue the batch in `out` (or start it if `out` is empty/missing)
+  /// With resume: drop the recorded failed episodes of this shard from results.jsonl and run
+  /// them again, so that each episode keeps one line (its latest outcome).
+  bool retry_failed = false;
   int shard_index = 0;        ///< run only episode indices == shard_index (mod shard_count)
   int shard_count = 1;
   std::string log_prefix = "batch";  ///< prefix of progress lines (sweep names the value)
@@ -53,6 +56,7 @@ struct BatchRunOptions {
 struct BatchOutcome {
   int planned = 0;    ///< episodes of this shard
   int skipped = 0;    ///< already in results.jsonl (resume)
+  int retried = 0;    ///< failed episodes dropped from results.jsonl to run again (retry_failed)
   int done = 0;       ///< finished now with status done
   int failed = 0;     ///< finished now with status failed
   bool interrupted = false;  ///< SIGINT/SIGTERM: stopped early, unfinished episodes not recorded

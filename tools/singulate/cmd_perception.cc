@@ -52,13 +52,28 @@ void writePng(const fs::path& path, const cv::Mat& image) {
   if (!cv::imwrite(path.string(), image)) throw InputError(path.string(), "", "cannot write image");
 }
 
+// segmentScene of the frame read from `folder`; its input errors name "<frame>", which
+// becomes the folder so that the message says which frame was refused.
+SegmentationResult segmentFrameFolder(const Frame& frame, const std::string& folder, const SegmentationConfig& config,
+                                      RandomGenerator& rng) {
+  try {
+    return segmentScene(frame, config, rng);
+  } catch (const InputError& e) {
+    std::vector<Problem> problems = e.problems();
+    for (Problem& p : problems) {
+      if (p.file == "<frame>") p.file = folder;
+    }
+    throw InputError(std::move(problems));
+  }
+}
+
 int runSegment(const SegmentOptions& o) {
   const PerceptionConfig config = loadConfig(o.config);
   // Check the output folder before the work, not after.
   if (!o.out.empty()) prepareOutputDir(o.out, o.force);
   const Frame frame = readFrame(o.frame);
   RandomGenerator rng(deriveSeed(o.seed, kStreamSegmentBefore));
-  const SegmentationResult result = segmentScene(frame, config.segmentation, rng);
+  const SegmentationResult result = segmentFrameFolder(frame, o.frame, config.segmentation, rng);
   nlohmann::ordered_json out = toJson(result);
   out["frame"] = o.frame;
   out["seed"] = o.seed;
@@ -83,8 +98,8 @@ int runEvaluate(const EvaluateOptions& o) {
   // Segment both frames; without a table in either there is nothing to evaluate.
   RandomGenerator rng_before(deriveSeed(o.seed, kStreamSegmentBefore));
   RandomGenerator rng_after(deriveSeed(o.seed, kStreamSegmentAfter));
-  const SegmentationResult seg_before = segmentScene(before, config.segmentation, rng_before);
-  const SegmentationResult seg_after = segmentScene(after, config.segmentation, rng_after);
+  const SegmentationResult seg_before = segmentFrameFolder(before, o.before, config.segmentation, rng_before);
+  const SegmentationResult seg_after = segmentFrameFolder(after, o.after, config.segmentation, rng_after);
   nlohmann::ordered_json out;
   out["before"] = o.before;
   out["after"] = o.after;
@@ -124,10 +139,11 @@ void addPerceptionCommands(CLI::App& app, Run* run) {
   auto seg = std::make_shared<SegmentOptions>();
   CLI::App* segment = app.add_subcommand("segment", "Segment a frame into spatial units; print them as JSON");
   segment->add_option("--frame", seg->frame, "frame folder (rgb.png, depth.png, camera.yaml)")->required();
-  segment->add_option("--out", seg->out, "folder for units.png, an overlay of the units on the RGB image");
+  segment->add_option("--out", seg->out, "folder for units.png, an overlay of the units on the RGB image")
+      ->check(nonEmptyPath());
   segment->add_option("--config", seg->config, "perception config YAML (default: built-in defaults)")
       ->check(CLI::ExistingFile);
-  segment->add_option("--seed", seg->seed, "seed of the table-plane RANSAC (default 0)");
+  segment->add_option("--seed", seg->seed, "seed of the table-plane RANSAC (default 0)")->check(seedCheck());
   segment->add_flag("--force", seg->force, "write into a non-empty --out folder");
   segment->callback([run, seg] { *run = [seg] { return runSegment(*seg); }; });
 
@@ -141,8 +157,8 @@ void addPerceptionCommands(CLI::App& app, Run* run) {
       ->check(CLI::ExistingFile);
   evaluate->add_option("--config", ev->config, "perception config YAML (default: built-in defaults)")
       ->check(CLI::ExistingFile);
-  evaluate->add_option("--out", ev->out, "folder for correspondences.png and the unit overlays");
-  evaluate->add_option("--seed", ev->seed, "seed of all random choices (default 0)");
+  evaluate->add_option("--out", ev->out, "folder for correspondences.png and the unit overlays")->check(nonEmptyPath());
+  evaluate->add_option("--seed", ev->seed, "seed of all random choices (default 0)")->check(seedCheck());
   evaluate->add_flag("--force", ev->force, "write into a non-empty --out folder");
   evaluate->callback([run, ev] { *run = [ev] { return runEvaluate(*ev); }; });
 }

@@ -126,9 +126,9 @@ void addPrimitive(CLI::App& app, Run* run, const char* name, const char* help, b
   CLI::App* cmd = app.add_subcommand(name, help);
   cmd->add_option("--scenario", o->scenario, "scenario YAML file (default: the embedded default)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)");
+  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)")->check(seedCheck());
   cmd->add_option("--target", o->target, "spatial unit id in the first observation (default: the smallest)");
-  cmd->add_option("--out", o->out, "output folder (must be new or empty)")->required();
+  cmd->add_option("--out", o->out, "output folder (must be new or empty)")->required()->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty folder");
   cmd->callback([run, o, is_push] { *run = [o, is_push] { return runPrimitive(*o, is_push); }; });
 }

@@ -60,9 +60,9 @@ void addRenderCommand(CLI::App& app, Run* run) {
   CLI::App* cmd = app.add_subcommand("render", "Render the head Kinect's view of a seeded pile into a frame folder");
   cmd->add_option("--scenario", o->scenario, "scenario YAML file (default: the embedded default)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)");
+  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)")->check(seedCheck());
   cmd->add_flag("--no-noise", o->no_noise, "ideal depth and colour (no Kinect noise)");
-  cmd->add_option("--out", o->out, "output folder (must be new or empty)")->required();
+  cmd->add_option("--out", o->out, "output folder (must be new or empty)")->required()->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty folder");
   cmd->callback([run, o] { *run = [o] { return runRender(*o); }; });
 }

@@ -96,7 +96,7 @@ void addReportCommand(CLI::App& app, Run* run) {
       "report", "Table II of a batch with 95% intervals, paired differences and the paper's figures");
   cmd->add_option("DIR", o->dirs, "batch result folder(s); several folders are shards of one batch")
       ->required();
-  cmd->add_option("--out", o->out, "report folder (default: DIR/report, the first DIR)");
+  cmd->add_option("--out", o->out, "report folder (default: DIR/report, the first DIR)")->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty report folder");
   cmd->add_option("--python", o->python, "python interpreter for the figures (default: python3, /usr/bin/python3)");
   cmd->add_flag("--no-figures", o->no_figures, "write report.md and the CSVs only");

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "decision/episode_config.h"
@@ -40,7 +41,17 @@ int runEpisodeCommand(const RunOptions& o) {
   overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
   const decision::InteractionConfig config = decision::loadInteractionConfig(o.config, overrides);
   if (o.save_frames && o.out.empty()) throw InputError("<cli>", "--save-frames", "needs --out");
-  if (!o.out.empty()) prepareOutputDir(o.out, o.force);
+  if (!o.out.empty()) {
+    prepareOutputDir(o.out, o.force);
+    // --force replaces an earlier run's output: its frames/ (written only with --save-frames)
+    // would otherwise stay beside the new episode, mixed with its frames or unexplained.
+    // Other files in the folder are not this command's and stay.
+    std::error_code ec;
+    const std::filesystem::path frames = std::filesystem::path(o.out) / "frames";
+    if (std::filesystem::is_directory(frames, ec) &&
+        std::filesystem::remove_all(frames, ec) == static_cast<std::uintmax_t>(-1))
+      throw InputError(frames.string(), "--force", "cannot remove the earlier run's frames: " + ec.message());
+  }
 
   sim::EpisodeOptions options;
   options.out_dir = o.out;
@@ -75,8 +86,9 @@ void addRunCommand(CLI::App& app, Run* run) {
   cmd->add_option("--pushes-before-grasp", o->pushes_before_grasp, "fixed strategy: pushes before a grasp (K)");
   cmd->add_option("--threshold", o->threshold, "adaptive strategy: likelihood ratio threshold (r)");
   cmd->add_option("--set", o->overrides, "config override dotted.key=value (repeatable), e.g. max_actions=30");
-  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)");
-  cmd->add_option("--out", o->out, "output folder: episode.jsonl, summary.json, timing.json, arrangement.png");
+  cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)")->check(seedCheck());
+  cmd->add_option("--out", o->out, "output folder: episode.jsonl, summary.json, timing.json, arrangement.png")
+      ->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty folder");
   cmd->add_flag("--save-frames", o->save_frames, "also write every observation under OUT/frames/");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress line per action");

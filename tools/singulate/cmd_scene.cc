@@ -66,7 +66,15 @@ int runScene(const SceneOptions& o) {
 }
 
 int runCheck(const std::string& file) {
-  const auto problems = sim::checkScenarioFile(file);
+  auto problems = sim::checkScenarioFile(file);
+  if (problems.empty()) {
+    // What `scene` loads beyond the file itself: the URDF, its joints, the item meshes.
+    try {
+      sim::Scene::checkResources(sim::loadScenario(file), sim::ItemLibrary::shipped());
+    } catch (const InputError& e) {
+      problems = e.problems();
+    }
+  }
   if (problems.empty()) {
     fmt::print("{}: ok\n", file);
     return 0;
@@ -83,7 +91,7 @@ void addSceneCommands(CLI::App& app, Run* run) {
   CLI::App* scene = app.add_subcommand("scene", "Build and settle a scene; print its items and their poses");
   scene->add_option("--scenario", options->scenario, "scenario YAML file (default: the embedded default)")
       ->check(CLI::ExistingFile);
-  scene->add_option("--seed", options->seed, "pile seed (default: the scenario's seed)");
+  scene->add_option("--seed", options->seed, "pile seed (default: the scenario's seed)")->check(seedCheck());
   scene->add_flag("--json", options->json, "print JSON instead of a table");
   scene->callback([run, options] { *run = [options] { return runScene(*options); }; });
 

@@ -334,7 +334,8 @@ void addSweepCommand(CLI::App& app, Run* run) {
   addBatchDefinitionOptions(cmd, &o->base, "episodes per (value, scenario, strategy)");
   cmd->add_option("--jobs,-j", o->jobs, "worker processes (default: number of cores)");
   cmd->add_option("--out", o->out, "sweep folder: sweep.json, one batch folder per value, sweep.md/.csv/.png")
-      ->required();
+      ->required()
+      ->check(nonEmptyPath());
   cmd->add_flag("--resume", o->resume, "continue the sweep in --out (refused if its definition differs)");
   cmd->callback([run, o] { *run = [o] { return runSweepCommand(*o); }; });
 }

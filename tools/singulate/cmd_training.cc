@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/file_io.h"
 #include "common/paths.h"
 #include "decision/episode_config.h"
 #include "frame/frame_io.h"
@@ -81,14 +82,6 @@ struct RocOptions {
   std::string python;  ///< empty: python3, then /usr/bin/python3 (findPythonWithMatplotlib)
   bool force = false;
 };
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "", "cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Writes via a temporary file renamed into place, so a reader never sees half a file.
 void writeText(const fs::path& path, const std::string& text) {
@@ -177,7 +170,7 @@ TrainingRows loadTrainingRows(const std::vector<std::string>& dirs) {
   const fs::path manifest_path = fs::path(dirs[0]) / "manifest.json";
   if (fs::is_regular_file(manifest_path)) {
     try {
-      const auto manifest = nlohmann::json::parse(readText(manifest_path));
+      const auto manifest = nlohmann::json::parse(readInputFile(manifest_path, "manifest"));
       generated_by = manifest.at("command").get<std::string>();
       set_seed = std::to_string(manifest.at("seed").get<std::uint64_t>());
       if (manifest.contains("executable_hash")) set_build = manifest.at("executable_hash").get<std::string>();
@@ -209,7 +202,9 @@ std::vector<sim::ScenarioSpec> paperScenarios(std::vector<std::string>* files) {
   return specs;
 }
 
-std::string modelHash(const fs::path& path) { return fmt::format("{:016x}", decision::fnv1a64(readText(path))); }
+std::string modelHash(const fs::path& path) {
+  return fmt::format("{:016x}", decision::fnv1a64(readInputFile(path, "file")));
+}
 
 int runTrainSequences(const SequencesOptions& o) {
   // Inputs first, then the output folder, then the work.
@@ -485,11 +480,13 @@ void addTrainingCommands(CLI::App& app, Run* run) {
   auto s = std::make_shared<SequencesOptions>();
   CLI::App* seq = app.add_subcommand("train-sequences", "Generate labelled push sequences for the likelihood model");
   seq->add_option("--sequences", s->sequences, "number of sequences; even indices single piles, odd multiple (default 200)");
-  seq->add_option("--seed", s->seed, "seed of the training set (default 1)");
+  seq->add_option("--seed", s->seed, "seed of the training set (default 1)")->check(seedCheck());
   seq->add_option("--start-index", s->start_index,
                   "first sequence index (default 0); sequence i depends only on (seed, i), so folders of "
                   "consecutive index ranges concatenate into one set (run them in parallel)");
-  seq->add_option("--out", s->out, "output folder: pushes.csv, sequences.csv, manifest.json")->required();
+  seq->add_option("--out", s->out, "output folder: pushes.csv, sequences.csv, manifest.json")
+      ->required()
+      ->check(nonEmptyPath());
   seq->add_option("--scenario", s->scenario, "scenario giving table, robot, camera, physics (default: embedded default)")
       ->check(CLI::ExistingFile);
   seq->add_option("--config", s->config, "interaction config YAML for perception and push planning (default: defaults)")
@@ -511,7 +508,7 @@ void addTrainingCommands(CLI::App& app, Run* run) {
                   "training folder (train-sequences --out), or batch folders whose episode logs give the labelled "
                   "pushes")
       ->required();
-  fit->add_option("--out", f->out, "model YAML to write")->required();
+  fit->add_option("--out", f->out, "model YAML to write")->required()->check(nonEmptyPath());
   fit->add_option("--bins", f->bins, "score bins (default 10)");
   fit->add_option("--feature", f->feature,
                   "what the histograms count: dense_score (the paper's, default), tight_score or single_motion");
@@ -529,7 +526,9 @@ void addTrainingCommands(CLI::App& app, Run* run) {
                   "training folder or batch folder(s) to evaluate on (held out: other seeds than the model's)")
       ->required();
   roc->add_option("--model", r->model, "likelihood model YAML")->required()->check(CLI::ExistingFile);
-  roc->add_option("--out", r->out, "output folder: roc.csv, auc.csv, likelihood.csv, roc.png")->required();
+  roc->add_option("--out", r->out, "output folder: roc.csv, auc.csv, likelihood.csv, roc.png")
+      ->required()
+      ->check(nonEmptyPath());
   roc->add_option("--max-pushes", r->max_pushes, "largest push count (default 5)");
   roc->add_option("--threshold", r->threshold, "ratio threshold marked on the curves (default: the adaptive strategy's ratio_threshold, 12; the paper's was 6)");
   roc->add_option("--python", r->python, "python interpreter with matplotlib for roc.png (default: python3, then /usr/bin/python3)");

@@ -11,6 +11,28 @@ namespace singulate::cli {
 
 using Run = std::function<int()>;
 
+/// Checks a seed option's text: a non-negative integer below 2^64 (CLI11 would wrap "-5"
+/// to 2^64 - 5).
+inline CLI::Validator seedCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "must be a non-negative integer, got '" + text + "'";
+        }
+        if (text.size() > 20 || (text.size() == 20 && text > "18446744073709551615")) {
+          return "must be below 2^64, got " + text;
+        }
+        return {};
+      },
+      "SEED");
+}
+
+/// Checks a path option's text: not empty ("--out ''" would write nowhere, silently).
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator([](std::string& text) -> std::string { return text.empty() ? "must not be empty" : ""; },
+                        "PATH");
+}
+
 void addSceneCommands(CLI::App& app, Run* run);      // scene, scenario check    (cmd_scene.cc)
 void addRenderCommand(CLI::App& app, Run* run);      // render                  (cmd_render.cc)
 void addPrimitiveCommands(CLI::App& app, Run* run);  // push, grasp             (cmd_primitives.cc)

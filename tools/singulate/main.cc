@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "common/error.h"
 #include "tools/singulate/commands.h"
@@ -37,6 +38,12 @@ int main(int argc, char** argv) {
     return run ? run() : 0;
   } catch (const singulate::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // Paths come from the user (scenario fields, flags, frame folders): a path the system
+    // refuses (too long, a symlink loop, no permission) is bad input, not a bug.
+    const std::string path = !e.path1().empty() ? e.path1().string() : "<path>";
+    std::fprintf(stderr, "error: %s: %s\n", path.substr(0, 200).c_str(), e.code().message().c_str());
     return 2;
   } catch (const singulate::SimulationError& e) {
     std::fprintf(stderr, "simulation error: %s\n", e.what());

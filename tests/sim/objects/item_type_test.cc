@@ -71,7 +71,7 @@ class ItemYamlTest : public ::testing::Test {
 
 TEST_F(ItemYamlTest, NegativeMassIsNamed) {
   const std::string e = errorFor("mesh: mesh.obj\nmass: -0.1\n");
-  EXPECT_NE(e.find("item.yaml: mass: must be positive, got -0.1"), std::string::npos) << e;
+  EXPECT_NE(e.find("item.yaml: mass: must be in (0, 10] kg, got -0.1"), std::string::npos) << e;
 }
 
 TEST_F(ItemYamlTest, NonFiniteValuesAndUnknownKeysAreNamed) {
@@ -83,6 +83,13 @@ TEST_F(ItemYamlTest, NonFiniteValuesAndUnknownKeysAreNamed) {
 TEST_F(ItemYamlTest, MissingMeshFileIsNamed) {
   const std::string e = errorFor("mesh: nothing_here.obj\n");
   EXPECT_NE(e.find("nothing_here.obj"), std::string::npos) << e;
+}
+
+TEST_F(ItemYamlTest, AMeshThatCollapsesToAPointOrASheetIsRefused) {
+  std::ofstream(dir_ / "point.obj") << "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n";
+  EXPECT_NE(errorFor("mesh: point.obj\n").find("is not a table-top item"), std::string::npos);
+  std::ofstream(dir_ / "sheet.obj") << "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nf 1 2 3\n";
+  EXPECT_NE(errorFor("mesh: sheet.obj\n").find("every side in [0.002, 0.5] m"), std::string::npos);
 }
 
 TEST_F(ItemYamlTest, AValidFileLoads) {

@@ -114,6 +114,37 @@ TEST(RobotModel, BadGeometryNamesTheLink) {
   }
 }
 
+// The message fromString refuses `urdf` with, or "" when it loads.
+std::string urdfError(const std::string& urdf) {
+  try {
+    RobotModel::fromString(urdf, "r.urdf");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobotModel, NonFiniteBoxesAndUnboundedLimitsAreRejected) {
+  const std::string box = R"(<robot name="r"><link name="a"><collision><geometry><box size="nan 0.1 0.1"/>
+    </geometry></collision></link></robot>)";
+  EXPECT_NE(urdfError(box).find("r.urdf"), std::string::npos);
+  auto joint = [](const std::string& limit) {
+    return R"(<robot name="r"><link name="a"/><link name="b"/>
+      <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>)" +
+           limit + "</joint></robot>";
+  };
+  EXPECT_EQ(urdfError(joint(R"(<limit lower="-1" upper="1" effort="1" velocity="1"/>)")), "");
+  // A joint move lasts |dq| / velocity: a velocity near 0 would take forever to simulate.
+  EXPECT_NE(urdfError(joint(R"(<limit lower="-1" upper="1" effort="1" velocity="1e-300"/>)"))
+                .find("velocity in [0.001, 100]"),
+            std::string::npos);
+  EXPECT_NE(urdfError(joint(R"(<limit lower="-1e300" upper="1" effort="1" velocity="1"/>)")).find("limits must be in"),
+            std::string::npos);
+  EXPECT_NE(urdfError(joint(R"(<limit lower="-1" upper="1" effort="1" velocity="1"/><dynamics damping="1e300"/>)"))
+                .find("damping must be in [0, 1000]"),
+            std::string::npos);
+}
+
 TEST(RobotModel, NegativeMassAndInvertedLimitsAreRejected) {
   const std::string mass = R"(<robot name="r"><link name="a"><inertial><mass value="-1"/>
     <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>)";
