@@ -15,6 +15,7 @@ endif()
 option(SINGULATE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SINGULATE_BUILD_BENCHMARKS "Build the Google Benchmark target" ON)
 option(SINGULATE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SINGULATE_FUZZ "Build the libFuzzer harnesses (clang; the core and simulator instrumented)" OFF)
 
 include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
@@ -23,13 +24,27 @@ if(SINGULATE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SINGULATE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SINGULATE_FUZZ needs clang (libFuzzer); use the 'fuzz' preset")
+  endif()
+  # Coverage for libFuzzer and the sanitizers in every library the harnesses call; the
+  # harnesses themselves link -fsanitize=fuzzer (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where the binaries find assets/ and scenarios/ unless SINGULATE_DATA_DIR says otherwise.
 set(SINGULATE_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
 add_subdirectory(sim)
-add_subdirectory(tools)
+if(SINGULATE_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(tools)
+endif()
 
 if(SINGULATE_BUILD_TESTS)
   enable_testing()

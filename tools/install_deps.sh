@@ -13,6 +13,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib             # report figures (tools/*.py)
+  clang libclang-rt-14-dev               # the 'fuzz' preset: libFuzzer, AddressSanitizer, UBSan
 )
 
 if [ "$(id -u)" -ne 0 ]; then
