@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/random.h"
+#include "tools/singulate/commands.h"
 #include "sim/geometry/mesh.h"
 
 namespace fs = std::filesystem;
@@ -217,7 +218,7 @@ int main(int argc, char** argv) {
   std::string out = "assets/objects";
   std::uint64_t seed = 2026;
   app.add_option("--out", out, "output folder");
-  app.add_option("--seed", seed, "texture seed");
+  app.add_option("--seed", seed, "texture seed")->check(singulate::cli::seedCheck());
   CLI11_PARSE(app, argc, argv);
   RandomGenerator rng(seed);
   const Eigen::Vector3f white(1, 1, 1), green(0.15f, 0.62f, 0.2f);

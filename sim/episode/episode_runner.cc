@@ -142,8 +142,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
                       const EpisodeOptions& options) {
   EpisodeRun run;
   const std::unique_ptr<decision::Strategy> strategy = decision::makeStrategy(config);
-  const std::filesystem::path model_path = decision::likelihoodModelPath(config);
-  const perception::LikelihoodModel model = perception::LikelihoodModel::load(model_path.string());
+  const perception::LikelihoodModel model = decision::loadLikelihoodModel(config);
 
   // The pile, the robot and the three seed streams.
   const auto build_start = std::chrono::steady_clock::now();
@@ -214,7 +213,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   s["seed"] = seed;
   s["strategy"] = config.strategy;
   s["config_hash"] = decision::configHash(config);
-  s["likelihood_model_hash"] = fileHash(model_path);
+  s["likelihood_model_hash"] = fileHash(decision::likelihoodModelPath(config));
   s["status"] = decision::toString(run.result.status);
   s["status_reason"] = run.result.reason;
   s["simulation_error"] = !run.simulation_error.empty();

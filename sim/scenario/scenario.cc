@@ -145,6 +145,8 @@ void validate(const ScenarioSpec& s, Problems* p) {
   p->check(pile_on_table, f, "pile.centre",
            fmt::format("({}, {}) is not on the table (centre ({}, {}), size ({}, {}))", pile.centre.x(), pile.centre.y(),
                        t.centre.x(), t.centre.y(), t.size.x(), t.size.y()));
+  p->check(s.workspace.min.cwiseAbs().maxCoeff() <= 5 && s.workspace.max.cwiseAbs().maxCoeff() <= 5, f, "workspace",
+           "corners must be within 5 m of the robot base on every axis");
   p->check((s.workspace.min.array() < s.workspace.max.array()).all(), f, "workspace",
            "min must be below max on every axis");
   p->check(s.robot.torso_lift >= 0 && s.robot.torso_lift <= 0.33, f, "robot.torso_lift",

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "common/random.h"
+#include "sim/scenario/scenario.h"
 #include "perception/push_evaluation.h"
 #include "perception/segmentation.h"
 #include "planning/push_planner.h"
@@ -54,15 +55,17 @@ void pushSequence(Scene& scene, SimulatedPr2& robot, RandomGenerator& rng, Frame
 }  // namespace
 
 void TrainingSequenceConfig::validate(Problems* p) const {
-  p->check(min_items >= 2, "<cli>", "--min-items", fmt::format("must be at least 2, got {}", min_items));
-  p->check(max_items >= min_items, "<cli>", "--max-items",
-           fmt::format("must be at least --min-items ({}), got {}", min_items, max_items));
-  p->check(min_pushes >= 1, "<cli>", "--min-pushes", fmt::format("must be at least 1, got {}", min_pushes));
-  p->check(max_pushes >= min_pushes, "<cli>", "--max-pushes",
-           fmt::format("must be at least --min-pushes ({}), got {}", min_pushes, max_pushes));
+  // Items bound each pile (as a scenario's total does), pushes each sequence.
+  p->checkRange(min_items, 2, kMaxPileItems, "<cli>", "--min-items");
+  p->check(max_items >= min_items && max_items <= kMaxPileItems, "<cli>", "--max-items",
+           fmt::format("must be in [--min-items = {}, {}], got {}", min_items, kMaxPileItems, max_items));
+  p->checkRange(min_pushes, 1, 100, "<cli>", "--min-pushes");
+  p->check(max_pushes >= min_pushes && max_pushes <= 100, "<cli>", "--max-pushes",
+           fmt::format("must be in [--min-pushes = {}, 100], got {}", min_pushes, max_pushes));
   p->check(max_pile_attempts >= 1, "<cli>", "--max-pile-attempts",
            fmt::format("must be at least 1, got {}", max_pile_attempts));
-  p->check(pile_spread_m > 0, "<cli>", "--pile-spread", fmt::format("must be positive, got {}", pile_spread_m));
+  p->check(pile_spread_m > 0 && pile_spread_m <= 0.1, "<cli>", "--pile-spread",
+           fmt::format("must be in (0, 0.1] m, got {}", pile_spread_m));
   p->check(!item_types.empty(), "<cli>", "--item-types", "the training item set is empty");
 }
 

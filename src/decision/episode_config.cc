@@ -199,6 +199,18 @@ InteractionConfig loadInteractionConfig(const std::string& path, const std::vect
 
 std::filesystem::path likelihoodModelPath(const InteractionConfig& config) { return dataPath(config.likelihood_model); }
 
+perception::LikelihoodModel loadLikelihoodModel(const InteractionConfig& config) {
+  try {
+    return perception::LikelihoodModel::load(likelihoodModelPath(config).string());
+  } catch (const InputError& e) {
+    std::vector<Problem> problems = e.problems();
+    for (Problem& p : problems) {
+      if (p.field.empty()) p.field = "likelihood_model";
+    }
+    throw InputError(std::move(problems));
+  }
+}
+
 nlohmann::ordered_json toJson(const InteractionConfig& c) {
   nlohmann::ordered_json j;
   j["strategy"] = c.strategy;

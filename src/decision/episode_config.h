@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "perception/likelihood_model.h"
 #include "perception/perception_config.h"
 #include "planning/grasp_planner.h"
 #include "planning/push_planner.h"
@@ -139,6 +140,9 @@ void applyOverrides(InteractionConfig* config, const std::vector<std::string>& o
 
 /// The likelihood model path to load: dataPath(config.likelihood_model).
 std::filesystem::path likelihoodModelPath(const InteractionConfig& config);
+/// The model at likelihoodModelPath(config). A file that cannot be read is an InputError
+/// naming the path and the `likelihood_model` field that chose it.
+perception::LikelihoodModel loadLikelihoodModel(const InteractionConfig& config);
 
 /// Every effective field, nested like the YAML, keys in declaration order (a canonical dump).
 nlohmann::ordered_json toJson(const InteractionConfig& config);

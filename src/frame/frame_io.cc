@@ -69,6 +69,9 @@ void checkSize(const cv::Mat& image, const CameraIntrinsics& k, const fs::path& 
 void readPose(YamlFields y, Eigen::Isometry3d* X) {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
   y.read("xyz", &xyz);
+  if (xyz.cwiseAbs().maxCoeff() > 10) {
+    y.problems()->add(y.file(), y.fieldPath("xyz"), "must be within 10 m of the robot base on every axis");
+  }
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   if (y.has("rotation")) {
     const YAML::Node rows = y.raw("rotation");

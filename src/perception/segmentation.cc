@@ -235,6 +235,8 @@ SpatialUnit makeUnit(const CloudXYZRGB& cloud, std::vector<int> indices, const T
 
 void SegmentationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->check(workspace_min_B.cwiseAbs().maxCoeff() <= 5 && workspace_max_B.cwiseAbs().maxCoeff() <= 5, file,
+           f("workspace_min_B"), "workspace corners must be within 5 m of the robot base on every axis");
   for (int i = 0; i < 3; ++i) {
     p->check(workspace_min_B[i] < workspace_max_B[i], file, f("workspace_max_B"),
              fmt::format("must exceed workspace_min_B on every axis; axis {} has min {} and max {}", "xyz"[i],
@@ -255,8 +257,8 @@ void SegmentationConfig::validate(Problems* p, const std::string& file, const st
   p->check(min_cluster_width_m >= 0 && min_cluster_width_m <= 0.1, file, f("min_cluster_width_m"),
            fmt::format("must be in [0, 0.1] m, got {}", min_cluster_width_m));
   p->checkRange(workspace_edge_margin_m, 0, 0.1, file, f("workspace_edge_margin_m"), "m");
-  p->check(max_cluster_points >= min_cluster_points, file, f("max_cluster_points"),
-           fmt::format("must be at least min_cluster_points ({}), got {}", min_cluster_points, max_cluster_points));
+  p->check(max_cluster_points >= min_cluster_points && max_cluster_points <= (1 << 24), file, f("max_cluster_points"),
+           fmt::format("must be in [min_cluster_points = {}, 2^24], got {}", min_cluster_points, max_cluster_points));
 }
 
 void SegmentationConfig::load(YamlFields& y) {

@@ -118,8 +118,8 @@ void GraspPlannerConfig::validate(Problems* p, const std::string& file, const st
   p->check(grasp_depth_fraction > 0 && grasp_depth_fraction <= 1, file, f("grasp_depth_fraction"),
            fmt::format("must be in (0, 1], got {}", grasp_depth_fraction));
   p->checkRange(min_grasp_height_m, 0, 0.1, file, f("min_grasp_height_m"), "m");
-  p->check(max_grasp_height_m >= min_grasp_height_m, file, f("max_grasp_height_m"),
-           fmt::format("must be at least min_grasp_height_m ({}), got {}", min_grasp_height_m, max_grasp_height_m));
+  p->check(max_grasp_height_m >= min_grasp_height_m && max_grasp_height_m <= 0.3, file, f("max_grasp_height_m"),
+           fmt::format("must be in [min_grasp_height_m = {}, 0.3] m, got {}", min_grasp_height_m, max_grasp_height_m));
   p->check(method == "seen_points" || method == "footprint" || method == "centroid", file, f("method"),
            fmt::format("must be seen_points, footprint or centroid, got '{}'", method));
   const SeenPointsGraspParams& s = seen_points;

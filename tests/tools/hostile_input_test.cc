@@ -204,8 +204,24 @@ TEST_F(HostileInput, BadFlagsAndModelsAreRefused) {
   expectRefused(run("scene --seed -5"), {"--seed", "non-negative integer"});
   expectRefused(run("scene --seed 18446744073709551616"), {"--seed", "below 2^64"});
   expectRefused(run("run --out ''"), {"--out", "must not be empty"});
+  const std::string batch = "batch --scenarios " + kScenario + " --strategies grasp-only --out " + (root_ / "no_batch").string();
+  expectRefused(run(batch + " --episodes 1000000"), {"--episodes: must be in [1, 100000], got 1000000"});
+  expectRefused(run(batch + " --episodes 1 --jobs 100000"), {"--jobs: must be in [1, 256], got 100000"});
+  expectRefused(run(batch + " --episodes 1 --time-limit 1e12"), {"--time-limit: must be in [0, 86400] s"});
+  expectRefused(run("train-sequences --pile-spread inf --out " + (root_ / "no_training").string()),
+                {"--pile-spread: must be in (0, 0.1] m, got inf"});
+  expectRefused(run("train-sequences --max-items 1000 --out " + (root_ / "no_training").string()),
+                {"--max-items: must be in [--min-items = 2, 40], got 1000"});
+  std::string many;
+  for (int v = 1; v <= 40; ++v) {
+    if (v > 1) many += ",";
+    many += std::to_string(v);
+  }
+  expectRefused(run("sweep --scenarios " + kScenario + " --strategies grasp-only --episodes 1 --param max_actions=" + many +
+                    " --param pushes_before_grasp=" + many + " --out " + (root_ / "no_sweep").string()),
+                {"--param", "more than 1000 combinations"});
   expectRefused(run("run --scenario " + kScenario + " --set likelihood_model=" + root_.string()),
-                {root_.string(), "is a directory"});
+                {root_.string() + ": likelihood_model: likelihood model file is a directory"});
   const fs::path huge = write("huge_counts.yaml",
                               "score_bins: 2\nsmoothing: 1\n"
                               "small_motion: {single: [1e308, 1], multiple: [1, 1]}\n"
@@ -220,7 +236,7 @@ TEST_F(HostileInput, AnEmptyCloudNamesTheFrameFolder) {
   std::ifstream in(away / "camera.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
   in.close();
-  text.replace(text.find("xyz: ["), 6, "xyz: [5");  // x = 50.x m: the camera is 50 m behind the table
+  text.replace(text.find("xyz: [0."), 8, "xyz: [9.");  // x = 9.x m: the table is beyond the camera's range
   std::ofstream(away / "camera.yaml", std::ios::trunc) << text;
   const CommandResult r = run("segment --frame " + away.string());
   expectRefused(r, {away.string() + ": depth: empty cloud"});

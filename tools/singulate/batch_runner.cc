@@ -337,9 +337,9 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
   Problems problems;
   problems.check(!def.scenario_files.empty(), "<cli>", "--scenarios", "at least one scenario file is needed");
   problems.check(!def.strategies.empty(), "<cli>", "--strategies", "at least one strategy is needed");
-  problems.check(def.episodes >= 1, "<cli>", "--episodes", fmt::format("{} is not >= 1", def.episodes));
-  problems.check(std::isfinite(def.time_limit_s) && def.time_limit_s >= 0, "<cli>", "--time-limit",
-                 fmt::format("{} is not >= 0 (0: no limit)", def.time_limit_s));
+  problems.checkRange(def.episodes, 1, 100000, "<cli>", "--episodes");
+  problems.check(def.time_limit_s >= 0 && def.time_limit_s <= 86400, "<cli>", "--time-limit",
+                 fmt::format("must be in [0, 86400] s (0: no limit), got {}", def.time_limit_s));
   const auto& names = decision::strategyNames();
   std::set<std::string> seen_strategies;
   for (const std::string& s : def.strategies) {
@@ -404,7 +404,10 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
 }
 
 BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options) {
-  if (options.jobs < 1) throw InputError("<cli>", "--jobs", fmt::format("{} is not >= 1", options.jobs));
+  // Each job is a worker process with a whole simulated world.
+  if (options.jobs < 1 || options.jobs > 256) {
+    throw InputError("<cli>", "--jobs", fmt::format("must be in [1, 256], got {}", options.jobs));
+  }
   const ordered_json manifest = makeManifest(def, options.shard_index, options.shard_count);
   const fs::path& out = options.out;
   const fs::path results = out / "results.jsonl";

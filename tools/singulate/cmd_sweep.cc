@@ -66,6 +66,9 @@ SweepParam parseParam(const std::string& text) {
     p.values.push_back(v);
   }
   if (p.values.empty()) throw InputError("<cli>", "--param", fmt::format("'{}' has no values", text));
+  if (p.values.size() > 100) {
+    throw InputError("<cli>", "--param", fmt::format("'{}...' has {} values, more than 100", text.substr(0, 40), p.values.size()));
+  }
   std::set<std::string> unique(p.values.begin(), p.values.end());
   if (unique.size() != p.values.size()) throw InputError("<cli>", "--param", fmt::format("'{}' repeats a value", text));
   return p;
@@ -76,6 +79,12 @@ using Combination = std::vector<std::size_t>;
 
 /// Every combination, the first parameter varying slowest.
 std::vector<Combination> combinations(const std::vector<SweepParam>& params) {
+  // Every combination is a whole batch: more than a thousand is not a sweep anyone waits for.
+  std::size_t count = 1;
+  for (const SweepParam& p : params) {
+    count *= p.values.size();
+    if (count > 1000) throw InputError("<cli>", "--param", "the values make more than 1000 combinations");
+  }
   std::vector<Combination> all = {{}};
   for (const SweepParam& p : params) {
     std::vector<Combination> next;
@@ -244,7 +253,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
     if (names.count(key)) throw InputError("<cli>", "--set", fmt::format("'{}' is also swept with --param", key));
   }
   const int jobs = o.jobs.value_or(defaultJobs());
-  if (jobs < 1) throw InputError("<cli>", "--jobs", fmt::format("{} is not >= 1", jobs));
+  if (jobs < 1 || jobs > 256) throw InputError("<cli>", "--jobs", fmt::format("must be in [1, 256], got {}", jobs));
 
   // One batch definition per combination; all validated before anything runs.
   const std::vector<Combination> combos = combinations(params);

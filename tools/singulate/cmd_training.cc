@@ -208,14 +208,16 @@ std::string modelHash(const fs::path& path) {
 
 int runTrainSequences(const SequencesOptions& o) {
   // Inputs first, then the output folder, then the work.
-  if (o.sequences < 1) throw InputError("<cli>", "--sequences", fmt::format("must be at least 1, got {}", o.sequences));
-  if (o.start_index < 0) {
-    throw InputError("<cli>", "--start-index", fmt::format("must not be negative, got {}", o.start_index));
+  if (o.sequences < 1 || o.sequences > 100000) {
+    throw InputError("<cli>", "--sequences", fmt::format("must be in [1, 100000], got {}", o.sequences));
+  }
+  if (o.start_index < 0 || o.start_index > 1000000000) {
+    throw InputError("<cli>", "--start-index", fmt::format("must be in [0, 1e9], got {}", o.start_index));
   }
   const sim::ScenarioSpec base = loadScenarioOrDefault(o.scenario);
   const decision::InteractionConfig config = decision::loadInteractionConfig(o.config);
   const fs::path model_path = decision::likelihoodModelPath(config);
-  const perception::LikelihoodModel model = perception::LikelihoodModel::load(model_path.string());
+  const perception::LikelihoodModel model = decision::loadLikelihoodModel(config);
   sim::TrainingSequenceConfig training = o.training;
   std::vector<std::string> excluded_files;
   const std::vector<sim::ScenarioSpec> excluded = paperScenarios(&excluded_files);
@@ -343,7 +345,8 @@ int runFit(const FitOptions& o) {
     const std::vector<double>& e = o.levels_step_edges_m;
     bool ascending = true;
     for (std::size_t i = 1; i < e.size(); ++i) ascending = ascending && e[i] > e[i - 1];
-    if (e.empty() || e.size() > 20 || !ascending || e.front() <= 0 || e.back() > 1) {
+    const bool in_range = std::all_of(e.begin(), e.end(), [](double x) { return x > 0 && x <= 1; });  // NaN fails
+    if (e.empty() || e.size() > 20 || !ascending || !in_range) {
       throw InputError("<cli>", "--levels-step-edges",
                        fmt::format("expected 1-20 ascending edges in (0, 1] m, got {}", e));
     }
@@ -394,8 +397,12 @@ std::string formatThreshold(double log_t) {
 }
 
 int runRoc(const RocOptions& o) {
-  if (o.max_pushes < 1) throw InputError("<cli>", "--max-pushes", fmt::format("must be at least 1, got {}", o.max_pushes));
-  if (!(o.threshold > 0)) throw InputError("<cli>", "--threshold", fmt::format("must be positive, got {}", o.threshold));
+  if (o.max_pushes < 1 || o.max_pushes > 100) {
+    throw InputError("<cli>", "--max-pushes", fmt::format("must be in [1, 100], got {}", o.max_pushes));
+  }
+  if (!(o.threshold > 0 && o.threshold <= 1e6)) {
+    throw InputError("<cli>", "--threshold", fmt::format("must be in (0, 1e6], got {}", o.threshold));
+  }
   const perception::LikelihoodModel model = perception::LikelihoodModel::load(o.model);
   const std::vector<perception::TrainingPush> pushes = loadTrainingRows(o.dirs).pushes;
   prepareOutputDir(o.out, o.force);
