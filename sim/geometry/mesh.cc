@@ -31,6 +31,10 @@ void addQuad(TriMesh* m, const Eigen::Vector3f& a, const Eigen::Vector3f& b, con
   for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m->indices.push_back(base + i);
 }
 
+// Meshes (with their textures) of table-top items and robot links are far below these:
+// the bounds keep a hostile file from costing minutes of hull building or gigabytes.
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{64} << 20;
+constexpr std::size_t kMaxMeshTriangles = 200000;
 }  // namespace
 
 std::pair<Eigen::Vector3f, Eigen::Vector3f> TriMesh::bounds() const {
@@ -43,12 +47,6 @@ std::pair<Eigen::Vector3f, Eigen::Vector3f> TriMesh::bounds() const {
   return {lo, hi};
 }
 
-namespace {
-// Meshes (with their textures) of table-top items and robot links are far below these:
-// the bounds keep a hostile file from costing minutes of hull building or gigabytes.
-constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{64} << 20;
-constexpr std::size_t kMaxMeshTriangles = 200000;
-}  // namespace
 
 std::vector<TriMesh> loadMeshFile(const std::filesystem::path& path, double scale) {
   requireInputFile(path, "mesh file", kMaxMeshFileBytes);

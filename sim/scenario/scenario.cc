@@ -111,35 +111,24 @@ void validate(const ScenarioSpec& s, Problems* p) {
   p->check(isFolderName(s.name), f, "name",
            fmt::format("'{}' is not a scenario name (1-64 letters, digits, '_' or '-')", s.name.substr(0, 80)));
   p->check(!s.items.empty(), f, "items", "must list at least one item");
-  p->check(s.itemCount() <= kMaxPileItems, f, "items",
+  const bool count_ok = p->check(s.itemCount() <= kMaxPileItems, f, "items",
            fmt::format("must total at most {} items, got {}", kMaxPileItems, s.itemCount()));
   const PileSpec& pile = s.pile;
   p->check(pile.spread >= 0 && pile.spread <= 1, f, "pile.spread",
            fmt::format("must be in [0, 1] m, got {}", pile.spread));
   p->check(pile.drop_height >= 0 && pile.drop_height <= 1, f, "pile.drop_height",
            fmt::format("must be in [0, 1] m, got {}", pile.drop_height));
-  p->check(pile.drop_interval >= 0 && pile.drop_interval <= 5, f, "pile.drop_interval",
+  const bool drop_ok = p->check(pile.drop_interval >= 0 && pile.drop_interval <= 5, f, "pile.drop_interval",
            fmt::format("must be in [0, 5] s, got {}", pile.drop_interval));
-  p->check(pile.settle_time_max > 0 && pile.settle_time_max <= 60, f, "pile.settle_time_max",
+  const bool settle_ok = p->check(pile.settle_time_max > 0 && pile.settle_time_max <= 60, f, "pile.settle_time_max",
            fmt::format("must be in (0, 60] s, got {}", pile.settle_time_max));
   p->check(pile.rest_linear_speed > 0 && pile.rest_linear_speed <= 1, f, "pile.rest_linear_speed",
            fmt::format("must be in (0, 1] m/s, got {}", pile.rest_linear_speed));
   p->check(pile.rest_angular_speed > 0 && pile.rest_angular_speed <= 10, f, "pile.rest_angular_speed",
            fmt::format("must be in (0, 10] rad/s, got {}", pile.rest_angular_speed));
   p->checkRange(pile.rest_duration, 0, 10, f, "pile.rest_duration", "s");
-  p->check(pile.max_attempts >= 1 && pile.max_attempts <= 100, f, "pile.max_attempts",
+  const bool attempts_ok = p->check(pile.max_attempts >= 1 && pile.max_attempts <= 100, f, "pile.max_attempts",
            fmt::format("must be in [1, 100], got {}", pile.max_attempts));
-  // The pile fields bound a build together: at worst every attempt drops every item and
-  // waits the whole settle time.
-  const double worst_build_steps = pile.max_attempts * (s.itemCount() * pile.drop_interval + pile.settle_time_max) /
-                                   std::max(s.physics.time_step, 1e-6);
-  const bool parts_valid = s.physics.time_step >= 0.001 && s.physics.time_step <= 0.02 && pile.max_attempts >= 1 &&
-                           pile.max_attempts <= 100 && pile.drop_interval >= 0 && pile.drop_interval <= 5 &&
-                           pile.settle_time_max > 0 && pile.settle_time_max <= 60 && s.itemCount() <= kMaxPileItems;
-  p->check(!parts_valid || worst_build_steps <= kMaxPileBuildSteps, f, "pile",
-           fmt::format("max_attempts x (items x drop_interval + settle_time_max) / physics.time_step = {:.0f} physics "
-                       "steps at worst, more than the {:.0f} a pile build may take",
-                       worst_build_steps, kMaxPileBuildSteps));
   const Eigen::Vector2d half = 0.5 * t.size;
   const bool pile_on_table = ((pile.centre - t.centre).cwiseAbs().array() <= half.array()).all();
   p->check(pile_on_table, f, "pile.centre",
@@ -156,7 +145,19 @@ void validate(const ScenarioSpec& s, Problems* p) {
   p->check(s.robot.head_tilt >= -0.471238 && s.robot.head_tilt <= 1.39626, f, "robot.head_tilt",
            fmt::format("must be within the joint limits [-0.471, 1.396] rad, got {}", s.robot.head_tilt));
   s.camera.validate(p, f, "camera");
+  const std::size_t problems_before_physics = p->list().size();
   s.physics.validate(p, f, "physics");
+  const bool physics_ok = p->list().size() == problems_before_physics;
+  // The pile fields bound a build together (checked once each is in range): at worst every
+  // attempt drops every item and waits the whole settle time.
+  if (count_ok && drop_ok && settle_ok && attempts_ok && physics_ok) {
+    const double worst_build_steps =
+        pile.max_attempts * (s.itemCount() * pile.drop_interval + pile.settle_time_max) / s.physics.time_step;
+    p->check(worst_build_steps <= kMaxPileBuildSteps, f, "pile",
+             fmt::format("max_attempts x (items x drop_interval + settle_time_max) / physics.time_step = {:.0f} "
+                         "physics steps at worst, more than the {:.0f} a pile build may take",
+                         worst_build_steps, kMaxPileBuildSteps));
+  }
   s.manipulation.validate(p, f, "manipulation");
   s.noise.validate(p, f, "noise");
 }

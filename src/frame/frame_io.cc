@@ -59,13 +59,6 @@ cv::Mat readImage(const fs::path& path, int expected_type, const char* what, con
   return image;
 }
 
-void checkSize(const cv::Mat& image, const CameraIntrinsics& k, const fs::path& path) {
-  if (image.cols != k.width || image.rows != k.height) {
-    throw InputError(path.string(), "",
-                     fmt::format("image is {}x{} but camera.yaml says {}x{}", image.cols, image.rows, k.width, k.height));
-  }
-}
-
 void readPose(YamlFields y, Eigen::Isometry3d* X) {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
   y.read("xyz", &xyz);
@@ -140,12 +133,9 @@ Frame readFrame(const fs::path& dir) {
   problems.throwIfAny();
 
   frame.rgb = readImage(dir / "rgb.png", CV_8UC3, "colour", frame.intrinsics);
-  checkSize(frame.rgb, frame.intrinsics, dir / "rgb.png");
   frame.depth = readImage(dir / "depth.png", CV_16UC1, "16-bit depth", frame.intrinsics);
-  checkSize(frame.depth, frame.intrinsics, dir / "depth.png");
   if (fs::exists(fs::symlink_status(dir / "labels.png", ec))) {
     frame.labels = readImage(dir / "labels.png", CV_16UC1, "16-bit label", frame.intrinsics);
-    checkSize(frame.labels, frame.intrinsics, dir / "labels.png");
   }
   return frame;
 }

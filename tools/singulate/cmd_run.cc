@@ -48,9 +48,10 @@ int runEpisodeCommand(const RunOptions& o) {
     // Other files in the folder are not this command's and stay.
     std::error_code ec;
     const std::filesystem::path frames = std::filesystem::path(o.out) / "frames";
-    if (std::filesystem::is_directory(frames, ec) &&
-        std::filesystem::remove_all(frames, ec) == static_cast<std::uintmax_t>(-1))
-      throw InputError(frames.string(), "--force", "cannot remove the earlier run's frames: " + ec.message());
+    if (std::filesystem::is_directory(frames, ec)) {
+      std::filesystem::remove_all(frames, ec);
+      if (ec) throw InputError(frames.string(), "--force", "cannot remove the earlier run's frames: " + ec.message());
+    }
   }
 
   sim::EpisodeOptions options;
