@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/random.h"
 #include "sim/robot/simulated_pr2.h"
@@ -72,11 +73,22 @@ void planAndGrasp(World& world, SimulatedPr2& robot, const perception::SceneStat
       if (landing.find(fmt::format("touches item {} (", id)) != std::string::npos) trial.landed_on_neighbour = true;
     }
   }
+  if (trial.spec.place && trial.counted()) {
+    std::optional<Eigen::Vector2d> set_down_B;
+    robot.setReleaseObserver([&] { set_down_B = world.item(trial.item_id).X_BM.translation().head<2>(); });
+    trial.place_report = robot.place();
+    robot.setReleaseObserver(nullptr);
+    trial.placed = set_down_B.has_value();
+    if (set_down_B) trial.place_drift_m = (world.item(trial.item_id).X_BM.translation().head<2>() - *set_down_B).norm();
+  }
   std::string landed;
   for (const std::string& l : trial.landings) landed += "; descent stopped: " + l;
   trial.reason = fmt::format("{}; fingertip gap {:.1f} mm, {} item(s) lifted{}",
                              trial.report.status == ActionStatus::kDone ? "done" : trial.report.reason,
                              1000.0 * trial.report.fingertip_gap_m, trial.lifted_item_ids.size(), landed);
+  if (trial.placed)
+    trial.reason +=
+        fmt::format("; placed, came to rest {:.1f} mm from where it was set down", 1000.0 * trial.place_drift_m);
 }
 
 }  // namespace

@@ -52,6 +52,9 @@ struct GraspTrialSpec {
   /// axis) horizontal, then settled for a second (it may roll).
   bool on_side = false;
   bool noise = true;               ///< Kinect noise on (the base scenario's model) or ideal frames
+  /// After a grasp that counted, place the item in the first arrangement slot and measure
+  /// where it comes to rest (GraspTrial::place_*).
+  bool place = false;
   std::uint64_t seed = 1;          ///< the settled pose, the noise and the segmentation
 
   /// Appends a problem per invalid field (file "<grasp trial>").
@@ -86,6 +89,14 @@ struct GraspTrial {
   /// No seen point of the target unit lies within 5 mm of the planned grasp centre: the
   /// closing line's middle is off the unit's material.
   bool plan_centre_off_material = false;
+
+  /// Filled when the spec asks to place and the grasp counted; `placed` when the hand opened
+  /// in a slot with the item.
+  bool placed = false;
+  PlaceReport place_report;
+  /// Horizontal distance from where the item was as the fingers began to open in the slot to
+  /// where it came to rest after the arm retracted, metres.
+  double place_drift_m = 0.0;
 
   /// Lifted the item and nothing else, and the robot reports it held.
   bool counted() const { return report.holding && lifted_item_ids == std::vector<int>{item_id}; }

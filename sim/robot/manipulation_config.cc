@@ -31,7 +31,9 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("transfer_height_m", &transfer_height_m);
   y.read("transfer_speed", &transfer_speed);
   y.read("push_retry_backoff_m", &push_retry_backoff_m);
-  y.read("release_height_m", &release_height_m);
+  y.read("set_down_lowest_tool_height_m", &set_down_lowest_tool_height_m);
+  y.read("release_ease_effort_n", &release_ease_effort_n);
+  y.read("release_ease_time_s", &release_ease_time_s);
   y.read("release_opening_margin_m", &release_opening_margin_m);
   y.read("arrangement_origin_B", &arrangement_origin_B);
   y.read("arrangement_spacing_m", &arrangement_spacing_m);
@@ -66,7 +68,9 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   range(grasp_retry_rise_m, 0.001, 0.1, "grasp_retry_rise_m", "m");
   range(grasp_opening_margin_m, 0.001, 0.09, "grasp_opening_margin_m", "m");
   range(release_opening_margin_m, 0.001, 0.09, "release_opening_margin_m", "m");
-  range(release_height_m, 0, 0.1, "release_height_m", "m");
+  range(set_down_lowest_tool_height_m, 0.005, 0.1, "set_down_lowest_tool_height_m", "m");
+  range(release_ease_effort_n, 0, 100, "release_ease_effort_n", "N");
+  range(release_ease_time_s, 0, 5, "release_ease_time_s", "s");
   range(arrangement_spacing_m, 0.02, 0.3, "arrangement_spacing_m", "m");
   p->checkRange(grasp_descent_retries, 1, 10, file, path + ".grasp_descent_retries");
   p->checkRange(push_descent_retries, 0, 10, file, path + ".push_descent_retries");

@@ -68,11 +68,17 @@ struct ManipulationConfig {
   double grasp_opening_margin_m = 0.03;
   double grasp_retry_shift_m = 0.012;
   double grasp_retry_rise_m = 0.03;
-  double release_height_m = 0.015;       ///< gap above the table when releasing in a slot
+  /// A placement comes down over its slot until the held item rests on the table, but the
+  /// tool no lower than this above the table (the lowest a grasp closes at).
+  double set_down_lowest_tool_height_m = 0.013;
   /// Releasing opens the fingers this much wider than the held item, not fully: fully
   /// open (9 cm) at full effort, a finger struck the item in the next slot 8 cm away and
   /// threw it off the table (6 of 11 placed items lost on paper_b seed 101, adaptive).
   double release_opening_margin_m = 0.02;
+  /// Before opening, the fingers' force limit drops to this for release_ease_time_s, so the
+  /// set-down item settles on the table between loose fingers.
+  double release_ease_effort_n = 2.0;
+  double release_ease_time_s = 0.3;
   /// 12 slots, as many as the largest shipped pile has items, all reachable top-down;
   /// the last row 10 cm inside the table's edge (a fourth row 2 cm from it dropped items
   /// that overhung it). A fifth column at x = 0.72 m is at the edge of the reach: the arm

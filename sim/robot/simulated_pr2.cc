@@ -16,6 +16,11 @@ constexpr const char* kReachCentreLink = "r_shoulder_pan_link";
 constexpr double kFingerEffortMax = 1000.0;  // URDF effort of the finger joints, N
 // The closed fingers' pushing face leads the tool frame by half the pad depth (URDF finger box z / 2).
 constexpr double kPadHalfDepth = 0.01;
+// A held item is set down at a support whose normal is within ~45 deg of vertical.
+constexpr double kSetDownMinNormalZ = 0.7;
+// A support slower than this fraction of the descent speed is at rest, not an item carried
+// down along with the held one.
+constexpr double kSetDownSupportSpeedFraction = 0.25;
 
 // Closed fingers side by side across the push direction make the pushing face.
 double pushYaw(const Eigen::Vector3d& direction_B) { return std::atan2(direction_B.y(), direction_B.x()) + M_PI_2; }
@@ -50,6 +55,7 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
   }
   q_retract_ = q_cmd_;
   arm_links_ = scene_.robotModel().linksMovedBy(arm_->jointNames().front());
+  finger_links_ = {"r_gripper_l_finger_link", "r_gripper_r_finger_link"};
   for (int i = 0; i < n; ++i) {
     const auto it = config_.retract_joints.find(arm_->jointNames()[static_cast<std::size_t>(i)]);
     if (it != config_.retract_joints.end()) q_retract_[i] = it->second;
@@ -181,6 +187,14 @@ bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Gua
         spdlog::debug("while {}: {} (tool at {:.3f} {:.3f} {:.3f}, step {}/{})", phase_, c, p.x(), p.y(), p.z(), s, steps);
         logged = true;
       }
+    }
+    if (guard == Guard::kSetDown) {
+      if (!scene_.world().heldItemSetDown(finger_links_, kSetDownMinNormalZ,
+                                           kSetDownSupportSpeedFraction * config_.cartesian_speed)) continue;
+      last_contact_ = "the held item rests on something";
+      commandArm(measuredArmJoints());
+      run(config_.settle_time_s);
+      return false;
     }
     // A contact normal within ~35 deg of vertical is pressing down, not brushing a side.
     const double min_normal_z = guard == Guard::kPressing ? 0.8 : 0.0;
@@ -319,22 +333,27 @@ void SimulatedPr2::setGripper(double gap, double effort) {
   RobotMultibody& robot = *scene_.world().robot();
   robot.setJointEffortLimit(kLeftFinger, effort);
   robot.setJointEffortLimit(kRightFinger, effort);
-  // Ramp the finger targets at gripper_speed: a step target moved the fingers within
-  // one physics step (~2 m/s) and a finger opening beside a placed item threw it off the table.
-  const double start = 0.5 * fingertipGap();
+  // Ramp each finger's target from where that finger is at gripper_speed. A step target moved
+  // the fingers within one physics step (~2 m/s) and a finger opening beside a placed item
+  // threw it off the table. Each from its own position: an item held off the hand's axis
+  // holds the fingers apart unequally, and a common start snapped the outer finger inward
+  // at full effort, shoving a released item sideways or flinging a round one away.
+  const double start_l = robot.jointPosition(kLeftFinger), start_r = robot.jointPosition(kRightFinger);
   const double goal = std::clamp(0.5 * gap, 0.0, 0.045);
   const double dt = scene_.world().physics().time_step;
-  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(goal - start) / (config_.gripper_speed * dt))));
+  const double travel = std::max(std::abs(goal - start_l), std::abs(goal - start_r));
+  const int steps = std::max(1, static_cast<int>(std::ceil(travel / (config_.gripper_speed * dt))));
   for (int s = 1; s <= steps; ++s) {
-    const double q = start + (goal - start) * (static_cast<double>(s) / steps);
+    const double a = static_cast<double>(s) / steps;
+    const double q_l = start_l + (goal - start_l) * a, q_r = start_r + (goal - start_r) * a;
     // Clear of everything with nothing moving (in the retract pose, say), the fingers have
     // nothing to touch: they move as commanded without a physics step, like the arm.
     if (canMoveKinematically()) {
-      robot.resetJoints({{kLeftFinger, q}, {kRightFinger, q}});
+      robot.resetJoints({{kLeftFinger, q_l}, {kRightFinger, q_r}});
       skipSteps(1);
       continue;
     }
-    robot.setJointTargets({{kLeftFinger, q}, {kRightFinger, q}});
+    robot.setJointTargets({{kLeftFinger, q_l}, {kRightFinger, q_r}});
     run(dt);
   }
   settle();
@@ -577,20 +596,24 @@ PlaceReport SimulatedPr2::place() {
   while (next_slot_ < static_cast<int>(slots.size())) {
     const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)];
     const double yaw = 0.0;
-    // Release at the height the item was picked from plus the gap, so its bottom clears the
-    // table: a fixed height pressed items picked high into the table, and they shot out
-    // at ~1 m/s when released, into the neighbouring slots.
-    const Eigen::Vector3d p(slot.x(), slot.y(),
-                            scene_.world().tableTop() + held_tool_height_m_ + config_.release_height_m);
+    // The hand comes down over the slot until the held item rests on the table, as a wrist
+    // feels the load leave the fingers, and opens there. Released above the table, an item
+    // picked from on top of another fell the height of that one, tipped and rolled or slid
+    // out of the slot; released below it, it was pressed into the table and shot out.
+    // The descent ends at set_down_lowest_tool_height_m whatever it felt.
+    const Eigen::Vector3d p_lowest(slot.x(), slot.y(),
+                                   scene_.world().tableTop() + config_.set_down_lowest_tool_height_m);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = topDownRotation(yaw);
-    X.translation() = p;
-    // Check the release pose before moving, so an unreachable slot costs no motion.
+    X.translation() = p_lowest;
+    // Check the lowest pose before moving, so an unreachable slot costs no motion.
     if (!arm_->inverse(X_BT().inverse() * X, q_retract_).ok) {
       ++next_slot_;
       continue;
     }
-    why = moveAbove(p, yaw, config_.lift_height_m - 0.02);
+    // Above the slot with the held item's bottom approach_height_m over the table, as picked.
+    why = moveAbove(p_lowest, yaw,
+                    held_tool_height_m_ + config_.approach_height_m - config_.set_down_lowest_tool_height_m);
     if (!why.empty()) break;  // on the way there: the slot stays free
     if (fingertipGap() <= config_.empty_gap_m) {
       // The item slipped out on the way (back onto the table): nothing to place, and the
@@ -602,7 +625,8 @@ PlaceReport SimulatedPr2::place() {
       return r;
     }
     ++next_slot_;  // reached above it with something in hand: used, whatever the descent does
-    why = moveLinear(X, config_.cartesian_speed);
+    why = moveLinear(X, config_.cartesian_speed, Guard::kSetDown);
+    if (why == kContact) why.clear();  // set down
     break;
   }
   if (!why.empty()) {
@@ -638,6 +662,14 @@ PlaceReport SimulatedPr2::place() {
   PlaceReport r;
   r.delivered = fingertipGap() > config_.empty_gap_m;
   phase_ = "releasing in a slot";
+  if (release_observer_) release_observer_();
+  // Ease the grip before opening: an item set down on a corner, still tilted in the hand,
+  // settles flat on the table between loose fingers instead of falling over as they open
+  // and being dragged by a finger as the hand rises.
+  RobotMultibody& robot = *scene_.world().robot();
+  robot.setJointEffortLimit(kLeftFinger, config_.release_ease_effort_n);
+  robot.setJointEffortLimit(kRightFinger, config_.release_ease_effort_n);
+  run(config_.release_ease_time_s);
   setGripper(std::min(maxGripperOpening(), fingertipGap() + config_.release_opening_margin_m), kFingerEffortMax);
   retract();
   setGripper(0.0, kFingerEffortMax);

@@ -5,6 +5,7 @@
 // accrues on the robot clock (simulated seconds). Nothing here reports ground
 // truth; the oracle (sim/world/oracle.h) does that for metrics and tests.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -63,6 +64,8 @@ class SimulatedPr2 : public RobotInterface {
   /// Arrangement slots (x, y) in the order they are filled.
   std::vector<Eigen::Vector2d> arrangementSlots() const;
   int nextSlot() const { return next_slot_; }
+  /// Called by place() just before the fingers open in a slot (for trials that watch the release).
+  void setReleaseObserver(std::function<void()> observer) { release_observer_ = std::move(observer); }
   SceneCamera& camera() { return *camera_; }
   /// Physics steps simulated, and steps the arm moved kinematically (see
   /// ManipulationConfig::kinematic_free_moves), since construction.
@@ -83,6 +86,7 @@ class SimulatedPr2 : public RobotInterface {
     kNone,
     kAnyContact,  ///< stop at any contact
     kPressing,    ///< stop at a contact with a near-vertical normal (pressing down on something)
+    kSetDown,     ///< stop when the held item rests on something (the load leaves the fingers)
   };
   std::string moveLinear(const Eigen::Isometry3d& X_B_tool_target, double speed, Guard guard = Guard::kNone);
   static constexpr const char* kContact = "contact";
@@ -136,6 +140,8 @@ class SimulatedPr2 : public RobotInterface {
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
   /// item resting against the base or the torso does not stop every move.
   std::set<std::string> arm_links_;
+  std::set<std::string> finger_links_;  ///< the links that hold an item
+  std::function<void()> release_observer_;
   std::string phase_ = "idle";  ///< what the arm is doing, for simulation error messages
   int next_slot_ = 0;
   /// Tool height above the table where the gripper last closed on something.

@@ -370,6 +370,41 @@ std::string World::robotContactDescription(double min_normal_z, const std::set<s
   return {};
 }
 
+bool World::heldItemSetDown(const std::set<std::string>& holding_links, double min_normal_z,
+                            double max_support_speed) const {
+  if (!robot_) return false;
+  btDispatcher* dispatcher = impl_->world.getDispatcher();
+  const auto touching = [](const btPersistentManifold& m, double normal_z) {
+    for (int c = 0; c < m.getNumContacts(); ++c) {
+      const btManifoldPoint& point = m.getContactPoint(c);
+      if (point.getDistance() <= 0.0 && std::abs(point.m_normalWorldOnB.z()) >= normal_z) return true;
+    }
+    return false;
+  };
+  std::set<const btCollisionObject*> held;
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    const bool a = robot_->owns(m->getBody0()), b = robot_->owns(m->getBody1());
+    if (a == b || !touching(*m, 0.0)) continue;
+    const btCollisionObject* link = a ? m->getBody0() : m->getBody1();
+    if (holding_links.count(robot_->linkNameOf(link)) == 0) continue;
+    held.insert(a ? m->getBody1() : m->getBody0());
+  }
+  if (held.empty()) return false;
+  for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    const bool a = held.count(m->getBody0()) > 0, b = held.count(m->getBody1()) > 0;
+    if (a == b) continue;  // between two held items, or no held item
+    const btCollisionObject* other = a ? m->getBody1() : m->getBody0();
+    if (robot_->owns(other)) continue;
+    // An item carried along with the held one (a second item lifted with it) is no support.
+    const btRigidBody* body = btRigidBody::upcast(other);
+    if (body && body->getInvMass() > 0 && body->getLinearVelocity().length() > max_support_speed) continue;
+    if (touching(*m, min_normal_z)) return true;
+  }
+  return false;
+}
+
 void World::checkForBlowUp() const {
   const double t = time_s_;
   for (std::size_t i = 0; i < impl_->items.size(); ++i) {

@@ -78,6 +78,13 @@ class World {
   /// "... touches the table"), or "" when there is none. For failure reasons and logs.
   std::string robotContactDescription(double min_normal_z = 0.0, const std::set<std::string>& links = {}) const;
 
+  /// True when an item that one of the robot's `holding_links` touches also rests on something
+  /// that is neither the robot nor another such item (the table, or an item below it slower
+  /// than `max_support_speed`, m/s) at a contact whose normal is at least `min_normal_z` close
+  /// to vertical: a held item has been set down. The simulated counterpart of the wrist
+  /// feeling the load taken off the fingers.
+  bool heldItemSetDown(const std::set<std::string>& holding_links, double min_normal_z, double max_support_speed) const;
+
   /// True when every item is asleep, or slower than both speeds (m/s, rad/s) and below the
   /// sleeping speeds for at least `min_still_s`: the pile is at rest. The time keeps an item
   /// at the top of a bounce or at the balance point of a tip, slow for an instant, in motion.

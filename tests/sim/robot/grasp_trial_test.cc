@@ -72,6 +72,35 @@ TEST_P(GraspTrialPerType, LiftedBesideANeighbourAcrossItsNarrowAxisInAtLeast19Of
   EXPECT_GE(c.counted, c.seen - allowed_misses) << GetParam() << ": " << c.counted << " of " << c.seen << " seen";
 }
 
+// Placed trials of `type` over `seeds` seeds: how many placed items came to rest within
+// `max_drift_m` of where the hand set them down, of how many were placed.
+struct PlaceCounts {
+  int stayed = 0, placed = 0;
+};
+PlaceCounts place(const std::string& type, bool on_side, int seeds, double max_drift_m) {
+  PlaceCounts c;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    GraspTrialSpec spec = specFor(type, GraspTrialLayout::kAlone, seed);
+    spec.place = true;
+    spec.on_side = on_side;
+    const GraspTrial t = runGraspTrial(singleItemBase(), spec, perception::SegmentationConfig{},
+                                       planning::GraspPlannerConfig{}, ItemLibrary::shipped());
+    if (!t.placed) continue;
+    ++c.placed;
+    c.stayed += t.place_drift_m <= max_drift_m;
+    if (std::getenv("SINGULATE_DEBUG")) std::printf("%s seed %d: %s\n", type.c_str(), seed, t.reason.c_str());
+  }
+  return c;
+}
+
+TEST_P(GraspTrialPerType, APlacedItemComesToRestWhereTheHandSetItDown) {
+  // 2 cm is a quarter of the slot spacing: an item that settles from its tilt in the hand
+  // moves less; one dropped from above the table, flung or rolled moves more.
+  const PlaceCounts c = place(GetParam(), false, 10, 0.02);
+  EXPECT_GE(c.placed, 4) << GetParam() << ": the test's premise, placed items";
+  EXPECT_GE(c.stayed, c.placed - 1) << GetParam() << ": " << c.stayed << " of " << c.placed << " placed";
+}
+
 INSTANTIATE_TEST_SUITE_P(ShippedTypes, GraspTrialPerType, ::testing::ValuesIn(ItemLibrary::shipped().names()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
@@ -93,6 +122,14 @@ TEST(GraspTrial, CansAndBottlesLyingOnTheirSideAreLifted) {
       EXPECT_GE(seen, kSeeds - 1) << type << " " << toString(layout);
       EXPECT_GE(counted, seen - 1) << type << " " << toString(layout) << ": " << counted << " of " << seen;
     }
+  }
+}
+
+TEST(GraspTrial, CansAndBottlesPlacedLyingOnTheirSideDoNotRollAway) {
+  for (const std::string type : {"can_bands", "can_checker", "green_cylinder", "toiletry_bottle"}) {
+    const PlaceCounts c = place(type, true, 10, 0.02);
+    EXPECT_GE(c.placed, 8) << type << ": the test's premise, placed items";
+    EXPECT_GE(c.stayed, c.placed - 1) << type << ": " << c.stayed << " of " << c.placed << " placed";
   }
 }
 
