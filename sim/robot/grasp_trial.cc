@@ -74,12 +74,17 @@ void planAndGrasp(World& world, SimulatedPr2& robot, const perception::SceneStat
     }
   }
   if (trial.spec.place && trial.counted()) {
+    const Eigen::Vector2d slot_B = robot.arrangementSlots().at(static_cast<std::size_t>(robot.nextSlot()));
     std::optional<Eigen::Vector2d> set_down_B;
     robot.setReleaseObserver([&] { set_down_B = world.item(trial.item_id).X_BM.translation().head<2>(); });
     trial.place_report = robot.place();
     robot.setReleaseObserver(nullptr);
     trial.placed = set_down_B.has_value();
     if (set_down_B) trial.place_drift_m = (world.item(trial.item_id).X_BM.translation().head<2>() - *set_down_B).norm();
+    Eigen::Vector3d centre_M = Eigen::Vector3d::Zero();
+    const std::vector<Eigen::Vector3d> vertices_M = meshVertices(world.itemType(trial.item_id));
+    for (const Eigen::Vector3d& v : vertices_M) centre_M += v / static_cast<double>(vertices_M.size());
+    trial.place_offset_m = ((world.item(trial.item_id).X_BM * centre_M).head<2>() - slot_B).norm();
   }
   std::string landed;
   for (const std::string& l : trial.landings) landed += "; descent stopped: " + l;
@@ -88,7 +93,8 @@ void planAndGrasp(World& world, SimulatedPr2& robot, const perception::SceneStat
                              1000.0 * trial.report.fingertip_gap_m, trial.lifted_item_ids.size(), landed);
   if (trial.placed)
     trial.reason +=
-        fmt::format("; placed, came to rest {:.1f} mm from where it was set down", 1000.0 * trial.place_drift_m);
+        fmt::format("; placed, came to rest {:.1f} mm from where it was set down, centre {:.1f} mm from the slot's",
+                    1000.0 * trial.place_drift_m, 1000.0 * trial.place_offset_m);
 }
 
 }  // namespace

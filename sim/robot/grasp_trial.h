@@ -97,6 +97,9 @@ struct GraspTrial {
   /// Horizontal distance from where the item was as the fingers began to open in the slot to
   /// where it came to rest after the arm retracted, metres.
   double place_drift_m = 0.0;
+  /// Horizontal distance of the placed item's centre (the mean of its mesh vertices) at rest
+  /// from the centre of its slot, metres.
+  double place_offset_m = 0.0;
 
   /// Lifted the item and nothing else, and the robot reports it held.
   bool counted() const { return report.holding && lifted_item_ids == std::vector<int>{item_id}; }

@@ -564,6 +564,8 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
     phase_ = "closing the gripper on the target";
     setGripper(0.0, config_.gripper_effort_n);
     held_tool_height_m_ = toolPose().translation().z() - scene_.world().tableTop();
+    held_centroid_T_ =
+        plan.unit_centroid_B ? Eigen::Vector3d(toolPose().inverse() * *plan.unit_centroid_B) : Eigen::Vector3d::Zero();
     // The report's gap is after the lift: this tells closing on nothing from a slip.
     spdlog::debug("gripper closed: fingertip gap {:.4f} m before lifting", fingertipGap());
     phase_ = "lifting the grasp";
@@ -594,8 +596,13 @@ PlaceReport SimulatedPr2::place() {
   // fails on the way (rising from the pile, say) keeps the slot for the next item: it once
   // used up all 12 slots on one item, and every later item was dropped beside the table.
   while (next_slot_ < static_cast<int>(slots.size())) {
-    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)];
     const double yaw = 0.0;
+    // The hand goes where the held unit's seen centroid lands on the slot, so a long item
+    // held near one end lies in its slot, not across the next one, the table's edge or the
+    // camera's workspace. The shift is at most half the spacing, for a unit of several items.
+    Eigen::Vector2d shift = (topDownRotation(yaw) * held_centroid_T_).head<2>();
+    if (shift.norm() > 0.5 * config_.arrangement_spacing_m) shift *= 0.5 * config_.arrangement_spacing_m / shift.norm();
+    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)] - shift;
     // The hand comes down over the slot until the held item rests on the table, as a wrist
     // feels the load leave the fingers, and opens there. Released above the table, an item
     // picked from on top of another fell the height of that one, tipped and rolled or slid

@@ -146,6 +146,7 @@ class SimulatedPr2 : public RobotInterface {
   int next_slot_ = 0;
   /// Tool height above the table where the gripper last closed on something.
   double held_tool_height_m_ = 0.02;
+  Eigen::Vector3d held_centroid_T_ = Eigen::Vector3d::Zero();  ///< the held unit's seen centroid in the tool frame
   mutable std::optional<TableReach> table_reach_;  ///< see tableReach()
 };
 

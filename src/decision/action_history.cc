@@ -38,6 +38,7 @@ nlohmann::ordered_json toJson(const GraspPlan& g) {
           {"wider_than_gripper", g.wider_than_gripper},
           {"opening_m", round(g.opening_m, 1e-4)}};
   if (!g.why_not_clear.empty()) j["why_not_clear"] = g.why_not_clear;
+  if (g.unit_centroid_B) j["unit_centroid_B"] = mm(*g.unit_centroid_B);
   return j;
 }
 

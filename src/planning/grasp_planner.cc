@@ -194,6 +194,7 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   GraspPlan plan;
   plan.target_unit = target_id;
   plan.pregrasp_height_m = config.pregrasp_height_m;
+  plan.unit_centroid_B = target->centroid_B;
 
   std::optional<SeenPointsGrasp> least_blocked;
   if (config.method == "seen_points" && target->size() > 0) {

@@ -6,6 +6,7 @@
 // Frames: every pose and vector is in the robot base frame B (x forward, z up), metres.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "frame/frame.h"
@@ -42,6 +43,9 @@ struct GraspPlan {
   /// Why no grasp with both pads clear was found (empty when one was): the plan is planned
   /// anyway (grasp_planner.h says how).
   std::string why_not_clear;
+  /// The centroid of the target unit's seen points, when the plan came from a seen unit: a
+  /// robot that holds the unit places it with this point, not the hand, over the slot.
+  std::optional<Eigen::Vector3d> unit_centroid_B;
 };
 
 enum class ActionStatus {

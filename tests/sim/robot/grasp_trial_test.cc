@@ -76,6 +76,7 @@ TEST_P(GraspTrialPerType, LiftedBesideANeighbourAcrossItsNarrowAxisInAtLeast19Of
 // `max_drift_m` of where the hand set them down, of how many were placed.
 struct PlaceCounts {
   int stayed = 0, placed = 0;
+  int centred = 0;  ///< placed with the item's centre within 2.5 cm of the slot's
 };
 PlaceCounts place(const std::string& type, bool on_side, int seeds, double max_drift_m) {
   PlaceCounts c;
@@ -88,17 +89,20 @@ PlaceCounts place(const std::string& type, bool on_side, int seeds, double max_d
     if (!t.placed) continue;
     ++c.placed;
     c.stayed += t.place_drift_m <= max_drift_m;
+    c.centred += t.place_offset_m <= 0.025;
     if (std::getenv("SINGULATE_DEBUG")) std::printf("%s seed %d: %s\n", type.c_str(), seed, t.reason.c_str());
   }
   return c;
 }
 
-TEST_P(GraspTrialPerType, APlacedItemComesToRestWhereTheHandSetItDown) {
+TEST_P(GraspTrialPerType, APlacedItemComesToRestInItsSlotWhereTheHandSetItDown) {
   // 2 cm is a quarter of the slot spacing: an item that settles from its tilt in the hand
   // moves less; one dropped from above the table, flung or rolled moves more.
   const PlaceCounts c = place(GetParam(), false, 10, 0.02);
   EXPECT_GE(c.placed, 4) << GetParam() << ": the test's premise, placed items";
   EXPECT_GE(c.stayed, c.placed - 1) << GetParam() << ": " << c.stayed << " of " << c.placed << " placed";
+  // The slots are 8 cm apart: an item centred within 2.5 cm of its slot stays clear of the next.
+  EXPECT_GE(c.centred, c.placed - 1) << GetParam() << ": " << c.centred << " of " << c.placed << " centred";
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedTypes, GraspTrialPerType, ::testing::ValuesIn(ItemLibrary::shipped().names()),

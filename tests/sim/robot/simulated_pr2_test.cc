@@ -371,6 +371,38 @@ TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
   }
 }
 
+TEST(SimulatedPr2, AUnitHeldNearOneEndIsPlacedWithItsCentroidOnTheSlot) {
+  // A 10 cm box grasped 3 cm from its centre along its long side: placed by the hand's
+  // position its centre lands 3 cm off the slot; placed by the plan's unit centroid, on it.
+  for (bool with_centroid : {false, true}) {
+    auto scene = Scene::build(singleItem("box_blocks"), 1, ItemLibrary::shipped());
+    SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+    const ItemState s = scene->world().item(1);
+    const ItemType& type = scene->world().itemType(1);
+    int long_axis = -1;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(s.X_BM.linear().col(axis).z()) > 0.7) continue;
+      if (long_axis < 0 || type.extents[axis] > type.extents[long_axis]) long_axis = axis;
+    }
+    ASSERT_GE(long_axis, 0);
+    ASSERT_GT(type.extents[long_axis], 0.08) << "the test's premise: a long box";
+    GraspPlan plan = truthGrasp(*scene, 1);
+    plan.grasp_B += 0.03 * s.X_BM.linear().col(long_axis);
+    if (with_centroid) plan.unit_centroid_B = s.X_BM.translation();
+    ASSERT_TRUE(robot.grasp(plan).holding) << "with centroid " << with_centroid;
+    const Eigen::Vector2d slot = robot.arrangementSlots().front();
+    const ActionReport report = robot.place();
+    ASSERT_EQ(report.status, ActionStatus::kDone) << report.reason;
+    scene->world().step(240);
+    const double off_slot_m = (scene->world().item(1).X_BM.translation().head<2>() - slot).norm();
+    if (with_centroid) {
+      EXPECT_LT(off_slot_m, 0.012);
+    } else {
+      EXPECT_GT(off_slot_m, 0.02) << "the test's premise: the hand's offset shows";
+    }
+  }
+}
+
 TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
   // The arrangement area beyond the arm's reach: place must fail, and the item must not
   // fall back onto the table (where it would be seen and counted again).
