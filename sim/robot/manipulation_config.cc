@@ -32,6 +32,7 @@ void ManipulationConfig::load(YamlFields& y) {
   y.read("transfer_speed", &transfer_speed);
   y.read("push_retry_backoff_m", &push_retry_backoff_m);
   y.read("set_down_lowest_tool_height_m", &set_down_lowest_tool_height_m);
+  y.read("set_down_max_rise_m", &set_down_max_rise_m);
   y.read("release_ease_effort_n", &release_ease_effort_n);
   y.read("release_ease_time_s", &release_ease_time_s);
   y.read("release_opening_margin_m", &release_opening_margin_m);
@@ -69,6 +70,7 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   range(grasp_opening_margin_m, 0.001, 0.09, "grasp_opening_margin_m", "m");
   range(release_opening_margin_m, 0.001, 0.09, "release_opening_margin_m", "m");
   range(set_down_lowest_tool_height_m, 0.005, 0.1, "set_down_lowest_tool_height_m", "m");
+  range(set_down_max_rise_m, 0.005, 0.3, "set_down_max_rise_m", "m");
   range(release_ease_effort_n, 0, 100, "release_ease_effort_n", "N");
   range(release_ease_time_s, 0, 5, "release_ease_time_s", "s");
   range(arrangement_spacing_m, 0.02, 0.3, "arrangement_spacing_m", "m");

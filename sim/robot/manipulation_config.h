@@ -71,6 +71,9 @@ struct ManipulationConfig {
   /// A placement comes down over its slot until the held item rests on the table, but the
   /// tool no lower than this above the table (the lowest a grasp closes at).
   double set_down_lowest_tool_height_m = 0.013;
+  /// A set-down felt with the tool more than this above the height the item was picked from
+  /// rests on something in the slot, not on the table: the placement tries the next slot once.
+  double set_down_max_rise_m = 0.03;
   /// Releasing opens the fingers this much wider than the held item, not fully: fully
   /// open (9 cm) at full effort, a finger struck the item in the next slot 8 cm away and
   /// threw it off the table (6 of 11 placed items lost on paper_b seed 101, adaptive).

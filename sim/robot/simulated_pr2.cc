@@ -595,6 +595,7 @@ PlaceReport SimulatedPr2::place() {
   // Try the free slots in order; one the arm cannot reach is skipped for good. A motion that
   // fails on the way (rising from the pile, say) keeps the slot for the next item: it once
   // used up all 12 slots on one item, and every later item was dropped beside the table.
+  bool retried_high_set_down = false;
   while (next_slot_ < static_cast<int>(slots.size())) {
     const double yaw = 0.0;
     // The hand goes where the held unit's seen centroid lands on the slot, so a long item
@@ -634,6 +635,17 @@ PlaceReport SimulatedPr2::place() {
     ++next_slot_;  // reached above it with something in hand: used, whatever the descent does
     why = moveLinear(X, config_.cartesian_speed, Guard::kSetDown);
     if (why == kContact) why.clear();  // set down
+    // Set down well above the height it was picked from, the item rests on something in the
+    // slot (an item placed beside it that overhangs), not on the table: released there it
+    // falls off that. Rise and try the next slot, once; a second such slot keeps the item.
+    const double tool_height = toolPose().translation().z() - scene_.world().tableTop();
+    if (why.empty() && !retried_high_set_down && tool_height > held_tool_height_m_ + config_.set_down_max_rise_m) {
+      spdlog::debug("place: set down {:.3f} m above the table, picked at {:.3f} m: trying the next slot", tool_height,
+                    held_tool_height_m_);
+      retried_high_set_down = true;
+      riseTo(scene_.world().tableTop() + held_tool_height_m_ + config_.approach_height_m);
+      continue;
+    }
     break;
   }
   if (!why.empty()) {

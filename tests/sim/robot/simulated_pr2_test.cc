@@ -403,6 +403,31 @@ TEST(SimulatedPr2, AUnitHeldNearOneEndIsPlacedWithItsCentroidOnTheSlot) {
   }
 }
 
+TEST(SimulatedPr2, AnItemSetDownOnSomethingInItsSlotIsPlacedInTheNextSlotInstead) {
+  // A 7 cm can stands in the first slot. The box's descent there is stopped by the can's top,
+  // far above the height the box was picked from; released there it would fall off the can.
+  ScenarioSpec spec = singleItem("box_checker");
+  spec.items = {ItemCount{"box_checker", 1}, ItemCount{"can_checker", 1}};
+  auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
+  World& world = scene->world();
+  SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+  const std::vector<Eigen::Vector2d> slots = robot.arrangementSlots();
+  Eigen::Isometry3d X_can = Eigen::Isometry3d::Identity();
+  X_can.translation() << slots[0].x(), slots[0].y(), world.tableTop() + 0.5 * world.itemType(2).extents.z() + 0.002;
+  world.setItemPose(2, X_can);
+  world.step(480);
+  ASSERT_LT((world.item(2).X_BM.translation().head<2>() - slots[0]).norm(), 0.005) << "the test's premise";
+  const double box_rest_z = world.item(1).X_BM.translation().z();
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  const ActionReport report = robot.place();
+  ASSERT_EQ(report.status, ActionStatus::kDone) << report.reason;
+  world.step(240);
+  const Eigen::Vector3d box = world.item(1).X_BM.translation();
+  EXPECT_NEAR(box.z(), box_rest_z, 0.005) << "the box lies on the table, not on the can";
+  EXPECT_LT((box.head<2>() - slots[1]).norm(), 0.03) << "in the second slot: " << box.transpose();
+  EXPECT_LT((world.item(2).X_BM.translation().head<2>() - slots[0]).norm(), 0.01) << "the can stays in its slot";
+}
+
 TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
   // The arrangement area beyond the arm's reach: place must fail, and the item must not
   // fall back onto the table (where it would be seen and counted again).
