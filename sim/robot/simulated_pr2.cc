@@ -329,10 +329,15 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   return moveLinear(X_B_goal, config_.cartesian_speed);
 }
 
-void SimulatedPr2::setGripper(double gap, double effort) {
+void SimulatedPr2::setFingerEffort(double effort) {
   RobotMultibody& robot = *scene_.world().robot();
   robot.setJointEffortLimit(kLeftFinger, effort);
   robot.setJointEffortLimit(kRightFinger, effort);
+}
+
+void SimulatedPr2::setGripper(double gap, double effort) {
+  RobotMultibody& robot = *scene_.world().robot();
+  setFingerEffort(effort);
   // Ramp each finger's target from where that finger is at gripper_speed. A step target moved
   // the fingers within one physics step (~2 m/s) and a finger opening beside a placed item
   // threw it off the table. Each from its own position: an item held off the hand's axis
@@ -685,9 +690,7 @@ PlaceReport SimulatedPr2::place() {
   // Ease the grip before opening: an item set down on a corner, still tilted in the hand,
   // settles flat on the table between loose fingers instead of falling over as they open
   // and being dragged by a finger as the hand rises.
-  RobotMultibody& robot = *scene_.world().robot();
-  robot.setJointEffortLimit(kLeftFinger, config_.release_ease_effort_n);
-  robot.setJointEffortLimit(kRightFinger, config_.release_ease_effort_n);
+  setFingerEffort(config_.release_ease_effort_n);
   run(config_.release_ease_time_s);
   setGripper(std::min(maxGripperOpening(), fingertipGap() + config_.release_opening_margin_m), kFingerEffortMax);
   retract();

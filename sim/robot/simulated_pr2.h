@@ -108,6 +108,8 @@ class SimulatedPr2 : public RobotInterface {
   /// from here; false when it cannot even rise to half (the hand stays where it was).
   bool riseAsHighAsReachable();
   void setGripper(double gap, double effort);
+  /// Sets both fingers' force limit, N, leaving their targets.
+  void setFingerEffort(double effort);
   /// Steps the physics for `seconds` of robot time.
   void run(double seconds);
   /// The motors' settle time after a motion: skipped (the clock still advances) when the
