@@ -1,6 +1,6 @@
 // libFuzzer harness: a batch folder's results.jsonl and manifest.json, read as `singulate
-// report` and `batch --resume` read them. Input: results.jsonl, then "\n#---\n", then
-// manifest.json.
+// report` (merged, with its missing episodes) and `batch --resume` read them. Input:
+// results.jsonl, then "\n#---\n", then manifest.json.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "fuzz/fuzz_input.h"
 #include "metrics/batch_results.h"
+#include "metrics/report.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto [results, manifest] = singulate::fuzz::splitTwo(data, size);
@@ -20,6 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     singulate::metrics::readManifest(dir);
+  } catch (const singulate::InputError&) {
+  }
+  try {
+    singulate::metrics::loadBatch({dir});
   } catch (const singulate::InputError&) {
   }
   return 0;

@@ -14,6 +14,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib             # report figures (tools/*.py)
   clang libclang-rt-14-dev               # the 'fuzz' preset: libFuzzer, AddressSanitizer, UBSan
+  slurm-wlm munge                        # the 'slurm' tests start a single-node cluster
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -42,6 +42,35 @@ std::string describe(const EpisodeKey& k) {
   return fmt::format("({}, {}, episode {})", k.scenario, k.strategy, k.episode);
 }
 
+/// The missing episodes of one shard, by (scenario, strategy): "paper_b/fixed episodes 1,
+/// 3; paper_b/adaptive episode 3". Long lists end in "and N more". "" when there are none.
+std::string missingEpisodesText(const std::vector<MissingEpisode>& missing, int shard) {
+  constexpr std::size_t kListed = 10;
+  std::vector<std::string> groups;
+  std::vector<int> episodes;
+  std::string group;
+  const auto flush = [&] {
+    if (episodes.empty()) return;
+    std::string text = fmt::format("{} episode{} ", group, episodes.size() == 1 ? "" : "s");
+    for (std::size_t i = 0; i < std::min(episodes.size(), kListed); ++i) {
+      if (i > 0) text += ", ";
+      text += std::to_string(episodes[i]);
+    }
+    if (episodes.size() > kListed) text += fmt::format(" and {} more", episodes.size() - kListed);
+    groups.push_back(text);
+    episodes.clear();
+  };
+  for (const MissingEpisode& e : missing) {
+    if (e.shard != shard) continue;
+    const std::string g = e.key.scenario + "/" + e.key.strategy;
+    if (g != group) flush();
+    group = g;
+    episodes.push_back(e.key.episode);
+  }
+  flush();
+  return fmt::format("{}", fmt::join(groups, "; "));
+}
+
 // Order of strategies in paired differences: the later one is the minuend.
 int strategyRank(const std::string& s) {
   if (s == "grasp-only") return 0;
@@ -179,6 +208,14 @@ MergedBatch loadBatch(const std::vector<fs::path>& dirs) {
     m.strategies.push_back(s.get<std::string>());
   }
   m.episodes = intMember(batch, "episodes", first_file, "batch.episodes");
+  // The report's work grows with the batch's size: bound it as `singulate batch` does.
+  if (m.episodes < 1 || m.episodes > kMaxBatchEpisodes)
+    throw InputError(first_file, "batch.episodes",
+                     fmt::format("must be in [1, {}], got {}", kMaxBatchEpisodes, m.episodes));
+  if (m.scenarios.size() * m.strategies.size() > kMaxBatchEpisodes)
+    throw InputError(first_file, "batch",
+                     fmt::format("{} scenarios x {} strategies: at most {} (scenario, strategy) pairs",
+                                 m.scenarios.size(), m.strategies.size(), kMaxBatchEpisodes));
 
   // Shards: one count, each index at most once.
   for (std::size_t i = 0; i < dirs.size(); ++i) {
@@ -243,20 +280,44 @@ MergedBatch loadBatch(const std::vector<fs::path>& dirs) {
     m.line_dirs.push_back(dir);
   }
 
-  // Completeness: shards not given, and episodes of the given shards without a line.
-  if (static_cast<int>(m.shards.size()) < m.shard_count) {
-    std::vector<int> sorted = m.shards;
-    std::sort(sorted.begin(), sorted.end());
-    m.warnings.push_back(fmt::format("only shard(s) {} of {} given: the report covers part of the batch",
-                                     fmt::join(sorted, ", "), m.shard_count));
+  // Completeness: every episode of the batch without a line, named by shard. Lines are
+  // unique and in range, so the count is exact; the list stops at kMaxListedMissing, which
+  // bounds this loop by the lines read plus that cap.
+  std::set<EpisodeKey> present;
+  for (const EpisodeResultLine& line : m.lines) present.insert(line.key);
+  const std::size_t batch_size = m.scenarios.size() * m.strategies.size() * static_cast<std::size_t>(m.episodes);
+  m.missing_count = batch_size - m.lines.size();
+  for (std::size_t s = 0; s < m.scenarios.size() && m.missing.size() < std::min(m.missing_count, kMaxListedMissing);
+       ++s)
+    for (std::size_t t = 0; t < m.strategies.size() && m.missing.size() < std::min(m.missing_count, kMaxListedMissing);
+         ++t)
+      for (int e = 0; e < m.episodes && m.missing.size() < std::min(m.missing_count, kMaxListedMissing); ++e) {
+        const EpisodeKey k{m.scenarios[s], m.strategies[t], e};
+        if (present.count(k)) continue;
+        const int shard = e % m.shard_count;
+        const auto given = std::find(m.shards.begin(), m.shards.end(), shard);
+        m.missing.push_back({k, shard, given == m.shards.end() ? fs::path() : dirs[given - m.shards.begin()]});
+      }
+  std::sort(m.missing.begin(), m.missing.end(),
+            [](const MissingEpisode& a, const MissingEpisode& b) { return a.key < b.key; });
+  if (m.missing_count > 0) {
+    m.warnings.push_back(
+        fmt::format("{} of {} episodes of the batch have no result line yet: the report covers the {} that do "
+                    "(missing_episodes.csv lists {})",
+                    m.missing_count, batch_size, batch_size - m.missing_count,
+                    m.missing.size() < m.missing_count ? fmt::format("the first {}", m.missing.size()) : "them"));
+    std::set<int> incomplete;
+    for (const MissingEpisode& e : m.missing) incomplete.insert(e.shard);
+    for (const int shard : incomplete) {
+      const std::string listed = missingEpisodesText(m.missing, shard);
+      const auto given = std::find(m.shards.begin(), m.shards.end(), shard);
+      m.warnings.push_back(
+          given == m.shards.end()
+              ? fmt::format("shard {}/{}: its folder was not given; no result for {}", shard, m.shard_count, listed)
+              : fmt::format("shard {}/{} ({}): no result for {}", shard, m.shard_count,
+                            dirs[given - m.shards.begin()].string(), listed));
+    }
   }
-  std::size_t expected = 0;
-  for (int e = 0; e < m.episodes; ++e)
-    if (std::find(m.shards.begin(), m.shards.end(), e % m.shard_count) != m.shards.end())
-      expected += m.scenarios.size() * m.strategies.size();
-  if (m.lines.size() < expected)
-    m.warnings.push_back(fmt::format("{} of {} episodes of the given shard(s) have no result line yet",
-                                     expected - m.lines.size(), expected));
   return m;
 }
 

@@ -36,6 +36,19 @@
 
 namespace singulate::metrics {
 
+/// The most episode indices a batch may have (`singulate batch --episodes`), and the most
+/// (scenario, strategy) pairs a report reads: bounds on the work of merging a batch.
+inline constexpr int kMaxBatchEpisodes = 100000;
+/// The most missing episodes a merged batch lists (all are counted).
+inline constexpr std::size_t kMaxListedMissing = 100000;
+
+/// An episode of a batch that has no result line.
+struct MissingEpisode {
+  EpisodeKey key;
+  int shard = 0;              ///< the shard it belongs to (episode index mod shard count)
+  std::filesystem::path dir;  ///< that shard's folder; empty when it was not given
+};
+
 /// The result folders of one batch, merged.
 struct MergedBatch {
   std::vector<std::filesystem::path> dirs;  ///< in the order given
@@ -48,8 +61,15 @@ struct MergedBatch {
   std::vector<EpisodeResultLine> lines;     ///< every valid line of every folder, sorted by key
   /// Where each line came from (the folder), parallel to `lines`.
   std::vector<std::filesystem::path> line_dirs;
+  /// How many episodes of the batch have no result line: not run yet, interrupted, or in
+  /// a shard whose folder was not given.
+  std::size_t missing_count = 0;
+  /// Those episodes, sorted by key; at most kMaxListedMissing of them, the first in the
+  /// manifest's order (scenario, strategy, episode index).
+  std::vector<MissingEpisode> missing;
   /// Things the reader should know that do not stop the report: a truncated last
-  /// line (dropped, not counted), shards missing, episodes without a result yet.
+  /// line (dropped, not counted), shards not given, and which episodes of which shard
+  /// have no result yet (so that a shard that failed for good is named, not averaged away).
   std::vector<std::string> warnings;
 };
 

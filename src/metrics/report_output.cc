@@ -390,4 +390,13 @@ std::string arrangementsCsv(const MergedBatch& batch) {
   return csv;
 }
 
+std::string missingEpisodesCsv(const MergedBatch& batch) {
+  std::string csv = "scenario,strategy,episode,shard,folder\n";
+  for (const MissingEpisode& e : batch.missing) {
+    const std::string folder = e.dir.empty() ? "" : fs::absolute(e.dir).lexically_normal().string();
+    csv += fmt::format("{},{},{},{},{}\n", e.key.scenario, e.key.strategy, e.key.episode, e.shard, csvText(folder));
+  }
+  return csv;
+}
+
 }  // namespace singulate::metrics

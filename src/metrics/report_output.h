@@ -36,6 +36,10 @@ std::string pairedDifferencesCsv(const BatchReport& report);
 /// <folder>/episodes/<scenario>/<strategy>/<NNNN>/arrangement.png exists (absolute paths).
 std::string arrangementsCsv(const MergedBatch& batch);
 
+/// missing_episodes.csv: scenario,strategy,episode,shard,folder for every episode of the
+/// batch without a result line (folder: that shard's, absolute; empty when not given).
+std::string missingEpisodesCsv(const MergedBatch& batch);
+
 /// grasps_by_type.csv: scenario,strategy,item_type,single_item_grasps,single,cluttered,
 /// empty_single,empty_single_rate,empty_single_lo,empty_single_hi; one row per
 /// GraspsByType row (item_type "unknown" for logs without types). 6 decimals.

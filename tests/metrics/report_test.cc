@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "metrics/report_output.h"
 #include "support/batch_folder.h"
 
 namespace singulate::metrics {
@@ -316,9 +317,72 @@ TEST_F(ReportMerge, TwoShardsMergeIntoOneSortedSet) {
   EXPECT_EQ(m.scenarios, std::vector<std::string>{"paper_b"});
   EXPECT_EQ(m.strategies, (std::vector<std::string>{"grasp-only", "adaptive"}));
   EXPECT_EQ(m.episodes, 4);
-  // 2 strategies x 4 episodes = 8 expected, 5 present.
-  ASSERT_EQ(m.warnings.size(), 1u);
+  // 2 strategies x 4 episodes = 8 expected, 5 present; the 3 missing named by shard.
+  ASSERT_EQ(m.warnings.size(), 3u);
   EXPECT_NE(m.warnings[0].find("3 of 8 episodes"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[1].find("shard 0/2 (" + a.string() + "): no result for paper_b/grasp-only episode 2"),
+            std::string::npos)
+      << m.warnings[1];
+  EXPECT_NE(m.warnings[2].find("shard 1/2 (" + b.string() +
+                               "): no result for paper_b/adaptive episode 3; paper_b/grasp-only episode 3"),
+            std::string::npos)
+      << m.warnings[2];
+  ASSERT_EQ(m.missing.size(), 3u);
+  EXPECT_EQ(m.missing[0].key, (EpisodeKey{"paper_b", "adaptive", 3}));
+  EXPECT_EQ(m.missing[0].shard, 1);
+  EXPECT_EQ(m.missing[0].dir, b);
+}
+
+TEST_F(ReportMerge, AShardWhoseFolderIsMissingIsNamedWithItsEpisodes) {
+  // A 10-episode batch in 2 shards, only shard 0 given and complete.
+  std::string lines;
+  for (int e = 0; e < 10; e += 2)
+    for (const char* strategy : {"grasp-only", "adaptive"}) lines += testing::doneLine("paper_b", strategy, e, kSome);
+  const MergedBatch m = loadBatch({shard("s0", 0, 2, lines, /*episodes=*/10)});
+  ASSERT_EQ(m.missing.size(), 10u);
+  for (const auto& e : m.missing) {
+    EXPECT_EQ(e.shard, 1);
+    EXPECT_TRUE(e.dir.empty());
+  }
+  ASSERT_EQ(m.warnings.size(), 2u);
+  EXPECT_NE(m.warnings[0].find("10 of 20 episodes"), std::string::npos) << m.warnings[0];
+  EXPECT_NE(m.warnings[1].find("shard 1/2: its folder was not given; no result for paper_b/adaptive episodes 1, 3, "
+                               "5, 7, 9; paper_b/grasp-only episodes 1, 3, 5, 7, 9"),
+            std::string::npos)
+      << m.warnings[1];
+  const std::string csv = missingEpisodesCsv(m);
+  EXPECT_EQ(csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1),
+            "scenario,strategy,episode,shard,folder\npaper_b,adaptive,1,1,\n");
+}
+
+TEST_F(ReportMerge, LongListsOfMissingEpisodesEndInHowManyMore) {
+  const MergedBatch m = loadBatch({shard("s0", 0, 1, "", /*episodes=*/25)});
+  ASSERT_EQ(m.missing.size(), 50u);
+  ASSERT_EQ(m.warnings.size(), 2u) << "the count, then shard 0";
+  EXPECT_NE(m.warnings[1].find("paper_b/adaptive episodes 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 and 15 more"), std::string::npos)
+      << m.warnings[1];
+}
+
+TEST_F(ReportMerge, AnEmptyBatchOfManyEpisodesCountsEveryMissingOneAndListsTheFirst) {
+  const MergedBatch m = loadBatch({shard("s0", 0, 1, testing::doneLine("paper_b", "adaptive", 7, kSome),
+                                         /*episodes=*/kMaxBatchEpisodes)});
+  EXPECT_EQ(m.missing_count, 2u * kMaxBatchEpisodes - 1);
+  ASSERT_EQ(m.missing.size(), kMaxListedMissing);
+  // The first in the manifest's order: all of grasp-only's, then none of adaptive's.
+  EXPECT_EQ(m.missing.front().key, (EpisodeKey{"paper_b", "grasp-only", 0}));
+  EXPECT_EQ(m.missing.back().key, (EpisodeKey{"paper_b", "grasp-only", kMaxBatchEpisodes - 1}));
+  EXPECT_NE(m.warnings[0].find("missing_episodes.csv lists the first 100000"), std::string::npos) << m.warnings[0];
+}
+
+TEST_F(ReportMerge, RefusesABatchSizeOutsideItsRange) {
+  for (const int episodes : {0, kMaxBatchEpisodes + 1}) {
+    try {
+      loadBatch({shard("s" + std::to_string(episodes), 0, 1, "", episodes)});
+      FAIL() << "no error for " << episodes << " episodes";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("batch.episodes: must be in [1, 100000]"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(ReportMerge, RefusesManifestsThatDifferOutsideTheShard) {

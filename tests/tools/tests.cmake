@@ -14,3 +14,16 @@ add_dependencies(test_cli_training singulate)
 # Hostile input end to end: exit 2 naming file, field and range; retry, resume and --force lose nothing.
 singulate_test(test_hostile_input ${CMAKE_CURRENT_LIST_DIR}/hostile_input_test.cc LIBS singulate_core)
 add_dependencies(test_hostile_input singulate)
+# `singulate slurm submit` on a single-node Slurm cluster the test starts (label slurm).
+# One test at a time: each starts its own cluster on this machine's CPUs.
+add_executable(test_slurm ${CMAKE_CURRENT_LIST_DIR}/slurm/slurm_submit_test.cc)
+target_link_libraries(test_slurm PRIVATE singulate_core singulate_slurm_local GTest::gtest GTest::gtest_main)
+target_include_directories(test_slurm PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(test_slurm PRIVATE SINGULATE_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}"
+                                              SINGULATE_BINARY="$<TARGET_FILE:singulate>")
+singulate_warnings(test_slurm)
+gtest_discover_tests(test_slurm DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS slurm RUN_SERIAL TRUE)
+add_dependencies(test_slurm singulate)
+# The scripts `singulate slurm submit` writes, run without a cluster; its checks and sbatch calls.
+singulate_test(test_slurm_scripts ${CMAKE_CURRENT_LIST_DIR}/slurm/sbatch_scripts_test.cc LIBS singulate_core)
+add_dependencies(test_slurm_scripts singulate)

@@ -141,9 +141,22 @@ pid_t spawnWorker(const BatchDefinition& def, const Job& job) {
   const std::string log = (job.dir / "worker.log").string();
   const pid_t parent = ::getpid();
 
+  // SIGINT and SIGTERM wait until the child has its default handlers back: one that came
+  // between fork and exec would otherwise run the parent's handler in the child and be lost.
+  sigset_t interrupts, before;
+  sigemptyset(&interrupts);
+  sigaddset(&interrupts, SIGINT);
+  sigaddset(&interrupts, SIGTERM);
+  ::sigprocmask(SIG_BLOCK, &interrupts, &before);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  if (pid < 0) {
+    ::sigprocmask(SIG_SETMASK, &before, nullptr);
+    throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  }
   if (pid == 0) {
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::sigprocmask(SIG_SETMASK, &before, nullptr);
     // Child: own process group (Ctrl-C goes to the parent only), die with the parent.
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -158,6 +171,7 @@ pid_t spawnWorker(const BatchDefinition& def, const Job& job) {
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // also from the parent, so a kill right after fork finds the group
+  ::sigprocmask(SIG_SETMASK, &before, nullptr);
   return pid;
 }
 
@@ -188,6 +202,15 @@ std::string failureFromLog(const fs::path& log) {
     }
   }
   return found;
+}
+
+/// Whether a worker was stopped by SIGTERM or SIGINT, which the batch never sends (it
+/// kills with SIGKILL). A job scheduler that preempts or cancels a job signals every
+/// process of it at once, so a worker can die before the batch sees its own signal: that
+/// episode was interrupted, not failed, and must run again on --resume.
+bool terminatedFromOutside(const Worker& w, int status) {
+  if (w.timed_out || w.hung || !WIFSIGNALED(status)) return false;
+  return WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT;
 }
 
 /// The result line of a worker that ended with wait status `status`.
@@ -548,6 +571,14 @@ BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options
         const auto it = std::find_if(running.begin(), running.end(), [&](const Worker& w) { return w.pid == pid; });
         if (it == running.end()) continue;  // not ours
         if (g_interrupted) break;           // killed by the interrupt, perhaps: record nothing
+        if (terminatedFromOutside(*it, status)) {
+          spdlog::warn(
+              "{}: the worker of {} got signal {} from outside the batch (a job scheduler stopping it, "
+              "perhaps): stopping, nothing recorded for it; --resume runs it again",
+              options.log_prefix, it->job.dir.string(), WTERMSIG(status));
+          g_interrupted = 1;
+          break;
+        }
         const metrics::EpisodeResultLine line = finishedLine(*it, status, def.time_limit_s);
         metrics::appendResultLine(results, line);
         ++(line.failed ? outcome.failed : outcome.done);

@@ -3,8 +3,8 @@
 // strategy) with 95 % intervals, puts the paper's Table II beside them, adds paired
 // differences between strategies and the grasps on single-item units per item type
 // (from the episode logs), prints the Markdown and writes report.md, table2.csv,
-// paired_differences.csv, grasps_by_type.csv, arrangements.csv and the figures (drawn
-// by tools/plot_report.py with matplotlib, when a python3 with matplotlib is found).
+// paired_differences.csv, grasps_by_type.csv, arrangements.csv, missing_episodes.csv and
+// the figures (drawn by tools/plot_report.py with matplotlib, when one is found).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -35,6 +35,7 @@ struct ReportOptions {
   bool force = false;
   std::string python;  ///< empty: python3, then /usr/bin/python3 (Debian's, where python3-matplotlib lives)
   bool no_figures = false;
+  bool require_complete = false;
 };
 
 void writeText(const fs::path& file, const std::string& text) {
@@ -63,12 +64,19 @@ int reportCommand(const ReportOptions& o) {
   writeText(out / "paired_differences.csv", metrics::pairedDifferencesCsv(report));
   writeText(out / "grasps_by_type.csv", metrics::graspsByTypeCsv(by_type));
   writeText(out / "arrangements.csv", metrics::arrangementsCsv(batch));
+  writeText(out / "missing_episodes.csv", metrics::missingEpisodesCsv(batch));
   fmt::print("{}", md);
   std::fflush(stdout);  // before any log line on stderr, so a 2>&1 capture keeps the report whole
   spdlog::info("{} episode line(s) from {} folder(s) -> {}", batch.lines.size(), dirs.size(), out.string());
 
+  // An incomplete batch is reported all the same; --require-complete makes it the exit status.
+  const int exit_status = o.require_complete && batch.missing_count > 0 ? 1 : 0;
+  if (exit_status != 0)
+    spdlog::error("--require-complete: {} episode(s) have no result line (see {})", batch.missing_count,
+                  (out / "missing_episodes.csv").string());
+
   // The figures, by matplotlib; without it the CSVs stand and the command is printed.
-  if (o.no_figures) return 0;
+  if (o.no_figures) return exit_status;
   const fs::path script = dataPath("tools/plot_report.py");
   const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());
   const std::optional<std::string> python = findPythonWithMatplotlib(o.python);
@@ -76,7 +84,7 @@ int reportCommand(const ReportOptions& o) {
     spdlog::warn("figures not drawn: no {} with matplotlib found (Debian: apt-get install python3-matplotlib); "
                  "CSVs are written. Draw them later with:\n  python3 {}",
                  o.python.empty() ? "python3" : o.python, plot_args);
-    return 0;
+    return exit_status;
   }
   // The script's own output goes to stderr so that stdout stays the Markdown report.
   const int status = runShell(shellQuote(*python) + " " + plot_args + " 1>&2");
@@ -85,7 +93,7 @@ int reportCommand(const ReportOptions& o) {
                   *python, plot_args);
     return 1;
   }
-  return 0;
+  return exit_status;
 }
 
 }  // namespace
@@ -100,6 +108,8 @@ void addReportCommand(CLI::App& app, Run* run) {
   cmd->add_flag("--force", o->force, "write into an existing non-empty report folder");
   cmd->add_option("--python", o->python, "python interpreter for the figures (default: python3, /usr/bin/python3)");
   cmd->add_flag("--no-figures", o->no_figures, "write report.md and the CSVs only");
+  cmd->add_flag("--require-complete", o->require_complete,
+                "exit 1 (after writing the report) when an episode of the batch has no result line");
   cmd->callback([run, o] { *run = [o] { return reportCommand(*o); }; });
 }
 

@@ -42,5 +42,6 @@ void addBatchCommand(CLI::App& app, Run* run);       // batch                   
 void addSweepCommand(CLI::App& app, Run* run);       // sweep                   (cmd_sweep.cc)
 void addTrainingCommands(CLI::App& app, Run* run);   // train-sequences, fit-likelihood, roc (cmd_training.cc)
 void addReportCommand(CLI::App& app, Run* run);      // report                  (cmd_report.cc)
+void addSlurmCommands(CLI::App& app, Run* run);      // slurm submit            (cmd_slurm.cc)
 
 }  // namespace singulate::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   singulate::cli::addSweepCommand(app, &run);
   singulate::cli::addTrainingCommands(app, &run);
   singulate::cli::addReportCommand(app, &run);
+  singulate::cli::addSlurmCommands(app, &run);
 
   try {
     app.parse(argc, argv);

@@ -125,21 +125,26 @@ TEST_F(Batch, EveryEpisodeRunsOnItsOwnPileAndOneJobGivesTheSameResultsAsTwo) {
   EXPECT_EQ(summaries(out), reference().summaries);
 }
 
+/// Starts the shared batch definition with --jobs 1 into `out` in the background, its
+/// output discarded; returns its pid (-1 when fork failed).
+pid_t startBatch(const fs::path& out) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  const std::string o = out.string();
+  const int null_fd = ::open("/dev/null", O_WRONLY);
+  ::dup2(null_fd, STDOUT_FILENO);
+  ::dup2(null_fd, STDERR_FILENO);
+  ::execl(SINGULATE_BINARY, SINGULATE_BINARY, "batch", "--scenarios", kScenario.c_str(), "--strategies", "grasp-only",
+          "--episodes", "3", "--set", "max_actions=2", "--jobs", "1", "--out", o.c_str(), nullptr);
+  ::_exit(127);
+}
+
 TEST_F(Batch, KilledAndResumedEqualsUninterrupted) {
   const fs::path out = root_ / "killed";
   const fs::path results = out / "results.jsonl";
   // Start the batch in the background and kill -9 it once the first line is there.
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string o = out.string();
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, STDOUT_FILENO);
-    ::dup2(null_fd, STDERR_FILENO);
-    ::execl(SINGULATE_BINARY, SINGULATE_BINARY, "batch", "--scenarios", kScenario.c_str(), "--strategies",
-            "grasp-only", "--episodes", "3", "--set", "max_actions=2", "--jobs", "1", "--out", o.c_str(), nullptr);
-    ::_exit(127);
-  }
+  const pid_t pid = startBatch(out);
+  ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     if (fs::exists(results) && readAll(results).find('\n') != std::string::npos) break;
@@ -162,6 +167,40 @@ TEST_F(Batch, KilledAndResumedEqualsUninterrupted) {
   const auto again = runSingulate("batch " + kDefinition + " --resume --out " + out.string());
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(readAll(results), before);
+}
+
+/// The first child process of `pid` (from /proc), or 0 when it has none.
+pid_t firstChild(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  pid_t child = 0;
+  return (in >> child) ? child : 0;
+}
+
+TEST_F(Batch, AWorkerTerminatedFromOutsideStopsTheBatchAndIsNotRecordedAsFailed) {
+  // A job scheduler that preempts a job sends SIGTERM to each of its processes, so a
+  // worker can die of it before the batch notices its own: that episode was interrupted.
+  const fs::path out = root_ / "worker_terminated";
+  const pid_t pid = startBatch(out);
+  ASSERT_GT(pid, 0);
+  pid_t worker = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (worker == 0 && std::chrono::steady_clock::now() < deadline) {
+    worker = firstChild(pid);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_NE(worker, 0) << "no worker started";
+  ASSERT_EQ(::kill(worker, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << "the batch should stop as interrupted";
+  for (const auto& [key, summary] : summaries(out))
+    EXPECT_EQ(summary.rfind("failed", 0), std::string::npos) << "episode " << key.episode << ": " << summary;
+  ASSERT_LT(summaries(out).size(), 3u) << "the batch finished before its worker could be terminated";
+
+  const auto r = runSingulate("batch " + kDefinition + " --jobs 2 --resume --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(summaries(out), reference().summaries);
 }
 
 TEST_F(Batch, TruncatedLastLineIsDroppedAndThatEpisodeRunsAgain) {
