@@ -34,8 +34,12 @@ if(SINGULATE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where the binaries find assets/ and scenarios/ unless SINGULATE_DATA_DIR says otherwise.
+# Where the binaries find assets/ and scenarios/ unless SINGULATE_DATA_DIR says otherwise:
+# beside an installed binary, <bindir>/<SINGULATE_DATA_FROM_BINDIR>; else the source tree.
+include(GNUInstallDirs)
 set(SINGULATE_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+set(SINGULATE_INSTALL_DATA_DIR "${CMAKE_INSTALL_DATADIR}/singulate")
+file(RELATIVE_PATH SINGULATE_DATA_FROM_BINDIR "/${CMAKE_INSTALL_BINDIR}" "/${SINGULATE_INSTALL_DATA_DIR}")
 
 add_subdirectory(src)
 add_subdirectory(sim)
@@ -52,6 +56,24 @@ if(SINGULATE_BUILD_TESTS)
 endif()
 if(SINGULATE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+# `cmake --install`: the binary on PATH, its data where dataDir() looks for it.
+if(NOT SINGULATE_FUZZ)
+  install(TARGETS singulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY assets scenarios DESTINATION ${SINGULATE_INSTALL_DATA_DIR})
+  install(FILES tools/plot_report.py tools/plot_roc.py tools/plot_sweep.py
+          DESTINATION ${SINGULATE_INSTALL_DATA_DIR}/tools)
+  install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  # `cpack -G DEB` in the build folder: a .deb of the same install.
+  set(CPACK_PACKAGE_NAME singulate)
+  set(CPACK_PACKAGE_CONTACT "Singulate developers")
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Interactive singulation of objects from a pile, on a simulated PR2")
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-matplotlib")
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_GENERATOR DEB)
+  include(CPack)
 endif()
 
 include(cmake/Layering.cmake)

@@ -14,7 +14,8 @@ add_library(singulate_core
   robot/table_reach.cc
 )
 target_include_directories(singulate_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(singulate_core PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")
+target_compile_definitions(singulate_core PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}"
+                                                  SINGULATE_DATA_FROM_BINDIR="${SINGULATE_DATA_FROM_BINDIR}")
 target_link_libraries(singulate_core PUBLIC
   Eigen3::Eigen singulate_pcl ${OpenCV_LIBS} ${SINGULATE_YAML} fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(singulate_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

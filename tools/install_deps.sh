@@ -15,6 +15,7 @@ PACKAGES=(
   python3 python3-matplotlib             # report figures (tools/*.py)
   clang libclang-rt-14-dev               # the 'fuzz' preset: libFuzzer, AddressSanitizer, UBSan
   slurm-wlm munge                        # the 'slurm' tests start a single-node cluster
+  chromium                               # report.html's test loads it in headless Chromium
 )
 
 if [ "$(id -u)" -ne 0 ]; then

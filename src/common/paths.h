@@ -1,6 +1,8 @@
 #pragma once
-// Where the shipped data (assets/, scenarios/) lives: $SINGULATE_DATA_DIR if set,
-// else the source tree the binary was built from.
+// Where the shipped data (assets/, scenarios/, tools/*.py) lives: $SINGULATE_DATA_DIR if
+// set; else, for an installed binary (`cmake --install`), the data installed with it
+// (<prefix>/share/singulate beside <prefix>/bin, found from the executable's own path, so
+// a moved prefix works too); else the source tree the binary was built from.
 
 #include <filesystem>
 #include <string>

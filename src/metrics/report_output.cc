@@ -198,6 +198,76 @@ std::optional<double> paperGraspErrorsPerAttempt(const PaperCell& cell) {
 }
 
 // ---------------------------------------------------------------------------------
+// Tables, for the Markdown and the HTML report alike.
+
+std::vector<std::string> reportScenarios(const BatchReport& report) {
+  std::vector<std::string> scenarios;
+  for (const StrategyReport& s : report.rows)
+    if (std::find(scenarios.begin(), scenarios.end(), s.scenario) == scenarios.end()) scenarios.push_back(s.scenario);
+  return scenarios;
+}
+
+std::vector<const StrategyReport*> scenarioCells(const BatchReport& report, const std::string& scenario) {
+  std::vector<const StrategyReport*> cells;
+  for (const StrategyReport& s : report.rows)
+    if (s.scenario == scenario) cells.push_back(&s);
+  return cells;
+}
+
+TextTable table2Table(const BatchReport& report, const PaperTable2& paper, const std::string& scenario) {
+  const std::vector<const StrategyReport*> cells = scenarioCells(report, scenario);
+  TextTable t;
+  if (cells.empty()) return t;
+  const bool with_paper = cells.front()->paper_pile.has_value();
+  t.header.push_back("Table II");
+  for (const StrategyReport* s : cells) {
+    t.header.push_back(s->strategy);
+    if (with_paper) t.header.push_back("paper " + s->paper_strategy.value_or("—"));
+  }
+  for (const MdRow& row : markdownRows()) {
+    std::vector<std::string> r = {row.label};
+    for (const StrategyReport* s : cells) {
+      r.push_back(row.value(*s));
+      if (!with_paper) continue;
+      const PaperCell* cell = paperCell(*s, paper);
+      if (row.paper_column.empty())
+        r.push_back(cell ? "1 trial" : "—");
+      else
+        r.push_back(mdPaper(paperValue(cell, row.paper_column), isCountColumn(row.paper_column)));
+    }
+    t.rows.push_back(std::move(r));
+  }
+  return t;
+}
+
+TextTable pairedDifferencesTable(const BatchReport& report, const std::string& scenario) {
+  TextTable t;
+  t.header = {"difference", "metric", "pairs", "mean difference [95 % CI]", "means"};
+  for (const PairedDifference& d : report.differences) {
+    if (d.scenario != scenario) continue;
+    const MeanEstimate& e = d.difference;
+    t.rows.push_back({fmt::format("{} − {}", d.minuend, d.subtrahend), metricLabel(d.metric), std::to_string(e.n),
+                      mdEstimate(e.mean, e.lo, e.hi),
+                      fmt::format("{} vs {}", mdValue(d.mean_minuend), mdValue(d.mean_subtrahend))});
+  }
+  return t;
+}
+
+std::string markdownTable(const TextTable& t) {
+  std::string md = "|";
+  for (const std::string& h : t.header) md += fmt::format(" {} |", h);
+  md += "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) md += "---|";
+  md += "\n";
+  for (const auto& row : t.rows) {
+    md += "|";
+    for (const std::string& cell : row) md += fmt::format(" {} |", cell);
+    md += "\n";
+  }
+  return md;
+}
+
+// ---------------------------------------------------------------------------------
 // Markdown.
 
 std::string markdownReport(const MergedBatch& batch, const BatchReport& report, const PaperTable2& paper,
@@ -220,38 +290,11 @@ std::string markdownReport(const MergedBatch& batch, const BatchReport& report, 
   }
 
   // Table II per scenario, strategies as columns, the paper's figure beside each.
-  const std::vector<MdRow> rows = markdownRows();
-  std::vector<std::string> scenarios;
-  for (const StrategyReport& s : report.rows)
-    if (std::find(scenarios.begin(), scenarios.end(), s.scenario) == scenarios.end()) scenarios.push_back(s.scenario);
-  for (const std::string& scenario : scenarios) {
-    std::vector<const StrategyReport*> cells;
-    for (const StrategyReport& s : report.rows)
-      if (s.scenario == scenario) cells.push_back(&s);
-    const bool with_paper = cells.front()->paper_pile.has_value();
-    md += with_paper ? fmt::format("## {} (paper pile {})\n\n", scenario, *cells.front()->paper_pile)
-                     : fmt::format("## {}\n\n", scenario);
-    md += "| Table II |";
-    for (const StrategyReport* s : cells) {
-      md += fmt::format(" {} |", s->strategy);
-      if (with_paper) md += fmt::format(" paper {} |", s->paper_strategy.value_or("—"));
-    }
-    md += "\n|---|";
-    for (std::size_t i = 0; i < cells.size(); ++i) md += with_paper ? "---|---|" : "---|";
-    md += "\n";
-    for (const MdRow& row : rows) {
-      md += fmt::format("| {} |", row.label);
-      for (const StrategyReport* s : cells) {
-        md += fmt::format(" {} |", row.value(*s));
-        if (!with_paper) continue;
-        const PaperCell* cell = paperCell(*s, paper);
-        if (row.paper_column.empty())
-          md += cell ? " 1 trial |" : " — |";
-        else
-          md += fmt::format(" {} |", mdPaper(paperValue(cell, row.paper_column), isCountColumn(row.paper_column)));
-      }
-      md += "\n";
-    }
+  for (const std::string& scenario : reportScenarios(report)) {
+    const std::vector<const StrategyReport*> cells = scenarioCells(report, scenario);
+    md += cells.front()->paper_pile ? fmt::format("## {} (paper pile {})\n\n", scenario, *cells.front()->paper_pile)
+                                    : fmt::format("## {}\n\n", scenario);
+    md += markdownTable(table2Table(report, paper, scenario));
     md += "\n";
     // Failures of this scenario, so a reader sees what was left out.
     // (At most kListedFailures each; results.jsonl has them all.)
@@ -267,19 +310,11 @@ std::string markdownReport(const MergedBatch& batch, const BatchReport& report, 
       md += "\n";
 
     // Paired differences of this scenario.
-    bool header = false;
-    for (const PairedDifference& d : report.differences) {
-      if (d.scenario != scenario) continue;
-      if (!header) {
-        md += "Paired differences on the same piles (same episode index and seed), paired t 95 %:\n\n";
-        md += "| difference | metric | pairs | mean difference [95 % CI] | means |\n|---|---|---|---|---|\n";
-        header = true;
-      }
-      const MeanEstimate& e = d.difference;
-      md += fmt::format("| {} − {} | {} | {} | {} | {} vs {} |\n", d.minuend, d.subtrahend, metricLabel(d.metric), e.n,
-                        mdEstimate(e.mean, e.lo, e.hi), mdValue(d.mean_minuend), mdValue(d.mean_subtrahend));
+    const TextTable differences = pairedDifferencesTable(report, scenario);
+    if (!differences.rows.empty()) {
+      md += "Paired differences on the same piles (same episode index and seed), paired t 95 %:\n\n";
+      md += markdownTable(differences) + "\n";
     }
-    if (header) md += "\n";
   }
 
   if (by_type) md += graspsByTypeMarkdown(*by_type);

@@ -5,12 +5,34 @@
 // tools/plot_report.py draws from.
 
 #include <string>
+#include <vector>
 
 #include "metrics/grasps_by_type.h"
 #include "metrics/paper_table2.h"
 #include "metrics/report.h"
 
 namespace singulate::metrics {
+
+/// A table as text cells: a header and rows of the same width.
+struct TextTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+/// The scenarios of a report, in its order, and the (scenario, strategy) rows of one.
+std::vector<std::string> reportScenarios(const BatchReport& report);
+std::vector<const StrategyReport*> scenarioCells(const BatchReport& report, const std::string& scenario);
+
+/// Table II of one scenario: one column per strategy (its estimate with the 95 % interval)
+/// and, for the paper's piles, the paper's figure beside each. Empty when the scenario
+/// has no rows.
+TextTable table2Table(const BatchReport& report, const PaperTable2& paper, const std::string& scenario);
+
+/// The paired differences of one scenario: difference, metric, pairs, mean [CI], means.
+TextTable pairedDifferencesTable(const BatchReport& report, const std::string& scenario);
+
+/// A table in Markdown (cells as they are).
+std::string markdownTable(const TextTable& table);
 
 /// report.md: the batch (folders, build, definition), warnings, then per scenario a
 /// Table II with one column per strategy and the paper's figure beside it (when the

@@ -27,3 +27,10 @@ add_dependencies(test_slurm singulate)
 # The scripts `singulate slurm submit` writes, run without a cluster; its checks and sbatch calls.
 singulate_test(test_slurm_scripts ${CMAKE_CURRENT_LIST_DIR}/slurm/sbatch_scripts_test.cc LIBS singulate_core)
 add_dependencies(test_slurm_scripts singulate)
+# `cmake --install` into a scratch prefix; the installed binary runs without the source tree.
+singulate_test(test_install ${CMAKE_CURRENT_LIST_DIR}/install_test.cc LIBS singulate_core)
+target_compile_definitions(test_install PRIVATE CMAKE_COMMAND="${CMAKE_COMMAND}" SINGULATE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_install singulate)
+# report.html in headless Chromium: every image and link resolves, the page is not blank.
+singulate_test(test_report_html ${CMAKE_CURRENT_LIST_DIR}/singulate/report_html_browser_test.cc LIBS singulate_core)
+add_dependencies(test_report_html singulate)

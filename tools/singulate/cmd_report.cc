@@ -3,8 +3,9 @@
 // strategy) with 95 % intervals, puts the paper's Table II beside them, adds paired
 // differences between strategies and the grasps on single-item units per item type
 // (from the episode logs), prints the Markdown and writes report.md, table2.csv,
-// paired_differences.csv, grasps_by_type.csv, arrangements.csv, missing_episodes.csv and
-// the figures (drawn by tools/plot_report.py with matplotlib, when one is found).
+// paired_differences.csv, grasps_by_type.csv, arrangements.csv, missing_episodes.csv, the
+// figures (drawn by tools/plot_report.py with matplotlib, when one is found) and
+// report.html, one page showing all of it with a row per episode.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <vector>
 
 #include "common/error.h"
 #include "common/paths.h"
@@ -20,6 +22,7 @@
 #include "metrics/grasps_by_type.h"
 #include "metrics/paper_table2.h"
 #include "metrics/report.h"
+#include "metrics/report_html.h"
 #include "metrics/report_output.h"
 #include "tools/singulate/commands.h"
 #include "tools/singulate/python_figures.h"
@@ -43,6 +46,34 @@ void writeText(const fs::path& file, const std::string& text) {
   out << text;
   out.close();
   if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+/// The figures tools/plot_report.py draws, as report.html shows them.
+const std::vector<std::string> kFigureFiles = {"singulation_rate.png", "grasp_errors.png", "pushes_per_counted.png",
+                                               "arrangements.png"};
+
+/// Draws the figures with matplotlib unless --no-figures. Without matplotlib the CSVs
+/// stand and the command is printed (true); false when the script failed.
+bool drawFigures(const ReportOptions& o, const fs::path& out) {
+  if (o.no_figures) return true;
+  const fs::path script = dataPath("tools/plot_report.py");
+  const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());
+  const std::optional<std::string> python = findPythonWithMatplotlib(o.python);
+  if (!python) {
+    spdlog::warn(
+        "figures not drawn: no {} with matplotlib found (Debian: apt-get install python3-matplotlib); "
+        "CSVs are written. Draw them later with:\n  python3 {}",
+        o.python.empty() ? "python3" : o.python, plot_args);
+    return true;
+  }
+  // The script's own output goes to stderr so that stdout stays the Markdown report.
+  const int status = runShell(shellQuote(*python) + " " + plot_args + " 1>&2");
+  if (status != 0) {
+    spdlog::error("tools/plot_report.py failed (exit {}); report.md and the CSVs are written. Command: {} {}", status,
+                  *python, plot_args);
+    return false;
+  }
+  return true;
 }
 
 int reportCommand(const ReportOptions& o) {
@@ -75,25 +106,10 @@ int reportCommand(const ReportOptions& o) {
     spdlog::error("--require-complete: {} episode(s) have no result line (see {})", batch.missing_count,
                   (out / "missing_episodes.csv").string());
 
-  // The figures, by matplotlib; without it the CSVs stand and the command is printed.
-  if (o.no_figures) return exit_status;
-  const fs::path script = dataPath("tools/plot_report.py");
-  const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());
-  const std::optional<std::string> python = findPythonWithMatplotlib(o.python);
-  if (!python) {
-    spdlog::warn("figures not drawn: no {} with matplotlib found (Debian: apt-get install python3-matplotlib); "
-                 "CSVs are written. Draw them later with:\n  python3 {}",
-                 o.python.empty() ? "python3" : o.python, plot_args);
-    return exit_status;
-  }
-  // The script's own output goes to stderr so that stdout stays the Markdown report.
-  const int status = runShell(shellQuote(*python) + " " + plot_args + " 1>&2");
-  if (status != 0) {
-    spdlog::error("tools/plot_report.py failed (exit {}); report.md and the CSVs are written. Command: {} {}", status,
-                  *python, plot_args);
-    return 1;
-  }
-  return exit_status;
+  // The figures, then the page that shows them (with whichever were drawn).
+  const bool figures_failed = !drawFigures(o, out);
+  writeText(out / "report.html", metrics::htmlReport(batch, report, paper, &by_type, out, kFigureFiles));
+  return figures_failed ? 1 : exit_status;
 }
 
 }  // namespace
@@ -107,7 +123,7 @@ void addReportCommand(CLI::App& app, Run* run) {
   cmd->add_option("--out", o->out, "report folder (default: DIR/report, the first DIR)")->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty report folder");
   cmd->add_option("--python", o->python, "python interpreter for the figures (default: python3, /usr/bin/python3)");
-  cmd->add_flag("--no-figures", o->no_figures, "write report.md and the CSVs only");
+  cmd->add_flag("--no-figures", o->no_figures, "write report.md, report.html and the CSVs only");
   cmd->add_flag("--require-complete", o->require_complete,
                 "exit 1 (after writing the report) when an episode of the batch has no result line");
   cmd->callback([run, o] { *run = [o] { return reportCommand(*o); }; });

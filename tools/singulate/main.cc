@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "common/paths.h"
 #include "tools/singulate/commands.h"
 
 int main(int argc, char** argv) {
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("singulate"));
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
+  spdlog::debug("data folder: {}", singulate::dataDir().string());
   try {
     return run ? run() : 0;
   } catch (const singulate::InputError& e) {

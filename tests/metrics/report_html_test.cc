@@ -1,0 +1,39 @@
+// report.html as text: escaping, and links relative to the report folder.
+#include "metrics/report_html.h"
+
+#include <gtest/gtest.h>
+
+#include "support/batch_folder.h"
+
+namespace singulate::metrics {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ReportHtml, EscapesWhatHtmlWouldRead) {
+  EXPECT_EQ(htmlEscape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(htmlEscape("plain"), "plain");
+}
+
+TEST(ReportHtml, LinksEpisodesRelativeToTheReportAndEscapesTheirReasons) {
+  const fs::path root = testing::freshDir("report_html_unit");
+  const fs::path dir = root / "batch";
+  testing::writeFile(dir / "manifest.json", testing::manifestText(1, 0, 1, {"paper_b"}, {"adaptive"}));
+  testing::writeFile(dir / "results.jsonl", testing::failedLine("paper_b", "adaptive", 0, "boom <x>"));
+  testing::writeFile(dir / "episodes/paper_b/adaptive/0000/worker.log", "boom\n");
+  const MergedBatch batch = loadBatch({dir});
+  const BatchReport report = aggregate(batch.lines, batch.scenarios, batch.strategies);
+  const std::string html = htmlReport(batch, report, PaperTable2::loadShipped(), nullptr, root / "report", {});
+  EXPECT_NE(html.find("<td>boom &lt;x&gt;</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("href=\"../batch/episodes/paper_b/adaptive/0000/worker.log\""), std::string::npos) << html;
+  EXPECT_NE(html.find("No figures were drawn"), std::string::npos);
+  // The only absolute path is the list of result folders.
+  std::size_t absolute = 0;
+  for (std::size_t at = html.find(root.string()); at != std::string::npos; at = html.find(root.string(), at + 1))
+    ++absolute;
+  EXPECT_EQ(absolute, 1u) << html;
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace singulate::metrics
