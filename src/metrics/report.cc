@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -42,9 +43,9 @@ std::string describe(const EpisodeKey& k) {
   return fmt::format("({}, {}, episode {})", k.scenario, k.strategy, k.episode);
 }
 
-/// The missing episodes of one shard, by (scenario, strategy): "paper_b/fixed episodes 1,
+/// Missing episodes (sorted by key) by (scenario, strategy): "paper_b/fixed episodes 1,
 /// 3; paper_b/adaptive episode 3". Long lists end in "and N more". "" when there are none.
-std::string missingEpisodesText(const std::vector<MissingEpisode>& missing, int shard) {
+std::string missingEpisodesText(const std::vector<MissingEpisode>& missing) {
   constexpr std::size_t kListed = 10;
   std::vector<std::string> groups;
   std::vector<int> episodes;
@@ -61,7 +62,6 @@ std::string missingEpisodesText(const std::vector<MissingEpisode>& missing, int 
     episodes.clear();
   };
   for (const MissingEpisode& e : missing) {
-    if (e.shard != shard) continue;
     const std::string g = e.key.scenario + "/" + e.key.strategy;
     if (g != group) flush();
     group = g;
@@ -207,6 +207,13 @@ MergedBatch loadBatch(const std::vector<fs::path>& dirs) {
     if (!s.is_string()) throw InputError(first_file, "batch.strategies", "must hold strings, got " + s.dump());
     m.strategies.push_back(s.get<std::string>());
   }
+  for (const auto* names : {&m.scenarios, &m.strategies}) {
+    std::set<std::string> seen_names;
+    for (const std::string& n : *names)
+      if (!seen_names.insert(n).second)
+        throw InputError(first_file, names == &m.scenarios ? "batch.scenarios" : "batch.strategies",
+                         fmt::format("'{}' appears twice", n));
+  }
   m.episodes = intMember(batch, "episodes", first_file, "batch.episodes");
   // The report's work grows with the batch's size: bound it as `singulate batch` does.
   if (m.episodes < 1 || m.episodes > kMaxBatchEpisodes)
@@ -306,10 +313,10 @@ MergedBatch loadBatch(const std::vector<fs::path>& dirs) {
                     "(missing_episodes.csv lists {})",
                     m.missing_count, batch_size, batch_size - m.missing_count,
                     m.missing.size() < m.missing_count ? fmt::format("the first {}", m.missing.size()) : "them"));
-    std::set<int> incomplete;
-    for (const MissingEpisode& e : m.missing) incomplete.insert(e.shard);
-    for (const int shard : incomplete) {
-      const std::string listed = missingEpisodesText(m.missing, shard);
+    std::map<int, std::vector<MissingEpisode>> by_shard;
+    for (const MissingEpisode& e : m.missing) by_shard[e.shard].push_back(e);
+    for (const auto& [shard, episodes] : by_shard) {
+      const std::string listed = missingEpisodesText(episodes);
       const auto given = std::find(m.shards.begin(), m.shards.end(), shard);
       m.warnings.push_back(
           given == m.shards.end()

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include "metrics/report_output.h"
 
@@ -39,11 +40,24 @@ std::string table(const TextTable& t, const std::string& css_class = "") {
   return h + "</tbody></table>\n";
 }
 
-/// `target` relative to the report folder, as a URL path (generic separators, escaped).
+/// A path as a relative URL: bytes other than unreserved ones and '/' percent-encoded
+/// (RFC 3986), so that '#', '%', '?' and spaces in folder names stay part of the path.
+std::string urlPath(const std::string& path) {
+  std::string out;
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~')
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+/// `target` relative to the report folder, as a URL (HTML-escaped for an attribute).
 std::string link(const fs::path& report_dir, const fs::path& target) {
   const fs::path rel =
       fs::absolute(target).lexically_normal().lexically_relative(fs::absolute(report_dir).lexically_normal());
-  return htmlEscape(rel.empty() ? target.generic_string() : rel.generic_string());
+  return htmlEscape(urlPath(rel.empty() ? target.generic_string() : rel.generic_string()));
 }
 
 std::string anchor(const std::string& scenario) { return "scenario-" + htmlEscape(scenario); }
@@ -210,8 +224,8 @@ std::string htmlReport(const MergedBatch& batch, const BatchReport& report, cons
   int shown = 0;
   for (const std::string& f : figures) {
     if (!fs::exists(report_dir / f)) continue;
-    h += fmt::format("<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a><figcaption>{0}</figcaption></figure>\n",
-                     htmlEscape(f));
+    h += fmt::format("<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a><figcaption>{1}</figcaption></figure>\n",
+                     htmlEscape(urlPath(f)), htmlEscape(f));
     ++shown;
   }
   if (shown == 0) h += "<p>No figures were drawn (matplotlib missing, or --no-figures).</p>\n";

@@ -35,5 +35,19 @@ TEST(ReportHtml, LinksEpisodesRelativeToTheReportAndEscapesTheirReasons) {
   fs::remove_all(root);
 }
 
+TEST(ReportHtml, LinksKeepHashesPercentsAndSpacesInFolderNames) {
+  const fs::path root = testing::freshDir("report_html_url");
+  const fs::path dir = root / "run#2 100%";
+  testing::writeFile(dir / "manifest.json", testing::manifestText(1, 0, 1, {"paper_b"}, {"adaptive"}));
+  testing::writeFile(dir / "results.jsonl", testing::failedLine("paper_b", "adaptive", 0, "boom"));
+  testing::writeFile(dir / "episodes/paper_b/adaptive/0000/worker.log", "boom\n");
+  const MergedBatch batch = loadBatch({dir});
+  const BatchReport report = aggregate(batch.lines, batch.scenarios, batch.strategies);
+  const std::string html = htmlReport(batch, report, PaperTable2::loadShipped(), nullptr, root / "report", {});
+  EXPECT_NE(html.find("href=\"../run%232%20100%25/episodes/paper_b/adaptive/0000/worker.log\""), std::string::npos)
+      << html;
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace singulate::metrics

@@ -385,6 +385,18 @@ TEST_F(ReportMerge, RefusesABatchSizeOutsideItsRange) {
   }
 }
 
+TEST_F(ReportMerge, RefusesAManifestThatNamesAStrategyTwice) {
+  const fs::path d = root_ / "twice";
+  testing::writeFile(d / "manifest.json", testing::manifestText(2, 0, 1, {"paper_b"}, {"adaptive", "adaptive"}));
+  testing::writeFile(d / "results.jsonl", "");
+  try {
+    loadBatch({d});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("batch.strategies: 'adaptive' appears twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ReportMerge, RefusesManifestsThatDifferOutsideTheShard) {
   const fs::path a = shard("s0", 0, 2, "");
   const fs::path b = shard("s1", 1, 2, "", /*episodes=*/5);

@@ -55,6 +55,8 @@ const std::vector<std::string> kFigureFiles = {"singulation_rate.png", "grasp_er
 /// Draws the figures with matplotlib unless --no-figures. Without matplotlib the CSVs
 /// stand and the command is printed (true); false when the script failed.
 bool drawFigures(const ReportOptions& o, const fs::path& out) {
+  // Figures of an earlier report into this folder (--force) must not pass for this one's.
+  for (const std::string& f : kFigureFiles) fs::remove(out / f);
   if (o.no_figures) return true;
   const fs::path script = dataPath("tools/plot_report.py");
   const std::string plot_args = shellQuote(script.string()) + " " + shellQuote(out.string());

@@ -61,7 +61,9 @@ std::vector<std::string> definitionArgs(const BatchDefinition& def) {
 
 /// Refuses an OUT that holds shards of another batch or of another split of this one:
 /// their tasks would refuse to resume, one by one, on the cluster.
-void checkExistingShards(const fs::path& out, const ordered_json& manifest, int tasks) {
+/// With `compare_build` false (the tasks run another binary than this one), the build is
+/// left to the tasks' own resume check.
+void checkExistingShards(const fs::path& out, const ordered_json& manifest, int tasks, bool compare_build) {
   if (!fs::is_directory(out)) return;
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string name = e.path().filename().string();
@@ -72,7 +74,9 @@ void checkExistingShards(const fs::path& out, const ordered_json& manifest, int 
       expected["shard"]["index"] = std::stoi(name.substr(6));
     } catch (const std::exception&) {
     }
-    const std::string diff = metrics::manifestMismatch(metrics::readManifest(e.path()), expected, false);
+    const ordered_json existing = metrics::readManifest(e.path());
+    if (!compare_build) expected["build"] = existing["build"];
+    const std::string diff = metrics::manifestMismatch(existing, expected, false);
     if (!diff.empty())
       throw InputError((e.path() / "manifest.json").string(), "",
                        fmt::format("{} holds a shard of another batch or split than this submission ({} tasks): "
@@ -88,12 +92,15 @@ std::string readText(const fs::path& p) {
   return s.str();
 }
 
-/// Writes a script, refusing to replace a different one (perhaps edited) without --force.
-void writeScript(const fs::path& file, const std::string& text, bool force) {
+/// Refuses to replace a script with other content (perhaps edited by hand) without --force.
+void checkReplaceable(const fs::path& file, const std::string& text, bool force) {
   if (fs::exists(file) && readText(file) != text && !force)
     throw InputError(file.string(), "",
                      "exists with other content (another submission's options, or edited by hand); "
                      "--force replaces it");
+}
+
+void writeScript(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
@@ -139,14 +146,19 @@ int slurmSubmitCommand(SlurmSubmitOptions o) {
   fs::path binary = o.binary.empty() ? fs::read_symlink("/proc/self/exe") : fs::absolute(o.binary);
   if (!fs::is_regular_file(binary) || ::access(binary.c_str(), X_OK) != 0)
     throw InputError("<cli>", "--binary", fmt::format("'{}' is not an executable file", binary.string()));
-  checkExistingShards(out, manifest, o.job.tasks);
+  std::error_code ec;
+  checkExistingShards(out, manifest, o.job.tasks, fs::equivalent(binary, "/proc/self/exe", ec));
 
   const fs::path slurm_dir = out / "slurm";
   fs::create_directories(slurm_dir / "logs");
   const fs::path array_file = slurm_dir / "array.sbatch";
   const fs::path report_file = slurm_dir / "report.sbatch";
-  writeScript(array_file, slurm::arrayScript(binary, definitionArgs(def), out, o.job), o.force);
-  writeScript(report_file, slurm::reportScript(binary, out, o.job), o.force);
+  const std::string array_script = slurm::arrayScript(binary, definitionArgs(def), out, o.job);
+  const std::string report_script = slurm::reportScript(binary, out, o.job);
+  checkReplaceable(array_file, array_script, o.force);
+  checkReplaceable(report_file, report_script, o.force);
+  writeScript(array_file, array_script);
+  writeScript(report_file, report_script);
 
   const std::string array_args = shellQuote(array_file.string());
   const auto report_args = [&](const std::string& id) {

@@ -34,7 +34,7 @@ void checkJobOptions(const SlurmJobOptions& o, const fs::path& out) {
   static const std::regex time(R"((\d+-\d+(:\d+(:\d+)?)?)|(\d+(:\d+(:\d+)?)?)|UNLIMITED|INFINITE)");
   static const std::regex memory(R"(\d+[KMGT]?)");
   static const std::regex name(R"([A-Za-z0-9_.-]+)");
-  static const std::regex extra(R"(--[A-Za-z][A-Za-z0-9-]*(=[^\s'"\\]+)?)");
+  static const std::regex extra(R"(--[A-Za-z][A-Za-z0-9-]*(=[^\s'"\\#]+)?)");
   problems.check(o.partition.empty() || std::regex_match(o.partition, partition), "<cli>", "--partition",
                  fmt::format("'{}' is not a partition name or comma-separated list of them", o.partition));
   problems.check(
@@ -46,10 +46,11 @@ void checkJobOptions(const SlurmJobOptions& o, const fs::path& out) {
                  fmt::format("'{}' must be letters, digits, '_', '.' or '-'", o.job_name));
   for (const std::string& a : o.extra_sbatch_args)
     problems.check(std::regex_match(a, extra), "<cli>", "--sbatch-arg",
-                   fmt::format("'{}' is not one sbatch option --name or --name=value (no spaces or quotes)", a));
+                   fmt::format("'{}' is not one sbatch option --name or --name=value (no spaces, quotes or '#')", a));
   const std::string text = out.string();
-  problems.check(text.find_first_of(" \t\n\r'\"%\\") == std::string::npos, "<cli>", "--out",
-                 fmt::format("'{}': Slurm's #SBATCH --output lines cannot hold whitespace, quotes, '%' or '\\'", text));
+  problems.check(
+      text.find_first_of(" \t\n\r'\"%\\#") == std::string::npos, "<cli>", "--out",
+      fmt::format("'{}': Slurm's #SBATCH --output lines cannot hold whitespace, quotes, '%', '#' or '\\'", text));
   problems.throwIfAny();
 }
 

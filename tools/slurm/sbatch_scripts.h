@@ -33,7 +33,7 @@ struct SlurmJobOptions {
 /// Throws InputError naming the flag (--tasks, --cpus-per-task, --partition, --time,
 /// --mem, --max-running, --job-name, --sbatch-arg) when an option is out of range or
 /// could not be a Slurm value, and names --out when `out` cannot appear in an #SBATCH
-/// line (whitespace, quotes, '%', '\\').
+/// line (whitespace, quotes, '%', '#', '\\').
 void checkJobOptions(const SlurmJobOptions& options, const std::filesystem::path& out);
 
 /// OUT/shard-K.

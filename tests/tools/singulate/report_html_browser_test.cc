@@ -131,4 +131,18 @@ TEST(ReportHtml, LoadsInABrowserWithEveryImageAndLinkResolvedAndFailuresFirst) {
   fs::remove_all(root);
 }
 
+TEST(ReportHtml, FiguresOfAnEarlierReportIntoTheSameFolderAreNotShown) {
+  const fs::path root = singulate::testing::freshDir("report_html_stale");
+  const fs::path batch = makeBatch(root / "batch");
+  const fs::path out = root / "report";
+  singulate::testing::writeFile(out / "singulation_rate.png", "an old figure");
+  const auto r = runSingulate("report " + batch.string() + " --out " + out.string() + " --force --no-figures");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out / "singulation_rate.png"));
+  const std::string html = readAll(out / "report.html");
+  EXPECT_EQ(html.find("singulation_rate.png"), std::string::npos);
+  EXPECT_NE(html.find("No figures were drawn"), std::string::npos);
+  fs::remove_all(root);
+}
+
 }  // namespace

@@ -182,6 +182,8 @@ TEST_F(SbatchScripts, BadOptionsAreRefusedNamingTheFlag) {
       {"--partition 'a b' --out " + out.string(), "--partition: 'a b' is not a partition name"},
       {"--sbatch-arg='--account lab' --out " + out.string(), "--sbatch-arg: '--account lab' is not one sbatch option"},
       {"--job-name 'x;y' --out " + out.string(), "--job-name: 'x;y' must be"},
+      {"--sbatch-arg=--comment=a#b --out " + out.string(), "--sbatch-arg: '--comment=a#b' is not one sbatch option"},
+      {"--out '" + (root_ / "run#3").string() + "'", "--out: '" + (root_ / "run#3").string() + "': Slurm's #SBATCH"},
       {"--out '" + (root_ / "a b").string() + "'", "--out: '" + (root_ / "a b").string() + "': Slurm's #SBATCH"},
       {"--binary /nonexistent/singulate --out " + out.string(),
        "--binary: '/nonexistent/singulate' is not an executable"},
