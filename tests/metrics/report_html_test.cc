@@ -10,6 +10,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The page of a one-episode batch in `dir` whose episode failed with `reason`, reported into `report_dir`.
+std::string pageOfOneFailedEpisode(const fs::path& dir, const std::string& reason, const fs::path& report_dir) {
+  testing::writeFile(dir / "manifest.json", testing::manifestText(1, 0, 1, {"paper_b"}, {"adaptive"}));
+  testing::writeFile(dir / "results.jsonl", testing::failedLine("paper_b", "adaptive", 0, reason));
+  testing::writeFile(dir / "episodes/paper_b/adaptive/0000/worker.log", "boom\n");
+  const MergedBatch batch = loadBatch({dir});
+  const BatchReport report = aggregate(batch.lines, batch.scenarios, batch.strategies);
+  return htmlReport(batch, report, PaperTable2::loadShipped(), nullptr, report_dir, {});
+}
+
 TEST(ReportHtml, EscapesWhatHtmlWouldRead) {
   EXPECT_EQ(htmlEscape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
   EXPECT_EQ(htmlEscape("plain"), "plain");
@@ -17,13 +27,7 @@ TEST(ReportHtml, EscapesWhatHtmlWouldRead) {
 
 TEST(ReportHtml, LinksEpisodesRelativeToTheReportAndEscapesTheirReasons) {
   const fs::path root = testing::freshDir("report_html_unit");
-  const fs::path dir = root / "batch";
-  testing::writeFile(dir / "manifest.json", testing::manifestText(1, 0, 1, {"paper_b"}, {"adaptive"}));
-  testing::writeFile(dir / "results.jsonl", testing::failedLine("paper_b", "adaptive", 0, "boom <x>"));
-  testing::writeFile(dir / "episodes/paper_b/adaptive/0000/worker.log", "boom\n");
-  const MergedBatch batch = loadBatch({dir});
-  const BatchReport report = aggregate(batch.lines, batch.scenarios, batch.strategies);
-  const std::string html = htmlReport(batch, report, PaperTable2::loadShipped(), nullptr, root / "report", {});
+  const std::string html = pageOfOneFailedEpisode(root / "batch", "boom <x>", root / "report");
   EXPECT_NE(html.find("<td>boom &lt;x&gt;</td>"), std::string::npos) << html;
   EXPECT_NE(html.find("href=\"../batch/episodes/paper_b/adaptive/0000/worker.log\""), std::string::npos) << html;
   EXPECT_NE(html.find("No figures were drawn"), std::string::npos);
@@ -38,12 +42,7 @@ TEST(ReportHtml, LinksEpisodesRelativeToTheReportAndEscapesTheirReasons) {
 TEST(ReportHtml, LinksKeepHashesPercentsAndSpacesInFolderNames) {
   const fs::path root = testing::freshDir("report_html_url");
   const fs::path dir = root / "run#2 100%";
-  testing::writeFile(dir / "manifest.json", testing::manifestText(1, 0, 1, {"paper_b"}, {"adaptive"}));
-  testing::writeFile(dir / "results.jsonl", testing::failedLine("paper_b", "adaptive", 0, "boom"));
-  testing::writeFile(dir / "episodes/paper_b/adaptive/0000/worker.log", "boom\n");
-  const MergedBatch batch = loadBatch({dir});
-  const BatchReport report = aggregate(batch.lines, batch.scenarios, batch.strategies);
-  const std::string html = htmlReport(batch, report, PaperTable2::loadShipped(), nullptr, root / "report", {});
+  const std::string html = pageOfOneFailedEpisode(dir, "boom", root / "report");
   EXPECT_NE(html.find("href=\"../run%232%20100%25/episodes/paper_b/adaptive/0000/worker.log\""), std::string::npos)
       << html;
   fs::remove_all(root);

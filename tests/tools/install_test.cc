@@ -14,6 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using singulate::testing::runShell;
 
 std::string readAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -22,22 +23,11 @@ std::string readAll(const fs::path& p) {
   return s.str();
 }
 
-singulate::testing::CommandResult shell(const std::string& command) {
-  singulate::testing::CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  while (::fgets(buffer, sizeof(buffer), pipe)) r.output += buffer;
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 TEST(Install, TheInstalledBinaryRunsTheInstalledDefaultScenarioFromAnEmptyFolder) {
   const fs::path root = singulate::testing::freshDir("install");
   const fs::path prefix = root / "prefix";
   const auto install =
-      shell(std::string(CMAKE_COMMAND) + " --install " + SINGULATE_BUILD_DIR + " --prefix " + prefix.string());
+      runShell(std::string(CMAKE_COMMAND) + " --install " + SINGULATE_BUILD_DIR + " --prefix " + prefix.string());
   ASSERT_EQ(install.exit_code, 0) << install.output;
   const fs::path data = prefix / "share/singulate";
   for (const char* file :
@@ -49,7 +39,7 @@ TEST(Install, TheInstalledBinaryRunsTheInstalledDefaultScenarioFromAnEmptyFolder
   const fs::path empty = root / "empty";
   fs::create_directories(empty);
   const auto run =
-      shell("cd " + empty.string() + " && env -u SINGULATE_DATA_DIR " + (prefix / "bin/singulate").string() +
+      runShell("cd " + empty.string() + " && env -u SINGULATE_DATA_DIR " + (prefix / "bin/singulate").string() +
             " -v run --scenario " + (data / "scenarios/default.yaml").string() +
             " --strategy grasp-only --seed 3 --set max_actions=2 --quiet --out episode");
   ASSERT_EQ(run.exit_code, 0) << run.output;

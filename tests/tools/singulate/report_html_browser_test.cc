@@ -22,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using singulate::testing::doneLine;
 using singulate::testing::EpisodeCounts;
+using singulate::testing::runShell;
 using singulate::testing::runSingulate;
 
 std::string readAll(const fs::path& p) {
@@ -31,21 +32,10 @@ std::string readAll(const fs::path& p) {
   return s.str();
 }
 
-singulate::testing::CommandResult shell(const std::string& command) {
-  singulate::testing::CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  while (::fgets(buffer, sizeof(buffer), pipe)) r.output += buffer;
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 /// Debian's chromium, or "" when it is not installed.
 std::string chromium() {
   for (const char* c : {"chromium", "/usr/bin/chromium", "chromium-browser"})
-    if (shell(std::string("command -v ") + c + " >/dev/null").exit_code == 0) return c;
+    if (runShell(std::string("command -v ") + c + " >/dev/null").exit_code == 0) return c;
   return "";
 }
 
@@ -112,14 +102,14 @@ TEST(ReportHtml, LoadsInABrowserWithEveryImageAndLinkResolvedAndFailuresFirst) {
       "--headless --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars "
       "--virtual-time-budget=10000 --user-data-dir=" +
       (root / "profile").string();
-  const auto dom = shell(browser + " " + flags + " --dump-dom file://" + page.string());
+  const auto dom = runShell(browser + " " + flags + " --dump-dom file://" + page.string());
   ASSERT_EQ(dom.exit_code, 0) << dom.output;
   EXPECT_NE(dom.output.find("data-broken-images=\"0\""), std::string::npos)
       << "an image did not load, or the page's script did not run:\n"
       << dom.output.substr(0, 3000);
   EXPECT_NE(dom.output.find("Table II report"), std::string::npos);
   const fs::path shot = root / "screenshot.png";
-  const auto screenshot = shell(browser + " " + flags + " --window-size=1280,1600 --screenshot=" + shot.string() +
+  const auto screenshot = runShell(browser + " " + flags + " --window-size=1280,1600 --screenshot=" + shot.string() +
                                 " file://" + page.string());
   ASSERT_EQ(screenshot.exit_code, 0) << screenshot.output;
   const cv::Mat image = cv::imread(shot.string(), cv::IMREAD_GRAYSCALE);
