@@ -2,13 +2,14 @@
 // split into physics (push/grasp/place motions), observe (arm retract + Kinect
 // render), perception (segmentation, push evaluation), planning and the runner's
 // bookkeeping; and simulated robot time per counted item against wall time per
-// counted item. Plus one head-Kinect capture of the same pile, to tell the render
+// counted item; the same episode with its video. Plus one head-Kinect capture of the same pile, to tell the render
 // part of "observe" from the retract motion.
 //
 //   episode_bench [--benchmark_filter=...]   # env SINGULATE_EPISODE_MAX_ACTIONS caps the episode
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "common/paths.h"
@@ -46,6 +47,32 @@ void BM_AdaptiveEpisodePaperB(benchmark::State& state) {
                  (run.simulation_error.empty() ? "" : " (simulation error)"));
 }
 BENCHMARK(BM_AdaptiveEpisodePaperB)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The same episode written as a video and contact sheet: what a video costs per
+// observation (drawing, H.264 encoding, thumbnails), and its share of the episode's wall.
+void BM_AdaptiveEpisodePaperBWithVideo(benchmark::State& state) {
+  const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));
+  std::vector<std::string> overrides = {"strategy=adaptive"};
+  if (const char* cap = std::getenv("SINGULATE_EPISODE_MAX_ACTIONS"))
+    overrides.push_back(std::string("max_actions=") + cap);
+  const decision::InteractionConfig config = decision::loadInteractionConfig("", overrides);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "singulate_video_bench";
+  std::filesystem::create_directories(dir);
+  EpisodeOptions options;
+  options.progress = false;
+  options.arrangement_picture = false;
+  options.video.video = dir / "episode.mp4";
+  options.video.contact_sheet = dir / "episode_steps.png";
+  EpisodeRun run;
+  for (auto _ : state) run = runEpisode(spec, spec.seed, config, options);
+  const double observations = std::max(1, run.result.observations);
+  state.counters["observations"] = observations;
+  state.counters["video_ms_per_observation"] = 1000.0 * run.wall.video_s / observations;
+  state.counters["video_share_of_wall"] = run.wall.video_s / std::max(1e-9, run.wall.total());
+  state.counters["video_MB"] = static_cast<double>(std::filesystem::file_size(options.video.video)) / 1e6;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_AdaptiveEpisodePaperBWithVideo)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_HeadKinectCapturePaperB(benchmark::State& state) {
   const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));

@@ -7,8 +7,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 configure_file(scenario/default_scenario_text.h.in ${CMAKE_BINARY_DIR}/generated/sim/scenario/default_scenario_text.h @ONLY)
 
 add_library(singulate_sim
+  episode/arrangement_picture.cc
   episode/episode_runner.cc
+  episode/episode_video.cc
   episode/ground_truth_observer.cc
+  episode/step_picture.cc
   geometry/mesh.cc
   objects/item_type.cc
   robot/robot_model.cc
@@ -27,8 +30,12 @@ add_library(singulate_sim
   world/world.cc
 )
 target_include_directories(singulate_sim PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+# OpenCV's videoio (episode videos) is for the simulator's outputs only; the core does not link it.
+if(NOT TARGET opencv_videoio)
+  message(FATAL_ERROR "OpenCV's videoio module is missing (Debian: libopencv-dev brings libopencv-videoio-dev)")
+endif()
 target_link_libraries(singulate_sim PUBLIC singulate_core PkgConfig::BULLET PkgConfig::OSMESA PkgConfig::URDFDOM
-                                          assimp::assimp orocos-kdl)
+                                          assimp::assimp orocos-kdl opencv_videoio)
 target_compile_definitions(singulate_sim PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")
 set_property(SOURCE episode/episode_runner.cc APPEND PROPERTY COMPILE_DEFINITIONS SINGULATE_VERSION="${PROJECT_VERSION}")
 singulate_warnings(singulate_sim)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Figures of a batch report (issue 7), drawn from the CSV files `singulate report` writes.
 
-Usage: plot_report.py REPORT_DIR [--max-episodes N]
+Usage: plot_report.py REPORT_DIR [--arrangements N]
 
 Reads REPORT_DIR/table2.csv (one row per scenario x strategy, pooled figures with their
 95 % intervals and the paper's figures) and REPORT_DIR/arrangements.csv (scenario,
@@ -9,7 +9,7 @@ strategy, episode, path of each final-arrangement picture) and writes into REPOR
   singulation_rate.png    single grasps / attempts per strategy, Wilson 95 % error bars
   grasp_errors.png        grasp errors (multiple + empty) / attempts, Wilson 95 % error bars
   pushes_per_counted.png  pushes per counted item, ratio t 95 % error bars
-  arrangements.png        montage of final arrangements, one row per scenario/strategy
+  arrangements.png        a few final arrangements, large: one pile under each strategy
 The paper's single trial per cell is marked with a black cross where it exists.
 Exit codes: 0 done, 2 bad input, 3 matplotlib missing.
 """
@@ -97,23 +97,40 @@ def bar_chart(rows, column, ylabel, title, path, unit_interval):
     plt.close(fig)
 
 
-def montage(entries, order, max_episodes, path):
-    """Grid of final arrangements: a row per scenario/strategy (in the report's order), the first episodes as columns."""
+def chosen_arrangements(entries, order, count):
+    """A few episodes to show large: one pile under each strategy (the first scenario in the
+    report's order, the lowest episode index every strategy has), then further piles of
+    that scenario, up to `count` pictures."""
     present = ordered((e["scenario"], e["strategy"]) for e in entries)
     groups = [g for g in order if g in present] + [g for g in present if g not in order]
-    cols = min(max_episodes, max(sum(1 for e in entries if (e["scenario"], e["strategy"]) == g) for g in groups))
-    fig, axes = plt.subplots(len(groups), cols, figsize=(2.2 * cols, 2.3 * len(groups)), squeeze=False)
-    for r, group in enumerate(groups):
-        shown = sorted((e for e in entries if (e["scenario"], e["strategy"]) == group), key=lambda e: int(e["episode"]))
-        for c in range(cols):
-            ax = axes[r][c]
-            ax.axis("off")
-            if c >= len(shown):
-                continue
-            e = shown[c]
-            ax.imshow(mpimg.imread(e["path"]))
-            ax.set_title(f"{e['scenario']} / {e['strategy']} / {int(e['episode']):04d}", fontsize=7)
-    fig.suptitle("Final arrangements")
+    scenario = groups[0][0]
+    strategies = [g[1] for g in groups if g[0] == scenario]
+    by_key = {(e["scenario"], e["strategy"], int(e["episode"])): e for e in entries}
+    episodes = sorted({int(e["episode"]) for e in entries if e["scenario"] == scenario})
+    shared = [i for i in episodes if all((scenario, s, i) in by_key for s in strategies)] or episodes
+    chosen = []
+    for i in shared:
+        for s in strategies:
+            if (scenario, s, i) in by_key and len(chosen) < count:
+                chosen.append(by_key[(scenario, s, i)])
+    return chosen, len(strategies)
+
+
+def montage(entries, order, count, path):
+    """The paper's Fig. 8: a few final arrangements, large enough to tell every item (each
+    picture is the arrangement area at 2 px/mm with the items' ids), one pile per row."""
+    chosen, columns = chosen_arrangements(entries, order, count)
+    columns = max(1, min(columns, len(chosen)))
+    rows = (len(chosen) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 5.4 * rows), squeeze=False)
+    for k, ax in enumerate(axes.flat):
+        ax.axis("off")
+        if k >= len(chosen):
+            continue
+        e = chosen[k]
+        ax.imshow(mpimg.imread(e["path"]))
+        ax.set_title(f"{e['scenario']} / {e['strategy']} / episode {int(e['episode']):04d}", fontsize=10)
+    fig.suptitle("Final arrangements (every episode's picture is linked from report.html)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -122,7 +139,8 @@ def montage(entries, order, max_episodes, path):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("report_dir")
-    parser.add_argument("--max-episodes", type=int, default=6, help="montage columns per scenario/strategy")
+    parser.add_argument("--arrangements", type=int, default=6, choices=range(1, 13), metavar="N",
+                        help="final arrangements shown in arrangements.png, in [1, 12] (default 6)")
     args = parser.parse_args()
 
     rows = read_csv(os.path.join(args.report_dir, "table2.csv"))
@@ -142,7 +160,7 @@ def main():
     entries = read_csv(arrangements_csv) if os.path.exists(arrangements_csv) else []
     if entries:
         order = [(r["scenario"], r["strategy"]) for r in rows]
-        montage(entries, order, args.max_episodes, os.path.join(out, "arrangements.png"))
+        montage(entries, order, args.arrangements, os.path.join(out, "arrangements.png"))
         written.append("arrangements.png")
     else:
         print("plot_report.py: no arrangement pictures listed; arrangements.png not drawn", file=sys.stderr)

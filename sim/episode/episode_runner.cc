@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 
 #include "common/error.h"
@@ -17,8 +17,7 @@
 #include "decision/strategy.h"
 #include "frame/frame_io.h"
 #include "perception/likelihood_model.h"
-#include "sim/geometry/mesh.h"
-#include "sim/render/kinect_renderer.h"
+#include "sim/episode/arrangement_picture.h"
 #include "sim/robot/simulated_pr2.h"
 #include "sim/world/oracle.h"
 #include "sim/world/scene.h"
@@ -34,48 +33,6 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   if (!out) throw InputError(path.string(), "--out", "cannot write the file");
-}
-
-// Camera optical frame C straight above the table, looking down: z_C = -z_B, image
-// up = +x_B (away from the robot), image right = -y_B (the robot's right).
-Eigen::Isometry3d topDownCamera(const TableSpec& table, double height_above_table_m) {
-  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R_BC;
-  R_BC.col(0) = -Eigen::Vector3d::UnitY();
-  R_BC.col(1) = -Eigen::Vector3d::UnitX();
-  R_BC.col(2) = -Eigen::Vector3d::UnitZ();
-  X_BC.linear() = R_BC;
-  X_BC.translation() << table.centre, table.height + height_above_table_m;
-  return X_BC;
-}
-
-// The final arrangement from above (Fig. 8 analogue): table, floor and items, no
-// robot, ideal colour. A renderer of its own so the head camera stays untouched.
-void writeArrangementPicture(const Scene& scene, const std::filesystem::path& path) {
-  const ScenarioSpec& spec = scene.spec();
-  KinectRenderer renderer(spec.camera);
-  const TableSpec& t = spec.table;
-  TriMesh table = makeBoxMesh(Eigen::Vector3d(t.size.x(), t.size.y(), t.thickness));
-  table.colour = {0.72f, 0.6f, 0.45f};
-  table.uvs.clear();
-  Eigen::Isometry3d X_B_table = Eigen::Isometry3d::Identity();
-  X_B_table.translation() << t.centre, t.height - 0.5 * t.thickness;
-  renderer.setPose(renderer.addInstance(renderer.addMesh(table), 0), X_B_table);
-  TriMesh floor = makeBoxMesh(Eigen::Vector3d(8.0, 8.0, 0.01));
-  floor.colour = {0.45f, 0.45f, 0.47f};
-  floor.uvs.clear();
-  Eigen::Isometry3d X_B_floor = Eigen::Isometry3d::Identity();
-  X_B_floor.translation() << 0, 0, -0.005;
-  renderer.setPose(renderer.addInstance(renderer.addMesh(floor), 0), X_B_floor);
-  const World& world = scene.world();
-  for (int id = 1; id <= world.itemCount(); ++id) {
-    const Eigen::Isometry3d X_BM = world.item(id).X_BM;
-    for (const TriMesh& part : world.itemType(id).parts) {
-      renderer.setPose(renderer.addInstance(renderer.addMesh(part), static_cast<std::uint16_t>(id)), X_BM);
-    }
-  }
-  const KinectRenderer::Images images = renderer.render(topDownCamera(t, 1.6));
-  if (!cv::imwrite(path.string(), images.rgb)) throw InputError(path.string(), "--out", "cannot write the picture");
 }
 
 std::string fileHash(const std::filesystem::path& path) {
@@ -155,14 +112,26 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   WallTimer timer;
   GroundTruthRobot robot(pr2, scene->world(), timer);
   const std::filesystem::path& out = options.out_dir;
+  std::optional<EpisodeVideo> video;
+  if (!options.video.video.empty() || !options.video.contact_sheet.empty()) video.emplace(options.video, config);
   auto on_action = [&](const decision::ActionRecord& record, const ActionTruth& truth) {
     nlohmann::ordered_json line = decision::toJson(record);
     line["truth"] = toJson(truth);
     run.jsonl.push_back(line.dump());
     if (options.progress) spdlog::info("{}", progressLine(record, truth));
+    if (video) {
+      timer.mark(&EpisodeWallTimes::runner_s);
+      video->onAction(record, truth);
+      timer.mark(&EpisodeWallTimes::video_s);
+    }
   };
-  auto on_observation = [&](int index, const Frame& frame) {
+  auto on_observation = [&](int index, const Frame& frame, const perception::SceneState& scene) {
     if (options.save_frames && !out.empty()) writeFrame(frame, out / "frames" / fmt::format("{:04d}", index));
+    if (video) {
+      timer.mark(&EpisodeWallTimes::runner_s);
+      video->onObservation(index, frame, scene);
+      timer.mark(&EpisodeWallTimes::video_s);
+    }
   };
   GroundTruthObserver observer(scene->world(), robot, timer, config.perception.push_evaluation.matching, on_action,
                                on_observation);
@@ -180,6 +149,11 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     spdlog::warn("simulation error after {} actions: {}", run.result.actions.size(), run.simulation_error);
   }
   timer.mark(&EpisodeWallTimes::other_s);
+  if (video) {
+    video->finish(decision::toString(run.result.status) + ": " + run.result.reason);
+    run.video_frames = video->framesWritten();
+    timer.mark(&EpisodeWallTimes::video_s);
+  }
 
   // Lost items (vii): off the table or out of the workspace, and not delivered.
   const std::vector<int> placed = itemsInArea(scene->world(), pr2.arrangementSlots());
@@ -246,7 +220,10 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     for (const std::string& line : run.jsonl) jsonl += line + "\n";
     writeText(out / "episode.jsonl", jsonl);
     writeText(out / "summary.json", run.summary.dump(2) + "\n");
-    if (options.arrangement_picture) writeArrangementPicture(*scene, out / "arrangement.png");
+    if (options.arrangement_picture) {
+      writeArrangementPicture(*scene, pr2.arrangementSlots(), spec.manipulation.arrangement_spacing_m, placed,
+                              out / "arrangement.png");
+    }
     timer.mark(&EpisodeWallTimes::runner_s);
     nlohmann::ordered_json timing = toJson(timer.times());
     timing["build_s"] = run.build_wall_s;

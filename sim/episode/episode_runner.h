@@ -13,19 +13,21 @@
 //   arrangement.png   the final arrangement seen from straight above (Fig. 8 analogue)
 //   frames/NNNN/      every observation as a frame folder (save_frames only)
 //
+// The video and contact sheet (EpisodeOptions::video) go where their paths say.
+//
 // Seeds: pile from `seed`; Kinect noise deriveSeed(seed, 1000); the core's
 // decision generator deriveSeed(seed, 2000).
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "decision/episode_config.h"
 #include "decision/pile_interaction.h"
 #include "metrics/table2.h"
+#include "sim/episode/episode_video.h"
 #include "sim/episode/ground_truth_observer.h"
 #include "sim/robot/manipulation_config.h"
 #include "sim/scenario/scenario.h"
@@ -41,6 +43,9 @@ struct EpisodeOptions {
   bool save_frames = false;       ///< write every observation under out_dir/frames/
   bool arrangement_picture = true;  ///< write out_dir/arrangement.png
   bool progress = true;           ///< one spdlog info line per action
+  /// The episode's video and contact sheet (episode_video.h); nothing when both paths are
+  /// empty. Neither changes the episode: they only read what the loop reports.
+  EpisodeVideoConfig video;
 };
 
 /// Everything an episode produced.
@@ -60,6 +65,7 @@ struct EpisodeRun {
   /// result is rebuilt from the actions completed so far with status kFailed, and the
   /// summary and files are still written.
   std::string simulation_error;
+  int video_frames = 0;  ///< pictures written into the video (0 without one)
 };
 
 /// Runs one episode. `seed` overrides spec.seed for the pile. Throws InputError for a

@@ -12,6 +12,7 @@ nlohmann::ordered_json toJson(const EpisodeWallTimes& t) {
   j["perception_s"] = t.perception_s;
   j["planning_s"] = t.planning_s;
   j["runner_s"] = t.runner_s;
+  j["video_s"] = t.video_s;
   j["other_s"] = t.other_s;
   j["total_s"] = t.total();
   return j;
@@ -70,7 +71,7 @@ void GroundTruthObserver::onObservation(int index, const Frame& frame,
   previous_scene_ = std::move(scene_);
   frame_ = frame;  // cv::Mat shares the pixels; the loop never writes into a frame
   scene_ = segmentation.scene;
-  if (on_observation_) on_observation_(index, frame);
+  if (on_observation_) on_observation_(index, frame, scene_);
   timer_.mark(&EpisodeWallTimes::runner_s);
 }
 

@@ -33,15 +33,17 @@ namespace singulate::sim {
 /// push, grasp and place motions; "observe" is the arm retract before each frame
 /// plus the Kinect render; "perception" is segmentation and push evaluation;
 /// "planning" is target selection and push/grasp planning; "runner" is this
-/// module's own bookkeeping (ground truth, logs, frames on disk).
+/// module's own bookkeeping (ground truth, logs, frames on disk); "video" is drawing
+/// and encoding the episode's video and contact sheet.
 struct EpisodeWallTimes {
   double physics_s = 0.0;
   double observe_s = 0.0;
   double perception_s = 0.0;
   double planning_s = 0.0;
   double runner_s = 0.0;
+  double video_s = 0.0;
   double other_s = 0.0;  ///< between the phases above (tiny)
-  double total() const { return physics_s + observe_s + perception_s + planning_s + runner_s + other_s; }
+  double total() const { return physics_s + observe_s + perception_s + planning_s + runner_s + video_s + other_s; }
 };
 nlohmann::ordered_json toJson(const EpisodeWallTimes& times);
 
@@ -115,7 +117,7 @@ class GroundTruthObserver final : public decision::EpisodeObserver {
   /// Called after each action with its record and truth (the episode log, progress).
   using ActionSink = std::function<void(const decision::ActionRecord&, const ActionTruth&)>;
   /// Called after each observation (saving frames).
-  using ObservationSink = std::function<void(int index, const Frame&)>;
+  using ObservationSink = std::function<void(int index, const Frame&, const perception::SceneState&)>;
 
   /// `matching` is the loop's unit matching config, for the stationary-test diagnostics.
   GroundTruthObserver(const World& world, GroundTruthRobot& robot, WallTimer& timer,

@@ -34,24 +34,26 @@ TriMesh visualMesh(const Geometry& g, const Eigen::Vector4d& rgba) {
 
 }  // namespace
 
-SceneCamera::SceneCamera(Scene& scene, std::uint16_t robot_label) : scene_(scene) {
-  const ScenarioSpec& spec = scene.spec();
-  renderer_ = std::make_unique<KinectRenderer>(spec.camera);
-
-  // Table slab and floor: background (label 0).
-  const TableSpec& t = spec.table;
+void addTableAndFloor(KinectRenderer* renderer, const TableSpec& t) {
   TriMesh table = makeBoxMesh(Eigen::Vector3d(t.size.x(), t.size.y(), t.thickness));
   table.colour = {0.72f, 0.6f, 0.45f};
   table.uvs.clear();
   Eigen::Isometry3d X_B_table = Eigen::Isometry3d::Identity();
   X_B_table.translation() << t.centre, t.height - 0.5 * t.thickness;
-  renderer_->setPose(renderer_->addInstance(renderer_->addMesh(table), 0), X_B_table);
+  renderer->setPose(renderer->addInstance(renderer->addMesh(table), 0), X_B_table);
   TriMesh floor = makeBoxMesh(Eigen::Vector3d(8.0, 8.0, 0.01));
   floor.colour = {0.45f, 0.45f, 0.47f};
   floor.uvs.clear();
   Eigen::Isometry3d X_B_floor = Eigen::Isometry3d::Identity();
   X_B_floor.translation() << 0, 0, -0.005;
-  renderer_->setPose(renderer_->addInstance(renderer_->addMesh(floor), 0), X_B_floor);
+  renderer->setPose(renderer->addInstance(renderer->addMesh(floor), 0), X_B_floor);
+}
+
+SceneCamera::SceneCamera(Scene& scene, std::uint16_t robot_label) : scene_(scene) {
+  const ScenarioSpec& spec = scene.spec();
+  renderer_ = std::make_unique<KinectRenderer>(spec.camera);
+
+  addTableAndFloor(renderer_.get(), spec.table);
 
   // Robot links (label 0: the robot is never an item).
   const RobotModel& model = scene.robotModel();

@@ -15,6 +15,10 @@
 
 namespace singulate::sim {
 
+/// Adds the table slab and the floor to `renderer` as background (label 0), in their
+/// colours and poses of `table`.
+void addTableAndFloor(KinectRenderer* renderer, const TableSpec& table);
+
 class SceneCamera {
  public:
   /// The optical frame the Kinect renders from.

@@ -40,4 +40,10 @@ std::string readInputFile(const std::filesystem::path& path, const std::string& 
   return text;
 }
 
+void writeOutputFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out.flush()) throw InputError(path.string(), "", "cannot write the file");
+}
+
 }  // namespace singulate

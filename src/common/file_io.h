@@ -23,4 +23,8 @@ void requireInputFile(const std::filesystem::path& path, const std::string& what
 std::string readInputFile(const std::filesystem::path& path, const std::string& what,
                           std::uintmax_t max_bytes = kMaxInputFileBytes);
 
+/// Writes `text` to `path` (created or truncated). Throws InputError(path, "", ...) when
+/// it cannot.
+void writeOutputFile(const std::filesystem::path& path, const std::string& text);
+
 }  // namespace singulate

@@ -118,7 +118,14 @@ std::string episodesSection(const MergedBatch& batch, const fs::path& report_dir
                                line.key.episode)
                          : "<td>—</td>";
     const fs::path video = dir / "episode.mp4";
-    h += fs::exists(video) ? fmt::format("<td><a href=\"{}\">video</a></td>", link(report_dir, video)) : "<td>—</td>";
+    const fs::path steps = dir / "episode_steps.png";
+    if (fs::exists(video)) {
+      h += fmt::format("<td><a href=\"{}\">video</a>", link(report_dir, video));
+      if (fs::exists(steps)) h += fmt::format(" · <a href=\"{}\">steps</a>", link(report_dir, steps));
+      h += "</td>";
+    } else {
+      h += "<td title=\"singulate replay EPISODE_FOLDER writes its video here\">—</td>";
+    }
     const fs::path main_file = fs::exists(dir / "summary.json") ? dir / "summary.json" : dir / "worker.log";
     h += fs::exists(main_file)
              ? fmt::format("<td><a href=\"{}\">{}</a></td>", link(report_dir, main_file), main_file.filename().string())

@@ -15,16 +15,11 @@ cv::Vec3b unitColor(int id) {
 }
 
 void tintUnit(cv::Mat* image, const SpatialUnit& unit, int width, const cv::Vec3b& color) {
-  cv::Mat mask = cv::Mat::zeros(image->rows, image->cols, CV_8UC1);
   for (int p : unit.pixel_indices) {
-    const int u = p % width, v = p / width;
-    cv::Vec3b& px = image->at<cv::Vec3b>(v, u);
+    cv::Vec3b& px = image->at<cv::Vec3b>(p / width, p % width);
     for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>((px[c] + color[c]) / 2);
-    mask.at<std::uint8_t>(v, u) = 255;
   }
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(*image, contours, -1, cv::Scalar(color[0], color[1], color[2]), 1);
+  outlineUnit(image, unit, width, cv::Scalar(color[0], color[1], color[2]), 1);
 }
 
 void label(cv::Mat* image, const SpatialUnit& unit, int width, const std::string& text) {
@@ -40,6 +35,14 @@ void label(cv::Mat* image, const SpatialUnit& unit, int width, const std::string
 }
 
 }  // namespace
+
+void outlineUnit(cv::Mat* image, const SpatialUnit& unit, int width, const cv::Scalar& color, int thickness) {
+  cv::Mat mask = cv::Mat::zeros(image->rows, image->cols, CV_8UC1);
+  for (int p : unit.pixel_indices) mask.at<std::uint8_t>(p / width, p % width) = 255;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(*image, contours, -1, color, thickness);
+}
 
 cv::Mat drawUnits(const Frame& frame, const SceneState& scene) {
   cv::Mat out = frame.rgb.clone();

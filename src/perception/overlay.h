@@ -9,6 +9,9 @@
 
 namespace singulate::perception {
 
+/// Draws the outer contour of a unit's pixels (`width`: the scene's image width) in `color` (BGR).
+void outlineUnit(cv::Mat* image, const SpatialUnit& unit, int width, const cv::Scalar& color, int thickness);
+
 /// The RGB image with every unit's pixels tinted in its own colour, its outline and id.
 cv::Mat drawUnits(const Frame& frame, const SceneState& scene);
 

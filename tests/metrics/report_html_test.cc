@@ -39,6 +39,19 @@ TEST(ReportHtml, LinksEpisodesRelativeToTheReportAndEscapesTheirReasons) {
   fs::remove_all(root);
 }
 
+TEST(ReportHtml, LinksAnEpisodesVideoAndContactSheetWhenReplayWroteThem) {
+  const fs::path root = testing::freshDir("report_html_video");
+  const std::string without = pageOfOneFailedEpisode(root / "batch", "boom", root / "report");
+  EXPECT_EQ(without.find("episode.mp4"), std::string::npos);
+  EXPECT_NE(without.find("singulate replay"), std::string::npos) << "says how to get a video";
+  testing::writeFile(root / "batch/episodes/paper_b/adaptive/0000/episode.mp4", "not really a video");
+  testing::writeFile(root / "batch/episodes/paper_b/adaptive/0000/episode_steps.png", "not really a picture");
+  const std::string with = pageOfOneFailedEpisode(root / "batch", "boom", root / "report");
+  EXPECT_NE(with.find("href=\"../batch/episodes/paper_b/adaptive/0000/episode.mp4\""), std::string::npos) << with;
+  EXPECT_NE(with.find("href=\"../batch/episodes/paper_b/adaptive/0000/episode_steps.png\""), std::string::npos) << with;
+  fs::remove_all(root);
+}
+
 TEST(ReportHtml, LinksKeepHashesPercentsAndSpacesInFolderNames) {
   const fs::path root = testing::freshDir("report_html_url");
   const fs::path dir = root / "run#2 100%";

@@ -8,6 +8,9 @@ add_dependencies(test_batch singulate)
 # `singulate report` end to end and tools/plot_report.py (issue 7).
 singulate_test(test_report_cli ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_report_test.cc ${CMAKE_CURRENT_LIST_DIR}/plot_report_test.cc LIBS singulate_core)
 add_dependencies(test_report_cli singulate)
+# `singulate run --video` and `singulate replay` end to end.
+singulate_test(test_replay ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_replay_test.cc LIBS singulate_core opencv_videoio)
+add_dependencies(test_replay singulate)
 # `singulate train-sequences`, `fit-likelihood` and `roc` (issue 7).
 singulate_test(test_cli_training ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_training_test.cc LIBS singulate_core)
 add_dependencies(test_cli_training singulate)

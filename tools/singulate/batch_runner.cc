@@ -32,6 +32,7 @@
 #include "metrics/batch_results.h"
 #include "sim/episode/episode_runner.h"
 #include "sim/scenario/scenario.h"
+#include "tools/singulate/run_provenance.h"
 
 namespace singulate::cli {
 namespace {
@@ -48,16 +49,6 @@ std::string readText(const fs::path& path) {
 }
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
-
-/// Identity of this executable: its bytes' hash. Any rebuild that changes the
-/// code changes it, so --resume refuses to mix builds.
-std::string executableHash() {
-  static const std::string hash = [] {
-    const std::string bytes = readText("/proc/self/exe");
-    return bytes.empty() ? std::string() : hex64(decision::fnv1a64(bytes));
-  }();
-  return hash;
-}
 
 /// Versions of the libraries this binary was compiled against (from their headers).
 ordered_json dependencyVersions() {
@@ -421,7 +412,7 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
   m["build"] = {{"software_version", sim::softwareVersion()},
                 {"git_commit", ""},
-                {"executable_hash", executableHash()},
+                {"executable_hash", executableHash()},  // --resume refuses to mix builds
                 {"dependencies", dependencyVersions()}};
   return m;
 }

@@ -7,12 +7,15 @@
 #include <filesystem>
 #include <optional>
 
+#include "common/file_io.h"
 #include "decision/episode_config.h"
 #include "frame/frame_io.h"
 #include "metrics/table2.h"
 #include "sim/episode/episode_runner.h"
 #include "tools/singulate/commands.h"
+#include "tools/singulate/run_provenance.h"
 #include "tools/singulate/scenario_loading.h"
+#include "tools/singulate/video_options.h"
 
 namespace singulate::cli {
 namespace {
@@ -29,6 +32,7 @@ struct RunOptions {
   bool force = false;
   bool save_frames = false;
   bool quiet = false;
+  VideoFlags video;
 };
 
 int runEpisodeCommand(const RunOptions& o) {
@@ -41,6 +45,8 @@ int runEpisodeCommand(const RunOptions& o) {
   overrides.insert(overrides.end(), o.overrides.begin(), o.overrides.end());
   const decision::InteractionConfig config = decision::loadInteractionConfig(o.config, overrides);
   if (o.save_frames && o.out.empty()) throw InputError("<cli>", "--save-frames", "needs --out");
+  const sim::EpisodeVideoConfig video = videoConfig(o.video, "--video", o.force);
+  const std::uint64_t seed = o.seed.value_or(spec.seed);
   if (!o.out.empty()) {
     prepareOutputDir(o.out, o.force);
     // --force replaces an earlier run's output: its frames/ (written only with --save-frames)
@@ -52,13 +58,24 @@ int runEpisodeCommand(const RunOptions& o) {
       std::filesystem::remove_all(frames, ec);
       if (ec) throw InputError(frames.string(), "--force", "cannot remove the earlier run's frames: " + ec.message());
     }
+    // Everything `singulate replay` needs to run this episode again, checked against the build.
+    RunProvenance provenance;
+    provenance.scenario_file = o.scenario.empty() ? "" : std::filesystem::absolute(o.scenario).string();
+    provenance.scenario_as_given = o.scenario;
+    provenance.scenario_hash = scenarioHash(provenance.scenario_file);
+    provenance.seed = seed;
+    provenance.config_file = o.config.empty() ? "" : std::filesystem::absolute(o.config).string();
+    provenance.overrides = overrides;
+    provenance.executable_hash = executableHash();
+    provenance.software_version = sim::softwareVersion();
+    writeOutputFile(std::filesystem::path(o.out) / "run.json", toJson(provenance).dump(2) + "\n");
   }
 
   sim::EpisodeOptions options;
   options.out_dir = o.out;
   options.save_frames = o.save_frames;
   options.progress = !o.quiet;
-  const std::uint64_t seed = o.seed.value_or(spec.seed);
+  options.video = video;
   const sim::EpisodeRun run = sim::runEpisode(spec, seed, config, options);
 
   // The Table II row, as in shared/reference/paper-table2.csv.
@@ -67,6 +84,8 @@ int runEpisodeCommand(const RunOptions& o) {
   fmt::print("strategy,pile,{}\n", metrics::table2CsvHeader());
   fmt::print("{},{},{}\n", config.strategy, spec.name, metrics::toCsvLine(run.row));
   if (!o.out.empty()) fmt::print("-> {}\n", o.out);
+  if (!video.video.empty())
+    fmt::print("-> {} ({} frames), {}\n", video.video.string(), run.video_frames, video.contact_sheet.string());
   if (!run.simulation_error.empty()) {
     // Same exit code as an uncaught blow-up; the partial episode is written all the same.
     std::fprintf(stderr, "simulation error: %s\n", run.simulation_error.c_str());
@@ -88,11 +107,15 @@ void addRunCommand(CLI::App& app, Run* run) {
   cmd->add_option("--threshold", o->threshold, "adaptive strategy: likelihood ratio threshold (r)");
   cmd->add_option("--set", o->overrides, "config override dotted.key=value (repeatable), e.g. max_actions=30");
   cmd->add_option("--seed", o->seed, "pile seed (default: the scenario's seed)")->check(seedCheck());
-  cmd->add_option("--out", o->out, "output folder: episode.jsonl, summary.json, timing.json, arrangement.png")
+  cmd->add_option("--out", o->out, "output folder: episode.jsonl, summary.json, timing.json, run.json, arrangement.png")
       ->check(nonEmptyPath());
   cmd->add_flag("--force", o->force, "write into an existing non-empty folder");
   cmd->add_flag("--save-frames", o->save_frames, "also write every observation under OUT/frames/");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress line per action");
+  cmd->add_option("--video", o->video.video,
+                  "also write the episode as an MP4 video, one frame per observation (and a contact sheet)")
+      ->check(nonEmptyPath());
+  addVideoFlags(cmd, &o->video);
   cmd->callback([run, o] { *run = [o] { return runEpisodeCommand(*o); }; });
 }
 

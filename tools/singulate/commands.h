@@ -38,6 +38,7 @@ void addRenderCommand(CLI::App& app, Run* run);      // render                  
 void addPrimitiveCommands(CLI::App& app, Run* run);  // push, grasp             (cmd_primitives.cc)
 void addPerceptionCommands(CLI::App& app, Run* run); // segment, evaluate-push   (cmd_perception.cc)
 void addRunCommand(CLI::App& app, Run* run);         // run                     (cmd_run.cc)
+void addReplayCommand(CLI::App& app, Run* run);      // replay                  (cmd_replay.cc)
 void addBatchCommand(CLI::App& app, Run* run);       // batch                   (cmd_batch.cc)
 void addSweepCommand(CLI::App& app, Run* run);       // sweep                   (cmd_sweep.cc)
 void addTrainingCommands(CLI::App& app, Run* run);   // train-sequences, fit-likelihood, roc (cmd_training.cc)

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   singulate::cli::addPrimitiveCommands(app, &run);
   singulate::cli::addPerceptionCommands(app, &run);
   singulate::cli::addRunCommand(app, &run);
+  singulate::cli::addReplayCommand(app, &run);
   singulate::cli::addBatchCommand(app, &run);
   singulate::cli::addSweepCommand(app, &run);
   singulate::cli::addTrainingCommands(app, &run);
