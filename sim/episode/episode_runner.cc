@@ -149,11 +149,6 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
     spdlog::warn("simulation error after {} actions: {}", run.result.actions.size(), run.simulation_error);
   }
   timer.mark(&EpisodeWallTimes::other_s);
-  if (video) {
-    video->finish(decision::toString(run.result.status) + ": " + run.result.reason);
-    run.video_frames = video->framesWritten();
-    timer.mark(&EpisodeWallTimes::video_s);
-  }
 
   // Lost items (vii): off the table or out of the workspace, and not delivered.
   const std::vector<int> placed = itemsInArea(scene->world(), pr2.arrangementSlots());
@@ -225,6 +220,14 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
                               out / "arrangement.png");
     }
     timer.mark(&EpisodeWallTimes::runner_s);
+  }
+  // The video's end after the episode's own files: a sheet that cannot be written loses nothing else.
+  if (video) {
+    video->finish(decision::toString(run.result.status) + ": " + run.result.reason);
+    run.video_frames = video->framesWritten();
+    timer.mark(&EpisodeWallTimes::video_s);
+  }
+  if (!out.empty()) {
     nlohmann::ordered_json timing = toJson(timer.times());
     timing["build_s"] = run.build_wall_s;
     // Robot-time steps the arm spent simulated and kinematic (ManipulationConfig::kinematic_free_moves).

@@ -13,9 +13,9 @@ namespace singulate::sim {
 void EpisodeVideoConfig::validate() const {
   Problems problems;
   problems.checkRange(frames_per_second, 0.2, 30.0, "<cli>", "--video-fps");
-  problems.checkRange(sheet_columns, 1, 20, "<cli>", "--sheet-columns");
-  problems.checkRange(sheet_scale, 0.1, 1.0, "<cli>", "--sheet-scale");
-  problems.checkRange(sheet_max_steps, 4, 1000, "<cli>", "--sheet-max-steps");
+  problems.checkRange(sheet_columns, 1, 20, "<video>", "sheet_columns");
+  problems.checkRange(sheet_scale, 0.1, 1.0, "<video>", "sheet_scale");
+  problems.checkRange(sheet_max_steps, 4, 1000, "<video>", "sheet_max_steps");
   problems.throwIfAny();
 }
 
@@ -26,8 +26,20 @@ std::filesystem::path contactSheetBeside(const std::filesystem::path& video) {
 }
 
 EpisodeVideo::EpisodeVideo(const EpisodeVideoConfig& video, const decision::InteractionConfig& config)
-    : video_(video), config_(config) {
+    : video_(video), config_(config), size_(kStepImageWidthPx, kStepImageHeightPx + kStepCaptionHeightPx) {
   video_.validate();
+  if (video_.video.empty()) return;
+  // Opened now, so that a video that cannot be written stops the episode before it starts.
+  // H.264 plays in browsers; MPEG-4 part 2 is the fallback every FFmpeg build has.
+  for (const char* codec : {"avc1", "mp4v"}) {
+    const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
+    if (writer_.open(video_.video.string(), cv::CAP_FFMPEG, fourcc, video_.frames_per_second, size_, true)) break;
+  }
+  if (!writer_.isOpened()) {
+    throw InputError(video_.video.string(), "video",
+                     "OpenCV cannot write an MP4 video here (its FFmpeg backend is missing, or the folder is "
+                     "not writable)");
+  }
 }
 
 void EpisodeVideo::onObservation(int index, const Frame& frame, const perception::SceneState& scene) {
@@ -75,21 +87,8 @@ void EpisodeVideo::finish(const std::string& ending) {
 void EpisodeVideo::writeStep(const StepView& view) {
   if (!video_.video.empty()) {
     const cv::Mat picture = drawStep(view, config_);
-    if (!writer_.isOpened()) {
-      size_ = picture.size();
-      // H.264 plays in browsers; MPEG-4 part 2 is the fallback every FFmpeg build has.
-      for (const char* codec : {"avc1", "mp4v"}) {
-        const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
-        if (writer_.open(video_.video.string(), cv::CAP_FFMPEG, fourcc, video_.frames_per_second, size_, true)) break;
-      }
-      if (!writer_.isOpened()) {
-        throw InputError(video_.video.string(), "--video",
-                         "OpenCV cannot write an MP4 video here (its FFmpeg backend is missing, or the folder is "
-                         "not writable)");
-      }
-    }
     if (picture.size() != size_) {
-      throw InputError(video_.video.string(), "--video",
+      throw InputError(video_.video.string(), "video",
                        fmt::format("observation {} is {}x{} px, the video is {}x{}", view.observation, picture.cols,
                                    picture.rows, size_.width, size_.height));
     }
@@ -108,6 +107,13 @@ void EpisodeVideo::writeStep(const StepView& view) {
   }
 }
 
+std::vector<int> EpisodeVideo::sheetObservations() const {
+  std::vector<int> shown;
+  for (const Thumbnail& t : thumbnails_) shown.push_back(t.observation);
+  if (final_thumbnail_) shown.push_back(final_thumbnail_->observation);
+  return shown;
+}
+
 void EpisodeVideo::writeSheet() const {
   std::vector<const Thumbnail*> tiles;
   for (const Thumbnail& t : thumbnails_) tiles.push_back(&t);
@@ -121,7 +127,7 @@ void EpisodeVideo::writeSheet() const {
                 cv::Scalar(16, 16, 16));
   const std::string header = thumbnail_stride_ == 1
                                  ? fmt::format("{} episode, {} observations", config_.strategy, tiles.size())
-                                 : fmt::format("{} episode: every {}th of its observations and the last ({} shown)",
+                                 : fmt::format("{} episode: one observation in {} and the last ({} shown)",
                                                config_.strategy, thumbnail_stride_, tiles.size());
   cv::putText(sheet, header, {6, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
   for (std::size_t i = 0; i < tiles.size(); ++i) {
@@ -130,7 +136,7 @@ void EpisodeVideo::writeSheet() const {
     if (tiles[i]->image.size() == tile) tiles[i]->image.copyTo(sheet(at));
   }
   if (!cv::imwrite(video_.contact_sheet.string(), sheet)) {
-    throw InputError(video_.contact_sheet.string(), "--video", "cannot write the contact sheet");
+    throw InputError(video_.contact_sheet.string(), "contact sheet", "cannot write the contact sheet");
   }
 }
 

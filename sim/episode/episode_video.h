@@ -5,8 +5,9 @@
 // a PNG grid of the same steps, small.
 //
 // Observation i's picture shows the action planned on it, so it is written when that
-// action's record arrives (or at the end, for the last observation): the episode's
-// callbacks come as observation 0, action 0, observation 1, action 1, ...
+// action's record arrives (or at the end, for the last observation). The episode's
+// callbacks come as observation 0, observation 1, action 0, observation 2, action 1, ...:
+// an action's record is final only after the observation that followed it.
 
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -38,8 +39,8 @@ std::filesystem::path contactSheetBeside(const std::filesystem::path& video);
 
 class EpisodeVideo {
  public:
-  /// `config` (the episode's interaction config) says the strategy and threshold; both
-  /// must outlive the object. Nothing is opened until the first picture.
+  /// `config` (the episode's interaction config) says the strategy and threshold; it
+  /// must outlive the object. Opens the video file; throws InputError when it cannot.
   EpisodeVideo(const EpisodeVideoConfig& video, const decision::InteractionConfig& config);
 
   void onObservation(int index, const Frame& frame, const perception::SceneState& scene);
@@ -49,6 +50,8 @@ class EpisodeVideo {
   void finish(const std::string& ending);
 
   int framesWritten() const { return frames_written_; }
+  /// The observations the contact sheet shows, in order (after finish()).
+  std::vector<int> sheetObservations() const;
 
  private:
   struct Observation {

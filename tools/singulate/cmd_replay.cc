@@ -66,6 +66,16 @@ nlohmann::json readSummary(const fs::path& dir) {
   }
 }
 
+// Moves a file, across file systems too (the scratch folder may be on another).
+void moveFile(const fs::path& from, const fs::path& to, const std::string& flag) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (!ec) return;
+  ec.clear();
+  fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw InputError(to.string(), flag, "cannot write: " + ec.message());
+}
+
 // The first line where two texts differ (1-based), 0 when they are equal.
 int firstDifferentLine(const std::string& a, const std::string& b) {
   if (a == b) return 0;
@@ -86,6 +96,17 @@ int replayCommand(const ReplayOptions& o) {
                      fmt::format("the episode was run by another build ({}; this binary is {}): replay it with the "
                                  "binary that ran it",
                                  recorded.executable_hash, executableHash()));
+  }
+  if (recorded.data_dir != canonicalDataDir()) {
+    throw InputError(run_json.string(), "data_dir",
+                     fmt::format("the episode read its robot, items and models from {}; this binary reads {} "
+                                 "(set SINGULATE_DATA_DIR={} to replay it)",
+                                 recorded.data_dir, canonicalDataDir(), recorded.data_dir));
+  }
+  if (!summary.contains("seed") || summary["seed"] != recorded.seed) {
+    throw InputError(run_json.string(), "seed",
+                     fmt::format("{} does not match summary.json's seed {}", recorded.seed,
+                                 summary.contains("seed") ? summary["seed"].dump() : "(missing)"));
   }
   if (!recorded.scenario_file.empty() && !fs::exists(recorded.scenario_file)) {
     throw InputError(run_json.string(), "scenario_file", "'" + recorded.scenario_file + "' no longer exists");
@@ -126,33 +147,37 @@ int replayCommand(const ReplayOptions& o) {
 
   sim::ScenarioSpec spec = loadScenarioOrDefault(recorded.scenario_file);
   if (!recorded.scenario_file.empty()) spec.file = recorded.scenario_as_given;  // as summary.json names it
+  // Everything is written in a scratch folder first and moved into place once the replay
+  // is known to be the episode.
   TemporaryFolder scratch;
   sim::EpisodeOptions options;
-  options.out_dir = scratch.path();
+  options.out_dir = scratch.path() / "episode";
+  fs::create_directories(options.out_dir);
   options.save_frames = !o.frames_out.empty();
   options.progress = !o.quiet;
   options.video = video;
+  options.video.video = scratch.path() / "episode.mp4";
+  options.video.contact_sheet = scratch.path() / "episode_steps.png";
   const sim::EpisodeRun run = sim::runEpisode(spec, recorded.seed, config, options);
-
-  if (!o.frames_out.empty()) {
-    fs::create_directories(o.frames_out, ec);
-    fs::copy(scratch.path() / "frames", o.frames_out, fs::copy_options::recursive, ec);
-    if (ec) throw InputError(o.frames_out, "--save-frames", "cannot write the frames: " + ec.message());
-  }
-  fmt::print("-> {} ({} frames), {}\n", video.video.string(), run.video_frames, video.contact_sheet.string());
 
   // The replay must be the episode: the same log and summary, byte for byte.
   for (const char* name : {"episode.jsonl", "summary.json"}) {
     const std::string original = readInputFile(dir / name, "episode output");
-    const std::string again = readInputFile(scratch.path() / name, "replayed output");
+    const std::string again = readInputFile(options.out_dir / name, "replayed output");
     if (const int line = firstDifferentLine(original, again)) {
-      std::fprintf(stderr,
-                   "replay diverged from the recorded episode: %s differs from line %d on; the video shows the "
-                   "replay, not the recorded episode\n",
+      std::fprintf(stderr, "replay diverged from the recorded episode: %s differs from line %d on; no video written\n",
                    (dir / name).c_str(), line);
       return 1;
     }
   }
+  moveFile(options.video.video, video.video, "--out");
+  moveFile(options.video.contact_sheet, video.contact_sheet, "--contact-sheet");
+  if (!o.frames_out.empty()) {
+    fs::create_directories(o.frames_out, ec);
+    fs::copy(options.out_dir / "frames", o.frames_out, fs::copy_options::recursive, ec);
+    if (ec) throw InputError(o.frames_out, "--save-frames", "cannot write the frames: " + ec.message());
+  }
+  fmt::print("-> {} ({} frames), {}\n", video.video.string(), run.video_frames, video.contact_sheet.string());
   return 0;
 }
 

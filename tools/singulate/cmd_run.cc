@@ -50,13 +50,20 @@ int runEpisodeCommand(const RunOptions& o) {
   if (!o.out.empty()) {
     prepareOutputDir(o.out, o.force);
     // --force replaces an earlier run's output: its frames/ (written only with --save-frames)
-    // would otherwise stay beside the new episode, mixed with its frames or unexplained.
-    // Other files in the folder are not this command's and stay.
+    // and the video `singulate replay` wrote beside it would otherwise stay beside the new
+    // episode, mixed with its frames or showing another episode. Other files in the folder
+    // are not this command's and stay.
     std::error_code ec;
     const std::filesystem::path frames = std::filesystem::path(o.out) / "frames";
     if (std::filesystem::is_directory(frames, ec)) {
       std::filesystem::remove_all(frames, ec);
       if (ec) throw InputError(frames.string(), "--force", "cannot remove the earlier run's frames: " + ec.message());
+    }
+    for (const char* replayed : {"episode.mp4", "episode_steps.png"}) {
+      const std::filesystem::path file = std::filesystem::path(o.out) / replayed;
+      if (std::filesystem::exists(file, ec) && !std::filesystem::remove(file, ec)) {
+        throw InputError(file.string(), "--force", "cannot remove the earlier run's video: " + ec.message());
+      }
     }
     // Everything `singulate replay` needs to run this episode again, checked against the build.
     RunProvenance provenance;
@@ -67,6 +74,7 @@ int runEpisodeCommand(const RunOptions& o) {
     provenance.config_file = o.config.empty() ? "" : std::filesystem::absolute(o.config).string();
     provenance.overrides = overrides;
     provenance.executable_hash = executableHash();
+    provenance.data_dir = canonicalDataDir();
     provenance.software_version = sim::softwareVersion();
     writeOutputFile(std::filesystem::path(o.out) / "run.json", toJson(provenance).dump(2) + "\n");
   }

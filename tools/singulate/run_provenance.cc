@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "common/file_io.h"
+#include "common/paths.h"
 #include "decision/episode_config.h"
 #include "sim/scenario/scenario.h"
 
@@ -24,6 +25,12 @@ std::string executableHash() {
   return hash;
 }
 
+std::string canonicalDataDir() {
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::weakly_canonical(dataDir(), ec);
+  return (ec ? dataDir() : dir).string();
+}
+
 std::string scenarioHash(const std::string& scenario_file) {
   return hashHex(scenario_file.empty() ? sim::defaultScenarioText() : readInputFile(scenario_file, "scenario file"));
 }
@@ -37,6 +44,7 @@ nlohmann::ordered_json toJson(const RunProvenance& p) {
   j["config_file"] = p.config_file;
   j["overrides"] = p.overrides;
   j["executable_hash"] = p.executable_hash;
+  j["data_dir"] = p.data_dir;
   j["software_version"] = p.software_version;
   return j;
 }
@@ -58,8 +66,11 @@ RunProvenance readRunProvenance(const std::filesystem::path& episode_dir) {
   }
   if (!j.is_object()) throw InputError(file.string(), "", "must be a JSON object");
   RunProvenance p;
+  auto shown = [&](const char* name) { return j.contains(name) ? ", got " + j[name].dump() : std::string(); };
   auto text_field = [&](const char* name, std::string* value) {
-    if (!j.contains(name) || !j[name].is_string()) throw InputError(file.string(), name, "missing or not a string");
+    if (!j.contains(name) || !j[name].is_string()) {
+      throw InputError(file.string(), name, "missing or not a string" + shown(name));
+    }
     *value = j[name].get<std::string>();
   };
   text_field("scenario_file", &p.scenario_file);
@@ -67,16 +78,17 @@ RunProvenance readRunProvenance(const std::filesystem::path& episode_dir) {
   text_field("scenario_hash", &p.scenario_hash);
   text_field("config_file", &p.config_file);
   text_field("executable_hash", &p.executable_hash);
+  text_field("data_dir", &p.data_dir);
   text_field("software_version", &p.software_version);
   if (!j.contains("seed") || !j["seed"].is_number_unsigned()) {
-    throw InputError(file.string(), "seed", "missing or not a non-negative integer");
+    throw InputError(file.string(), "seed", "missing or not a non-negative integer" + shown("seed"));
   }
   p.seed = j["seed"].get<std::uint64_t>();
   if (!j.contains("overrides") || !j["overrides"].is_array()) {
-    throw InputError(file.string(), "overrides", "missing or not a list");
+    throw InputError(file.string(), "overrides", "missing or not a list" + shown("overrides"));
   }
   for (const auto& o : j["overrides"]) {
-    if (!o.is_string()) throw InputError(file.string(), "overrides", "every entry must be a string");
+    if (!o.is_string()) throw InputError(file.string(), "overrides", "every entry must be a string, got " + o.dump());
     p.overrides.push_back(o.get<std::string>());
   }
   return p;

@@ -22,6 +22,7 @@ struct RunProvenance {
   std::string config_file;             ///< absolute path; empty for all defaults
   std::vector<std::string> overrides;  ///< every override in order, named flags first (strategy=...)
   std::string executable_hash;         ///< executableHash() of the binary that ran it
+  std::string data_dir;                ///< the data folder (robot, items, models) it read, canonical
   std::string software_version;
 };
 
@@ -33,6 +34,9 @@ RunProvenance readRunProvenance(const std::filesystem::path& episode_dir);
 
 /// The scenario's text hash as RunProvenance records it ("" = the embedded default).
 std::string scenarioHash(const std::string& scenario_file);
+
+/// dataDir(), canonical: where the robot, item and model files come from.
+std::string canonicalDataDir();
 
 /// Identity of this executable: the hash of its bytes. A rebuild that changes the code
 /// changes it.

@@ -41,10 +41,6 @@ sim::EpisodeVideoConfig videoConfig(const VideoFlags& flags, const std::string& 
       flags.contact_sheet.empty() ? sim::contactSheetBeside(config.video) : fs::path(flags.contact_sheet);
   checkOutputFile(config.video, video_flag, ".mp4", force);
   checkOutputFile(config.contact_sheet, "--contact-sheet", ".png", force);
-  std::error_code ec;
-  if (fs::weakly_canonical(config.video, ec) == fs::weakly_canonical(config.contact_sheet, ec)) {
-    throw InputError("<cli>", "--contact-sheet", "is the video's own path");
-  }
   return config;
 }
 

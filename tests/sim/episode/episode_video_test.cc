@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "decision/episode_config.h"
@@ -135,6 +136,7 @@ TEST(EpisodeVideo, ContactSheetOfALongEpisodeShowsAnEvenSelection) {
   const int tiles = (sheet.cols + 4) / (tile_w + 4);
   // Observations 0, 4, 8 kept at stride 4, and the last (9).
   EXPECT_EQ(tiles, 4);
+  EXPECT_EQ(video.sheetObservations(), (std::vector<int>{0, 4, 8, 9}));
   EXPECT_FALSE(fs::exists(dir / "s.mp4"));
   fs::remove_all(dir);
 }
@@ -196,13 +198,31 @@ TEST(ArrangementPicture, ShowsTheAreaLargeWithEveryItemLabelled) {
   scene->world().setItemPose(1, item.X_BM);
   const cv::Mat unlabelled = drawArrangement(*scene, slots, m.arrangement_spacing_m, {});
   const cv::Mat labelled = drawArrangement(*scene, slots, m.arrangement_spacing_m, {1});
-  // At least 300 px across the slot grid.
-  const double grid_px = (m.arrangement_columns - 1) * m.arrangement_spacing_m * kArrangementPixelsPerMetre;
-  EXPECT_GE(grid_px, 300);
-  EXPECT_GE(labelled.cols, grid_px);
-  cv::Mat diff;
-  cv::absdiff(labelled, unlabelled, diff);
-  EXPECT_GT(cv::countNonZero(diff.reshape(1)), 50) << "the label is drawn";
+  ItemState away = item;
+  away.X_BM.translation() << 3.0, 3.0, 0.0;  // off the table, out of the picture
+  scene->world().setItemPose(1, away.X_BM);
+  const cv::Mat empty = drawArrangement(*scene, slots, m.arrangement_spacing_m, {});
+  EXPECT_EQ(labelled.size(), unlabelled.size());
+
+  // At least 300 px across the slot grid (both ways: the picture spans the grid plus a margin).
+  const double scale_px_per_m = labelled.cols / ((m.arrangement_rows + 1) * m.arrangement_spacing_m);
+  EXPECT_NEAR(scale_px_per_m, kArrangementPixelsPerMetre, 10);
+  EXPECT_GE((m.arrangement_columns - 1) * m.arrangement_spacing_m * scale_px_per_m, 300);
+  EXPECT_GE((m.arrangement_rows - 1) * m.arrangement_spacing_m * scale_px_per_m, 150);
+
+  // The label lands on the item: the centre of what the label changed is near the centre of
+  // what the item changed.
+  auto centreOfChange = [](const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat diff, gray;
+    cv::absdiff(a, b, diff);
+    cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+    const cv::Moments mo = cv::moments(gray > 0, true);
+    EXPECT_GT(mo.m00, 50);
+    return cv::Point2d(mo.m10 / std::max(1.0, mo.m00), mo.m01 / std::max(1.0, mo.m00));
+  };
+  const cv::Point2d item_px = centreOfChange(unlabelled, empty);
+  const cv::Point2d label_px = centreOfChange(labelled, unlabelled);
+  EXPECT_LT(cv::norm(item_px - label_px), 25.0) << item_px << " vs " << label_px;
 }
 
 TEST(EpisodeVideo, DoesNotChangeTheEpisode) {

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "support/read_file.h"
 #include "support/run_singulate.h"
@@ -99,9 +101,19 @@ TEST(Replay, ReplaysABatchEpisodeBesideItAndRefusesATamperedRecord) {
   const fs::path episode = dir / "b" / "episodes" / "single_item" / "adaptive" / "0000";
   ASSERT_TRUE(fs::exists(episode / "run.json")) << batch.output;
 
-  const auto replay = runSingulate("replay " + episode.string() + " -q");
+  // The same episode run by hand with --save-frames, from the inputs run.json names.
+  const nlohmann::json inputs = nlohmann::json::parse(readFileBytes(episode / "run.json"));
+  std::string args = "run -q --scenario " + inputs["scenario_file"].get<std::string>() + " --seed " +
+                     std::to_string(inputs["seed"].get<std::uint64_t>());
+  for (const auto& o : inputs["overrides"]) args += " --set " + o.get<std::string>();
+  const auto original = runSingulate(args + " --save-frames --out " + (dir / "original").string());
+  ASSERT_EQ(original.exit_code, 0) << original.output;
+
+  const auto replay = runSingulate("replay " + episode.string() + " -q --save-frames " + (dir / "replayed").string());
   ASSERT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_EQ(videoFrames(episode / "episode.mp4"), observations(episode));
+  EXPECT_TRUE(fs::exists(episode / "episode_steps.png"));
+  expectSameTree(dir / "original" / "frames", dir / "replayed");
 
   // A summary whose config hash was edited.
   const std::string summary = readFileBytes(episode / "summary.json");
@@ -114,14 +126,20 @@ TEST(Replay, ReplaysABatchEpisodeBesideItAndRefusesATamperedRecord) {
   EXPECT_NE(r.output.find("config_hash"), std::string::npos) << r.output;
   writeText(episode / "summary.json", summary);
 
-  // Another build.
+  // Another build, another seed, another data folder.
   const std::string provenance = readFileBytes(episode / "run.json");
-  nlohmann::ordered_json p = nlohmann::ordered_json::parse(provenance);
-  p["executable_hash"] = "0123456789abcdef";
-  writeText(episode / "run.json", p.dump(2));
-  r = runSingulate("replay " + episode.string() + " -q --force");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("another build"), std::string::npos) << r.output;
+  for (const auto& [field, value, says] : std::vector<std::tuple<std::string, nlohmann::ordered_json, std::string>>{
+           {"executable_hash", "0123456789abcdef", "another build"},
+           {"seed", 12345, "does not match summary.json's seed"},
+           {"data_dir", "/nowhere", "SINGULATE_DATA_DIR=/nowhere"}}) {
+    nlohmann::ordered_json p = nlohmann::ordered_json::parse(provenance);
+    p[field] = value;
+    writeText(episode / "run.json", p.dump(2));
+    r = runSingulate("replay " + episode.string() + " -q --force");
+    EXPECT_EQ(r.exit_code, 2) << field << "\n" << r.output;
+    EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
+  }
 
   // A malformed record.
   writeText(episode / "run.json", "{\"seed\": -1}");
@@ -132,6 +150,14 @@ TEST(Replay, ReplaysABatchEpisodeBesideItAndRefusesATamperedRecord) {
   r = runSingulate("replay " + episode.string() + " -q --force");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
+
+  // Running the episode again into its folder (as a batch worker does, with --force) drops the
+  // video of the earlier run, which would otherwise show another episode.
+  ASSERT_TRUE(fs::exists(episode / "episode.mp4"));
+  r = runSingulate(args + " --out " + episode.string() + " --force");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(episode / "episode.mp4"));
+  EXPECT_FALSE(fs::exists(episode / "episode_steps.png"));
   fs::remove_all(dir);
 }
 
