@@ -592,6 +592,11 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   return report;
 }
 
+int SimulatedPr2::nextSlot() const {
+  if (next_slot_ < static_cast<int>(arrangementSlots().size())) return next_slot_;
+  return set_aside_slots_.empty() ? -1 : set_aside_slots_.front();
+}
+
 PlaceReport SimulatedPr2::place() {
   const double start = clock_s_;
   phase_ = "placing in the arrangement area";
@@ -601,14 +606,30 @@ PlaceReport SimulatedPr2::place() {
   // fails on the way (rising from the pile, say) keeps the slot for the next item: it once
   // used up all 12 slots on one item, and every later item was dropped beside the table.
   bool retried_high_set_down = false;
-  while (next_slot_ < static_cast<int>(slots.size())) {
+  // Uses up slot `index`: the next unused one, or the first set-aside one.
+  auto use = [&](int index) {
+    if (index == next_slot_) {
+      ++next_slot_;
+    } else {
+      set_aside_slots_.erase(set_aside_slots_.begin());
+    }
+  };
+  int set_aside_now = -1;  // a slot this item set aside is not tried again for it
+  for (int index = nextSlot(); index >= 0; index = nextSlot()) {
+    if (index == set_aside_now) {
+      // Risen from a high set-down with no other slot left: released over that slot (below),
+      // which is then used.
+      use(index);
+      break;
+    }
+    const bool fresh = index == next_slot_;
     const double yaw = 0.0;
     // The hand goes where the held unit's seen centroid lands on the slot, so a long item
     // held near one end lies in its slot, not across the next one, the table's edge or the
     // camera's workspace. The shift is at most half the spacing, for a unit of several items.
     Eigen::Vector2d shift = (topDownRotation(yaw) * held_centroid_T_).head<2>();
     if (shift.norm() > 0.5 * config_.arrangement_spacing_m) shift *= 0.5 * config_.arrangement_spacing_m / shift.norm();
-    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(next_slot_)] - shift;
+    const Eigen::Vector2d slot = slots[static_cast<std::size_t>(index)] - shift;
     // The hand comes down over the slot until the held item rests on the table, as a wrist
     // feels the load leave the fingers, and opens there. Released above the table, an item
     // picked from on top of another fell the height of that one, tipped and rolled or slid
@@ -621,7 +642,7 @@ PlaceReport SimulatedPr2::place() {
     X.translation() = p_lowest;
     // Check the lowest pose before moving, so an unreachable slot costs no motion.
     if (!arm_->inverse(X_BT().inverse() * X, q_retract_).ok) {
-      ++next_slot_;
+      use(index);
       continue;
     }
     // Above the slot with the held item's bottom approach_height_m over the table, as picked.
@@ -637,17 +658,22 @@ PlaceReport SimulatedPr2::place() {
       r.duration_s = clock_s_ - start;
       return r;
     }
-    ++next_slot_;  // reached above it with something in hand: used, whatever the descent does
+    use(index);  // reached above it with something in hand: used, whatever the descent does
     why = moveLinear(X, config_.cartesian_speed, Guard::kSetDown);
     if (why == kContact) why.clear();  // set down
     // Set down well above the height it was picked from, the item rests on something in the
     // slot (an item placed beside it that overhangs), not on the table: released there it
     // falls off that. Rise and try the next slot, once; a second such slot keeps the item.
+    // A fresh slot so left is set aside for a second try once the others are used.
     const double tool_height = toolPose().translation().z() - scene_.world().tableTop();
     if (why.empty() && !retried_high_set_down && tool_height > held_tool_height_m_ + config_.set_down_max_rise_m) {
       spdlog::debug("place: set down {:.3f} m above the table, picked at {:.3f} m: trying the next slot", tool_height,
                     held_tool_height_m_);
       retried_high_set_down = true;
+      if (fresh) {
+        set_aside_slots_.push_back(index);
+        set_aside_now = index;
+      }
       riseTo(scene_.world().tableTop() + held_tool_height_m_ + config_.approach_height_m);
       continue;
     }

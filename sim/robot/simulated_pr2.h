@@ -63,7 +63,9 @@ class SimulatedPr2 : public RobotInterface {
   static Eigen::Matrix3d topDownRotation(double closing_yaw_rad);
   /// Arrangement slots (x, y) in the order they are filled.
   std::vector<Eigen::Vector2d> arrangementSlots() const;
-  int nextSlot() const { return next_slot_; }
+  /// The slot the next place() tries first: the next unused one, then one set aside after a
+  /// high set-down; -1 when none is left.
+  int nextSlot() const;
   /// Called by place() just before the fingers open in a slot (for trials that watch the release).
   void setReleaseObserver(std::function<void()> observer) { release_observer_ = std::move(observer); }
   SceneCamera& camera() { return *camera_; }
@@ -145,7 +147,11 @@ class SimulatedPr2 : public RobotInterface {
   std::set<std::string> finger_links_;  ///< the links that hold an item
   std::function<void()> release_observer_;
   std::string phase_ = "idle";  ///< what the arm is doing, for simulation error messages
-  int next_slot_ = 0;
+  int next_slot_ = 0;           ///< slots before it are used or out of reach
+  /// Slots where an item was set down well above its picking height and taken on to the next
+  /// slot, to try again once every other slot is used: an item that slipped down in the hand
+  /// sets down as high as one resting on something in the slot, and the slot may be free.
+  std::vector<int> set_aside_slots_;
   /// Tool height above the table where the gripper last closed on something.
   double held_tool_height_m_ = 0.02;
   Eigen::Vector3d held_centroid_T_ = Eigen::Vector3d::Zero();  ///< the held unit's seen centroid in the tool frame

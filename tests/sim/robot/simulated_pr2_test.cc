@@ -428,6 +428,43 @@ TEST(SimulatedPr2, AnItemSetDownOnSomethingInItsSlotIsPlacedInTheNextSlotInstead
   EXPECT_LT((world.item(2).X_BM.translation().head<2>() - slots[0]).norm(), 0.01) << "the can stays in its slot";
 }
 
+TEST(SimulatedPr2, ASlotLeftAfterAHighSetDownIsTriedAgainOnceTheOthersAreUsed) {
+  // Two slots. A can stands in the first, so the box goes to the second; then the can is
+  // taken out of its slot and grasped itself. With the second slot used, the first, set aside
+  // after the high set-down, is tried again and is free: the can is placed there, not beside
+  // the table.
+  ScenarioSpec spec = singleItem("box_checker");
+  spec.items = {ItemCount{"box_checker", 1}, ItemCount{"can_checker", 1}};
+  auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
+  World& world = scene->world();
+  ManipulationConfig two_slots;
+  two_slots.arrangement_columns = 2;
+  two_slots.arrangement_rows = 1;
+  SimulatedPr2 robot(*scene, two_slots, 1);
+  const std::vector<Eigen::Vector2d> slots = robot.arrangementSlots();
+  ASSERT_EQ(slots.size(), 2u);
+  const Eigen::Isometry3d X_can_on_pile = world.item(2).X_BM;
+  Eigen::Isometry3d X_can = Eigen::Isometry3d::Identity();
+  X_can.translation() << slots[0].x(), slots[0].y(), world.tableTop() + 0.5 * world.itemType(2).extents.z() + 0.002;
+  world.setItemPose(2, X_can);
+  world.step(480);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
+  ASSERT_EQ(robot.place().status, ActionStatus::kDone);
+  EXPECT_EQ(robot.nextSlot(), 0) << "the first slot, set aside";
+
+  world.setItemPose(2, X_can_on_pile);
+  world.step(480);
+  ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 2)).holding);
+  const PlaceReport placed = robot.place();
+  EXPECT_EQ(placed.status, ActionStatus::kDone) << placed.reason;
+  EXPECT_TRUE(placed.delivered);
+  EXPECT_EQ(robot.nextSlot(), -1);
+  world.step(240);
+  EXPECT_LT((world.item(2).X_BM.translation().head<2>() - slots[0]).norm(), 0.03)
+      << world.item(2).X_BM.translation().transpose();
+  EXPECT_TRUE(lostItems(world, scene->spec()).empty());
+}
+
 TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
   // The arrangement area beyond the arm's reach: place must fail, and the item must not
   // fall back onto the table (where it would be seen and counted again).
