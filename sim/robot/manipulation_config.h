@@ -72,7 +72,9 @@ struct ManipulationConfig {
   /// tool no lower than this above the table (the lowest a grasp closes at).
   double set_down_lowest_tool_height_m = 0.013;
   /// A set-down felt with the tool more than this above the height the item was picked from
-  /// rests on something in the slot, not on the table: the placement tries the next slot once.
+  /// rests on something in the slot, not on the table: the placement tries the next slot once,
+  /// and that slot is tried again after every unused one (the item may only have slipped down
+  /// in the hand).
   double set_down_max_rise_m = 0.03;
   /// Releasing opens the fingers this much wider than the held item, not fully: fully
   /// open (9 cm) at full effort, a finger struck the item in the next slot 8 cm away and
