@@ -54,3 +54,6 @@ singulate_fuzzer(fuzz_item LIBS singulate_sim
         ${CMAKE_CURRENT_SOURCE_DIR}/corpus/item/assimp_obj_leak)
 singulate_fuzzer(fuzz_frame LIBS singulate_core SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/frame/frame_32x24)
 singulate_fuzzer(fuzz_results LIBS singulate_core SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/results/one_episode)
+# run.json is read by `singulate replay`; its reader lives in the command line's sources.
+singulate_fuzzer(fuzz_run_record LIBS singulate_sim SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/run_record/one_run)
+target_sources(fuzz_run_record PRIVATE ${CMAKE_SOURCE_DIR}/tools/singulate/run_provenance.cc)
