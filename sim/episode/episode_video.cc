@@ -75,18 +75,16 @@ void EpisodeVideo::finish(const std::string& ending) {
   if (current_.index >= 0) {
     StepView view = currentView();
     view.ending = ending;
-    writeStep(view);
-    if (!video_.contact_sheet.empty() && (thumbnails_.empty() || thumbnails_.back().observation != current_.index)) {
-      final_thumbnail_ = Thumbnail{current_.index, drawStepThumbnail(view, config_, video_.sheet_scale)};
-    }
+    writeStep(view, /*last=*/true);
   }
   if (writer_.isOpened()) writer_.release();
   if (!video_.contact_sheet.empty()) writeSheet();
 }
 
-void EpisodeVideo::writeStep(const StepView& view) {
+void EpisodeVideo::writeStep(const StepView& view, bool last) {
+  const cv::Mat image = drawStepImage(view, config_);  // once, for the video and the sheet
   if (!video_.video.empty()) {
-    const cv::Mat picture = drawStep(view, config_);
+    const cv::Mat picture = drawStep(view, config_, image);
     if (picture.size() != size_) {
       throw InputError(video_.video.string(), "video",
                        fmt::format("observation {} is {}x{} px, the video is {}x{}", view.observation, picture.cols,
@@ -95,8 +93,11 @@ void EpisodeVideo::writeStep(const StepView& view) {
     writer_.write(picture);
     ++frames_written_;
   }
-  if (!video_.contact_sheet.empty() && view.observation % thumbnail_stride_ == 0) {
-    thumbnails_.push_back({view.observation, drawStepThumbnail(view, config_, video_.sheet_scale)});
+  const bool kept = view.observation % thumbnail_stride_ == 0;
+  if (video_.contact_sheet.empty() || !(kept || last)) return;
+  const Thumbnail thumbnail{view.observation, drawStepThumbnail(view, config_, image, video_.sheet_scale)};
+  if (kept) {
+    thumbnails_.push_back(thumbnail);
     // Too many: keep every other one (by observation index) and take half as many from now on.
     if (static_cast<int>(thumbnails_.size()) >= video_.sheet_max_steps) {
       thumbnail_stride_ *= 2;
@@ -105,6 +106,8 @@ void EpisodeVideo::writeStep(const StepView& view) {
                         thumbnails_.end());
     }
   }
+  // The last observation is always shown, kept or not.
+  if (last && (thumbnails_.empty() || thumbnails_.back().observation != view.observation)) final_thumbnail_ = thumbnail;
 }
 
 std::vector<int> EpisodeVideo::sheetObservations() const {

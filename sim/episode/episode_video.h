@@ -64,7 +64,7 @@ class EpisodeVideo {
     cv::Mat image;
   };
   StepView currentView() const;  // current_ with the last action, no next one
-  void writeStep(const StepView& view);
+  void writeStep(const StepView& view, bool last = false);  // last: the episode's final observation
   void writeSheet() const;
 
   EpisodeVideoConfig video_;

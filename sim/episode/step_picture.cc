@@ -127,8 +127,9 @@ void drawPlan(cv::Mat* image, const StepView& v) {
   }
 }
 
-// The annotated camera image, its workspace part scaled to fit the fixed picture size.
-cv::Mat annotatedImage(const StepView& v, const decision::InteractionConfig& config) {
+}  // namespace
+
+cv::Mat drawStepImage(const StepView& v, const decision::InteractionConfig& config) {
   cv::Mat image = perception::drawUnits(*v.frame, *v.scene);
   drawPlan(&image, v);
   const cv::Rect crop = workspaceImageRect(*v.frame, config.perception.segmentation);
@@ -142,8 +143,6 @@ cv::Mat annotatedImage(const StepView& v, const decision::InteractionConfig& con
   scaled.copyTo(out(cv::Rect((out.cols - size.width) / 2, (out.rows - size.height) / 2, size.width, size.height)));
   return out;
 }
-
-}  // namespace
 
 bool projectToImage(const Frame& frame, const Eigen::Vector3d& p_B, cv::Point2d* uv) {
   const Eigen::Vector3d p_C = frame.X_BC.inverse() * p_B;
@@ -176,8 +175,7 @@ cv::Rect workspaceImageRect(const Frame& frame, const perception::SegmentationCo
   return inside.width >= 16 && inside.height >= 16 ? inside : image;
 }
 
-cv::Mat drawStep(const StepView& v, const decision::InteractionConfig& config) {
-  const cv::Mat image = annotatedImage(v, config);
+cv::Mat drawStep(const StepView& v, const decision::InteractionConfig& config, const cv::Mat& image) {
   cv::Mat out(image.rows + kStepCaptionHeightPx, image.cols, CV_8UC3, cv::Scalar(32, 32, 32));
   image.copyTo(out(cv::Rect(0, 0, image.cols, image.rows)));
   const int max_x = out.cols - 6;
@@ -202,8 +200,8 @@ cv::Mat drawStep(const StepView& v, const decision::InteractionConfig& config) {
   return out;
 }
 
-cv::Mat drawStepThumbnail(const StepView& v, const decision::InteractionConfig& config, double scale) {
-  const cv::Mat image = annotatedImage(v, config);
+cv::Mat drawStepThumbnail(const StepView& v, const decision::InteractionConfig& config, const cv::Mat& image,
+                          double scale) {
   cv::Mat small;
   cv::resize(image, small, cv::Size(), scale, scale, cv::INTER_AREA);
   cv::Mat out(small.rows + 40, small.cols, CV_8UC3, cv::Scalar(32, 32, 32));

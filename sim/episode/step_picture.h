@@ -40,13 +40,21 @@ struct StepView {
   int counted_so_far = 0;                         ///< items counted up to this observation
 };
 
-/// The step's picture: kStepImageWidthPx x (kStepImageHeightPx + kStepCaptionHeightPx), BGR.
-cv::Mat drawStep(const StepView& view, const decision::InteractionConfig& config);
+/// The step's camera part: units, target and plan drawn on the frame, its workspace crop
+/// scaled to fit kStepImageWidthPx x kStepImageHeightPx. Both pictures below start from it.
+cv::Mat drawStepImage(const StepView& view, const decision::InteractionConfig& config);
 
-/// A small version for a contact sheet: the annotated camera image scaled by `scale`
-/// (of kStepImageWidthPx x kStepImageHeightPx)
-/// with a two-line caption drawn at that size (so it stays legible).
-cv::Mat drawStepThumbnail(const StepView& view, const decision::InteractionConfig& config, double scale);
+/// The step's picture: `image` (drawStepImage) above the caption,
+/// kStepImageWidthPx x (kStepImageHeightPx + kStepCaptionHeightPx), BGR.
+cv::Mat drawStep(const StepView& view, const decision::InteractionConfig& config, const cv::Mat& image);
+inline cv::Mat drawStep(const StepView& view, const decision::InteractionConfig& config) {
+  return drawStep(view, config, drawStepImage(view, config));
+}
+
+/// A small version for a contact sheet: `image` (drawStepImage) scaled by `scale` with a
+/// two-line caption drawn at that size (so it stays legible).
+cv::Mat drawStepThumbnail(const StepView& view, const decision::InteractionConfig& config, const cv::Mat& image,
+                          double scale);
 
 /// Projects a point of the base frame into the frame's image; false behind the camera.
 bool projectToImage(const Frame& frame, const Eigen::Vector3d& p_B, cv::Point2d* uv);
