@@ -45,7 +45,8 @@ singulate_fuzzer(fuzz_scenario LIBS singulate_sim
         ${CMAKE_SOURCE_DIR}/scenarios/training_clutter.yaml ${CMAKE_SOURCE_DIR}/scenarios/single_item.yaml)
 singulate_fuzzer(fuzz_model LIBS singulate_core
   SEEDS ${CMAKE_SOURCE_DIR}/assets/models/likelihood_trained.yaml
-        ${CMAKE_SOURCE_DIR}/assets/models/likelihood_paper_style.yaml)
+        ${CMAKE_SOURCE_DIR}/assets/models/likelihood_paper_style.yaml
+        ${CMAKE_SOURCE_DIR}/fuzz/corpus/model/split_gain.yaml)
 singulate_fuzzer(fuzz_config LIBS singulate_core SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/config/overrides)
 singulate_fuzzer(fuzz_urdf LIBS singulate_sim SEEDS ${CMAKE_SOURCE_DIR}/assets/pr2/pr2.urdf
                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/urdf/two_links.urdf ${CMAKE_CURRENT_SOURCE_DIR}/corpus/urdf/urdfdom_error_path_leak.urdf)

@@ -21,6 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const double levels = model.levelsRatio(0.01);
     if (!(std::isfinite(levels) && levels > 0)) throw std::logic_error("accepted model gives a bad levels ratio");
+    for (double split_gain : {0.0, 0.002, 0.5}) {
+      const double r = model.pushRatio({0.97, 0.9, split_gain}, singulate::perception::MotionClass::kLarge);
+      if (!(std::isfinite(r) && r > 0)) throw std::logic_error("accepted model gives a bad per-push ratio");
+    }
   } catch (const singulate::InputError&) {
   }
   return 0;

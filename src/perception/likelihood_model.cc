@@ -34,6 +34,7 @@ double smoothedProbability(const std::vector<double>& counts, std::size_t k, std
 // Counts are numbers of training pushes: a billion is far beyond any training set, and
 // sums of counts near the double range would lose the smoothing and give ratios of 0.
 constexpr double kMaxCount = 1e9;
+constexpr double kMinSmoothing = 1e-6;
 
 void checkCounts(const std::vector<double>& counts, std::size_t size, const std::string& size_name,
                  const std::string& field) {
@@ -66,6 +67,57 @@ std::optional<std::vector<double>> readCounts(YamlFields& parent, const char* ke
     return std::nullopt;
   }
   return c;
+}
+
+int edgeClass(const std::vector<double>& edges, double value) {
+  return static_cast<int>(std::upper_bound(edges.begin(), edges.end(), value) - edges.begin());
+}
+
+// Smoothed P(class of value | single) / P(class of value | multiple) over edges.size() + 1 classes.
+double edgeRatio(const std::vector<double>& edges, const std::array<std::vector<double>, 2>& counts, double value,
+                 double smoothing) {
+  if (edges.empty()) return 1.0;
+  const std::size_t classes = edges.size() + 1;
+  const auto k = static_cast<std::size_t>(edgeClass(edges, value));
+  return smoothedProbability(counts[0], k, classes, smoothing) / smoothedProbability(counts[1], k, classes, smoothing);
+}
+
+void checkEdges(Problems* p, const std::vector<double>& edges, const std::string& file, const std::string& field,
+                const std::string& unit) {
+  p->check(edges.size() <= 20, file, field, fmt::format("at most 20 edges, got {}", edges.size()));
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const double e = edges[i];
+    if (!(e > 0 && e <= 1 && (i == 0 || e > edges[i - 1]))) {
+      p->add(file, field, fmt::format("must be ascending in (0, 1]{}, got {}", unit, edges));
+      return;
+    }
+  }
+}
+
+// `key:` with its edges under `edges_key` and one count list per label.
+std::string edgeHistogramYaml(const char* key, const char* edges_key, const std::vector<double>& edges,
+                              const std::array<std::vector<double>, 2>& counts) {
+  std::string out = fmt::format("{}:\n  {}: {}\n", key, edges_key, formatCounts(edges));
+  for (int l = 0; l < 2; ++l) {
+    std::vector<double> c = counts[static_cast<std::size_t>(l)];
+    c.resize(edges.size() + 1, 0.0);
+    out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(c));
+  }
+  return out;
+}
+
+void readEdgeHistogram(YamlFields& parent, const char* key, const char* edges_key, std::vector<double>* edges,
+                       std::array<std::vector<double>, 2>* counts, Problems* problems, const std::string& source) {
+  if (!parent.has(key)) return;
+  YamlFields section = parent.child(key);
+  section.read(edges_key, edges);
+  for (int l = 0; l < 2; ++l) {
+    if (auto c =
+            readCounts(section, kLabelKey[l], edges->size() + 1, std::string(edges_key) + " + 1", problems, source)) {
+      (*counts)[static_cast<std::size_t>(l)] = std::move(*c);
+    }
+  }
+  section.finish();
 }
 
 }  // namespace
@@ -121,10 +173,7 @@ double LikelihoodModel::ratio(double score, MotionClass motion) const {
   return probability(score, motion, PileLabel::kSingle) / probability(score, motion, PileLabel::kMultiple);
 }
 
-int LikelihoodModel::levelsClass(double step_m) const {
-  return static_cast<int>(std::upper_bound(levels_step_edges_m.begin(), levels_step_edges_m.end(), step_m) -
-                          levels_step_edges_m.begin());
-}
+int LikelihoodModel::levelsClass(double step_m) const { return edgeClass(levels_step_edges_m, step_m); }
 
 const std::vector<double>& LikelihoodModel::levelsCounts(PileLabel label) const {
   return levels_counts_[static_cast<std::size_t>(label)];
@@ -143,11 +192,33 @@ void LikelihoodModel::addLevelsExample(double step_m, PileLabel label) {
 }
 
 double LikelihoodModel::levelsRatio(double step_m) const {
-  if (levels_step_edges_m.empty()) return 1.0;
-  const std::size_t classes = levels_step_edges_m.size() + 1;
-  const auto k = static_cast<std::size_t>(levelsClass(step_m));
-  return smoothedProbability(levelsCounts(PileLabel::kSingle), k, classes, smoothing) /
-         smoothedProbability(levelsCounts(PileLabel::kMultiple), k, classes, smoothing);
+  return edgeRatio(levels_step_edges_m, levels_counts_, step_m, smoothing);
+}
+
+int LikelihoodModel::splitGainClass(double split_gain) const { return edgeClass(split_gain_edges, split_gain); }
+
+const std::vector<double>& LikelihoodModel::splitGainCounts(PileLabel label) const {
+  return split_gain_counts_[static_cast<std::size_t>(label)];
+}
+
+void LikelihoodModel::setSplitGainCounts(PileLabel label, std::vector<double> counts) {
+  checkCounts(counts, split_gain_edges.size() + 1, "edges + 1",
+              fmt::format("split_gain.{}", kLabelKey[static_cast<int>(label)]));
+  split_gain_counts_[static_cast<std::size_t>(label)] = std::move(counts);
+}
+
+void LikelihoodModel::addSplitGainExample(double split_gain, PileLabel label) {
+  std::vector<double>& c = split_gain_counts_[static_cast<std::size_t>(label)];
+  c.resize(split_gain_edges.size() + 1, 0.0);
+  c[static_cast<std::size_t>(splitGainClass(split_gain))] += 1.0;
+}
+
+double LikelihoodModel::splitGainRatio(double split_gain) const {
+  return edgeRatio(split_gain_edges, split_gain_counts_, split_gain, smoothing);
+}
+
+double LikelihoodModel::pushRatio(const PushScores& scores, MotionClass motion) const {
+  return ratio(featureValue(scores), motion) * splitGainRatio(scores.split_gain);
 }
 
 void LikelihoodModel::validate(Problems* p, const std::string& file) const {
@@ -155,18 +226,15 @@ void LikelihoodModel::validate(Problems* p, const std::string& file) const {
            fmt::format("must be in (0, 1] m, got {}", split_translation_m));
   p->check(split_rotation_deg > 0 && split_rotation_deg <= 180, file, "motion_split.rotation_deg",
            fmt::format("must be in (0, 180] degrees, got {}", split_rotation_deg));
-  p->check(smoothing > 0 && smoothing <= kMaxCount, file, "smoothing",
-           fmt::format("must be in (0, {}] (a zero count would give a zero or infinite ratio), got {}", kMaxCount,
-                       smoothing));
+  // At least 1e-6 of a push per bin: with counts up to kMaxCount every histogram's ratio stays
+  // within 1e18 either way (1e12 pushes at most in 1000 bins), so a push's product of ratios is finite.
+  p->check(smoothing >= kMinSmoothing && smoothing <= kMaxCount, file, "smoothing",
+           fmt::format("must be in [{}, {}] (a zero count would give a zero or infinite ratio), got {}", kMinSmoothing,
+                       kMaxCount, smoothing));
   p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
            fmt::format("must be in (0, 1], got {}", unexplained_scale));
-  p->check(levels_step_edges_m.size() <= 20, file, "levels.step_edges_m",
-           fmt::format("at most 20 edges, got {}", levels_step_edges_m.size()));
-  for (std::size_t i = 0; i < levels_step_edges_m.size(); ++i) {
-    const double e = levels_step_edges_m[i];
-    p->check(e > 0 && e <= 1 && (i == 0 || e > levels_step_edges_m[i - 1]), file, "levels.step_edges_m",
-             fmt::format("must be ascending in (0, 1] m, got {}", levels_step_edges_m));
-  }
+  checkEdges(p, levels_step_edges_m, file, "levels.step_edges_m", " m");
+  checkEdges(p, split_gain_edges, file, "split_gain.edges", "");
 }
 
 std::string LikelihoodModel::toYaml(const std::string& header) const {
@@ -195,13 +263,9 @@ std::string LikelihoodModel::toYaml(const std::string& header) const {
     }
   }
   if (!levels_step_edges_m.empty()) {
-    out += fmt::format("levels:\n  step_edges_m: {}\n", formatCounts(levels_step_edges_m));
-    for (int l = 0; l < 2; ++l) {
-      std::vector<double> c = levels_counts_[static_cast<std::size_t>(l)];
-      c.resize(levels_step_edges_m.size() + 1, 0.0);
-      out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(c));
-    }
+    out += edgeHistogramYaml("levels", "step_edges_m", levels_step_edges_m, levels_counts_);
   }
+  if (!split_gain_edges.empty()) out += edgeHistogramYaml("split_gain", "edges", split_gain_edges, split_gain_counts_);
   return out;
 }
 
@@ -241,17 +305,8 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
     }
     motion.finish();
   }
-  if (y.has("levels")) {
-    YamlFields levels = y.child("levels");
-    levels.read("step_edges_m", &model.levels_step_edges_m);
-    for (int l = 0; l < 2; ++l) {
-      if (auto c = readCounts(levels, kLabelKey[l], model.levels_step_edges_m.size() + 1, "step_edges_m + 1",
-                              &problems, source)) {
-        model.levels_counts_[static_cast<std::size_t>(l)] = std::move(*c);
-      }
-    }
-    levels.finish();
-  }
+  readEdgeHistogram(y, "levels", "step_edges_m", &model.levels_step_edges_m, &model.levels_counts_, &problems, source);
+  readEdgeHistogram(y, "split_gain", "edges", &model.split_gain_edges, &model.split_gain_counts_, &problems, source);
   y.finish();
   model.validate(&problems, source);
   problems.throwIfAny();

@@ -7,7 +7,8 @@
 // the same score at the tight radius (EvidenceFeature::kTightScore), or the single-motion
 // score (EvidenceFeature::kSingleMotion), which also counts what a second motion explains
 // (split_evidence.h) and spreads the few per cent a single item leaves unexplained over
-// the bins.
+// the bins. Two optional histograms add evidence beside the feature: the target's top-surface
+// step, once per target (levels), and the split gain, with every push (split_gain).
 
 #include <array>
 #include <optional>
@@ -89,6 +90,26 @@ class LikelihoodModel {
   /// Smoothed P(step class | single) / P(step class | multiple); 1 without edges.
   double levelsRatio(double step_m) const;
 
+  /// Evidence from inside the unit, taken with every evaluated push: the split gain
+  /// (split_evidence.h), the fraction of the unit's before points that a second rigid motion
+  /// explains and the best one does not, in classes split at these edges (ascending). A single
+  /// item leaves nothing for a second motion; parts that moved a few millimetres apart do.
+  /// Empty: no such evidence (files without a `split_gain` section), every split ratio is 1.
+  std::vector<double> split_gain_edges;
+  /// Class of a split gain: the number of edges at or below it.
+  int splitGainClass(double split_gain) const;
+  /// Counts of the split-gain histogram of one label, (edges + 1) entries.
+  const std::vector<double>& splitGainCounts(PileLabel label) const;
+  /// Replaces one split-gain histogram; throws InputError when the size is not edges + 1 or a count is negative.
+  void setSplitGainCounts(PileLabel label, std::vector<double> counts);
+  /// Adds one push's split gain to the histogram of its label (sized to the edges first).
+  void addSplitGainExample(double split_gain, PileLabel label);
+  /// Smoothed P(split class | single) / P(split class | multiple); 1 without edges.
+  double splitGainRatio(double split_gain) const;
+
+  /// One evaluated push's evidence: ratio(featureValue(scores), motion) times splitGainRatio.
+  double pushRatio(const PushScores& scores, MotionClass motion) const;
+
   /// Appends a problem for each invalid field.
   void validate(Problems* problems, const std::string& file) const;
   /// YAML text of the model; byte-identical for identical models. `header` is written as leading comments.
@@ -105,6 +126,8 @@ class LikelihoodModel {
   std::array<std::array<std::vector<double>, 2>, 2> counts_;
   // [label] -> counts per step class
   std::array<std::vector<double>, 2> levels_counts_;
+  // [label] -> counts per split-gain class
+  std::array<std::vector<double>, 2> split_gain_counts_;
 };
 
 /// Evidence accumulated for one target: the product of per-push ratios (the first one with

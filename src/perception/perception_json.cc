@@ -105,6 +105,7 @@ nlohmann::ordered_json toJson(const PushEvaluation& e) {
   }
   if (e.likelihood_ratio) {
     j["likelihood_ratio"] = round(*e.likelihood_ratio, 1e-4);
+    j["split_gain_ratio"] = round(e.split_gain_ratio, 1e-4);
     j["levels_ratio"] = round(e.levels_ratio, 1e-4);
   } else {
     j["likelihood_ratio"] = nullptr;

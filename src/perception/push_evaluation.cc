@@ -243,8 +243,10 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
 
   // 8. Per-push likelihood ratio.
   e.motion_class = model.classify(e.translation_m, e.rotation_deg);
-  e.feature_value = model.featureValue({e.best_score, e.tight_score, e.split_gain});
-  e.likelihood_ratio = model.ratio(e.feature_value, e.motion_class);
+  const PushScores scores{e.best_score, e.tight_score, e.split_gain};
+  e.feature_value = model.featureValue(scores);
+  e.likelihood_ratio = model.pushRatio(scores, e.motion_class);
+  e.split_gain_ratio = model.splitGainRatio(e.split_gain);
   e.levels_ratio = model.levelsRatio(e.target_levels.step_m);
   e.outcome = PushOutcome::kEvaluated;
   e.reason = fmt::format("{}; best of {} {} candidates scores {:.3f} ({} motion)", match.reason, e.candidates.size(),

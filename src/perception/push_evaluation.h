@@ -88,7 +88,11 @@ struct PushEvaluation {
   double translation_m = 0.0;  ///< displacement of the target's before centroid under the best motion, m
   double rotation_deg = 0.0;   ///< rotation angle of the best motion, degrees
   MotionClass motion_class = MotionClass::kSmall;
-  std::optional<double> likelihood_ratio;  ///< set only when kEvaluated
+  /// The per-push ratio (LikelihoodModel::pushRatio): the feature's ratio times the split-gain
+  /// ratio; set only when kEvaluated.
+  std::optional<double> likelihood_ratio;
+  /// The split gain's part of likelihood_ratio (LikelihoodModel::splitGainRatio).
+  double split_gain_ratio = 1.0;
   /// The model's levels ratio of target_levels (LikelihoodModel::levelsRatio); taken once per target.
   double levels_ratio = 1.0;
 };

@@ -183,6 +183,7 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
   model.split_rotation_deg = prototype.split_rotation_deg;
   model.smoothing = prototype.smoothing;
   model.levels_step_edges_m = prototype.levels_step_edges_m;
+  model.split_gain_edges = prototype.split_gain_edges;
   FitCounts c;
   std::set<std::pair<int, int>> segments_seen;
   for (const TrainingPush& p : pushes) {
@@ -197,6 +198,7 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
     // The class comes from the model's own split, as at run time (evaluatePush).
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
     model.addExample(model.featureValue(p.scores()), motion, p.label);
+    if (!model.split_gain_edges.empty()) model.addSplitGainExample(p.split_gain, p.label);
     ++c.used[static_cast<std::size_t>(motion)][static_cast<std::size_t>(p.label)];
   }
   if (counts) *counts = c;
@@ -227,7 +229,7 @@ PushEvidenceRates pushEvidenceRates(const std::vector<TrainingPush>& pushes, con
     if (!p.evaluated()) continue;
     const auto i = static_cast<std::size_t>(p.label);
     ++rates.evaluated[i];
-    if (model.ratio(model.featureValue(p.scores()), model.classify(p.translation_m, p.rotation_deg)) > 1.0) ++rates.ratio_above_one[i];
+    if (model.pushRatio(p.scores(), model.classify(p.translation_m, p.rotation_deg)) > 1.0) ++rates.ratio_above_one[i];
   }
   return rates;
 }
@@ -251,7 +253,7 @@ std::vector<SequenceEvidence> accumulateSequences(const std::vector<TrainingPush
     if (!p.evaluated()) continue;
     LikelihoodAccumulator& acc = accumulators[it->second];
     const double levels = acc.numPushes() == 0 ? model.levelsRatio(p.levels_step_m) : 1.0;
-    acc.add(levels * model.ratio(model.featureValue(p.scores()), model.classify(p.translation_m, p.rotation_deg)));
+    acc.add(levels * model.pushRatio(p.scores(), model.classify(p.translation_m, p.rotation_deg)));
     s.log_ratio_after.push_back(acc.logRatio());
   }
   return out;

@@ -87,8 +87,10 @@ struct FitCounts {
 /// the row's scores) to the histogram of its label and of the motion class the model's
 /// split gives its translation and rotation. When the prototype has levels step edges, the
 /// first evaluated row of each (sequence, segment) adds its levels step to the levels
-/// histogram of its label: the loop takes that evidence once per target. `prototype`
-/// supplies the feature, bins, split, smoothing and levels edges (its counts are ignored).
+/// histogram of its label: the loop takes that evidence once per target. When it has split-gain
+/// edges, every evaluated row adds its split gain to the split-gain histogram of its label.
+/// `prototype` supplies the feature, bins, split, smoothing, levels and split-gain edges (its
+/// counts are ignored).
 LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const LikelihoodModel& prototype,
                               FitCounts* counts = nullptr);
 

@@ -136,6 +136,55 @@ TEST(LikelihoodModel, TheLevelsHistogramsRoundTripAndAModelWithoutThemGivesRatio
   EXPECT_THROW(LikelihoodModel::fromYaml(descending, "m.yaml"), InputError);
 }
 
+TEST(LikelihoodModel, TheSplitGainHistogramsMultiplyIntoEveryPushsRatioAndRoundTrip) {
+  LikelihoodModel m = sampleModel();
+  m.smoothing = 1.0;
+  const PushScores scores{0.95, 0.9, 0.02};
+  EXPECT_EQ(m.splitGainRatio(0.5), 1.0);  // no split_gain section: no such evidence
+  EXPECT_EQ(m.pushRatio(scores, MotionClass::kLarge), m.ratio(0.95, MotionClass::kLarge));
+  EXPECT_EQ(m.toYaml().find("split_gain:"), std::string::npos);
+
+  m.split_gain_edges = {0.001, 0.01};
+  EXPECT_EQ(m.splitGainClass(0.0), 0);
+  EXPECT_EQ(m.splitGainClass(0.001), 1);  // an edge belongs to the class above it
+  EXPECT_EQ(m.splitGainClass(0.02), 2);
+  m.setSplitGainCounts(PileLabel::kSingle, {80, 15, 5});
+  m.setSplitGainCounts(PileLabel::kMultiple, {10, 20, 70});
+  // Smoothing 1 over 3 classes: (80+1)/103 against (10+1)/103.
+  EXPECT_NEAR(m.splitGainRatio(0.0), 81.0 / 11.0, 1e-12);
+  EXPECT_NEAR(m.splitGainRatio(0.02), 6.0 / 71.0, 1e-12);
+  EXPECT_NEAR(m.pushRatio(scores, MotionClass::kLarge), m.ratio(0.95, MotionClass::kLarge) * 6.0 / 71.0, 1e-12);
+  EXPECT_NEAR(m.pushRatio({0.95, 0.9, 0.0}, MotionClass::kLarge), m.ratio(0.95, MotionClass::kLarge) * 81.0 / 11.0,
+              1e-12);
+
+  const std::string yaml = m.toYaml();
+  EXPECT_NE(yaml.find("split_gain:\n  edges: [0.001, 0.01]\n  single: [80, 15, 5]\n  multiple: [10, 20, 70]\n"),
+            std::string::npos)
+      << yaml;
+  const LikelihoodModel back = LikelihoodModel::fromYaml(yaml, "mem");
+  EXPECT_EQ(back.toYaml(), yaml);
+  EXPECT_EQ(back.splitGainRatio(0.02), m.splitGainRatio(0.02));
+  EXPECT_THROW(m.setSplitGainCounts(PileLabel::kMultiple, {1, 2}), InputError);
+
+  std::string long_counts = yaml;
+  long_counts.replace(long_counts.find("multiple: [10, 20, 70]"), 22, "multiple: [10, 20, 70, 1]");
+  try {
+    LikelihoodModel::fromYaml(long_counts, "m.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("split_gain.multiple"), std::string::npos) << e.what();
+  }
+  std::string out_of_range = yaml;
+  out_of_range.replace(out_of_range.find("[0.001, 0.01]"), 13, "[0.001, 1.5]");
+  try {
+    LikelihoodModel::fromYaml(out_of_range, "m.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("split_gain.edges"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LikelihoodModel, BadYamlNamesTheField) {
   const std::string good = sampleModel().toYaml();
   auto expectProblem = [](const std::string& text, const std::string& field) {
@@ -153,6 +202,9 @@ TEST(LikelihoodModel, BadYamlNamesTheField) {
   std::string negative = good;
   negative.replace(negative.find("smoothing: 0.5"), 14, "smoothing: -1");
   expectProblem(negative, "smoothing");
+  std::string vanishing = good;  // a pseudo-count this small would let one push's ratio overflow
+  vanishing.replace(vanishing.find("smoothing: 0.5"), 14, "smoothing: 1e-300");
+  expectProblem(vanishing, "smoothing");
   expectProblem("score_bins: 5\n", "large_motion.multiple");
   expectProblem("feature: magic\n" + good, "feature");
   expectProblem("unexplained_scale: 0\n" + good, "unexplained_scale");

@@ -95,6 +95,32 @@ TEST(TrainingData, TheLevelsStepCountsOncePerSegmentInTheFitAndTheAccumulation) 
   }
 }
 
+TEST(TrainingData, EveryEvaluatedPushAddsItsSplitGainAndBringsItsRatioIntoTheAccumulation) {
+  std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
+  for (TrainingPush& p : rows) p.split_gain = p.label == PileLabel::kSingle ? 0.0 : 0.05;
+  LikelihoodModel prototype(10);
+  prototype.split_gain_edges = {0.001, 0.01};
+  const LikelihoodModel m = fitLikelihood(rows, prototype);
+  // Per push, not per segment: each sequence has two evaluated pushes; kept-out rows add nothing.
+  EXPECT_EQ(m.splitGainCounts(PileLabel::kSingle), (std::vector<double>{2, 0, 0}));
+  EXPECT_EQ(m.splitGainCounts(PileLabel::kMultiple), (std::vector<double>{0, 0, 2}));
+  // Smoothing 1 over 3 classes: (2+1)/5 against 1/5, and the reverse.
+  EXPECT_NEAR(m.splitGainRatio(0.0), 3.0, 1e-12);
+  EXPECT_NEAR(m.splitGainRatio(0.05), 1.0 / 3.0, 1e-12);
+  const std::vector<SequenceEvidence> e = accumulateSequences(rows, m);
+  const std::vector<SequenceEvidence> base = accumulateSequences(rows, fitLikelihood(rows, LikelihoodModel(10)));
+  ASSERT_EQ(e.size(), 2u);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double split = std::log(s == 0 ? 3.0 : 1.0 / 3.0);
+    ASSERT_EQ(e[s].log_ratio_after.size(), 2u);
+    EXPECT_NEAR(e[s].log_ratio_after[0], base[s].log_ratio_after[0] + split, 1e-12);
+    EXPECT_NEAR(e[s].log_ratio_after[1], base[s].log_ratio_after[1] + 2 * split, 1e-12);  // with every push
+  }
+  const PushEvidenceRates rates = pushEvidenceRates(rows, m);
+  EXPECT_EQ(rates.ratio_above_one[static_cast<std::size_t>(PileLabel::kSingle)], 2);
+  EXPECT_EQ(rates.ratio_above_one[static_cast<std::size_t>(PileLabel::kMultiple)], 0);
+}
+
 TEST(TrainingData, FilesWithoutTheSplitColumnsReadThemAsZero) {
   const std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
   ASSERT_EQ(rows.size(), 6u);

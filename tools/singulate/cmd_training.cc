@@ -70,6 +70,11 @@ struct FitOptions {
   // shows a step of 5 mm or more in 2 % of pushes, a multi-item unit's in 69 %.
   std::vector<double> levels_step_edges_m = {0.005};
   bool no_levels = false;
+  // No split-gain histograms unless asked for. On the training pile the split gain separates
+  // one item from several better than the dense score, but on the paper piles single items
+  // among neighbours show a split gain often enough that the adaptive loop, with it, counted
+  // less and pushed as much.
+  std::vector<double> split_gain_edges;
   bool force = false;
 };
 
@@ -335,6 +340,16 @@ int runTrainSequences(const SequencesOptions& o) {
   return 0;
 }
 
+// Throws InputError naming `flag` unless `e` holds 1-20 ascending edges in (0, 1].
+void checkEdgesFlag(const std::vector<double>& e, const char* flag, const char* unit) {
+  bool ascending = true;
+  for (std::size_t i = 1; i < e.size(); ++i) ascending = ascending && e[i] > e[i - 1];
+  const bool in_range = std::all_of(e.begin(), e.end(), [](double x) { return x > 0 && x <= 1; });  // NaN fails
+  if (e.empty() || e.size() > 20 || !ascending || !in_range) {
+    throw InputError("<cli>", flag, fmt::format("expected 1-20 ascending edges in (0, 1]{}, got {}", unit, e));
+  }
+}
+
 int runFit(const FitOptions& o) {
   if (o.bins < 1 || o.bins > 1000) throw InputError("<cli>", "--bins", fmt::format("must be in [1, 1000], got {}", o.bins));
   if (fs::exists(o.out) && !o.force) {
@@ -342,15 +357,12 @@ int runFit(const FitOptions& o) {
   }
   perception::LikelihoodModel prototype(o.bins);
   if (!o.no_levels) {
-    const std::vector<double>& e = o.levels_step_edges_m;
-    bool ascending = true;
-    for (std::size_t i = 1; i < e.size(); ++i) ascending = ascending && e[i] > e[i - 1];
-    const bool in_range = std::all_of(e.begin(), e.end(), [](double x) { return x > 0 && x <= 1; });  // NaN fails
-    if (e.empty() || e.size() > 20 || !ascending || !in_range) {
-      throw InputError("<cli>", "--levels-step-edges",
-                       fmt::format("expected 1-20 ascending edges in (0, 1] m, got {}", e));
-    }
-    prototype.levels_step_edges_m = e;
+    checkEdgesFlag(o.levels_step_edges_m, "--levels-step-edges", " m");
+    prototype.levels_step_edges_m = o.levels_step_edges_m;
+  }
+  if (!o.split_gain_edges.empty()) {
+    checkEdgesFlag(o.split_gain_edges, "--split-gain-edges", "");
+    prototype.split_gain_edges = o.split_gain_edges;
   }
   if (const auto feature = perception::parseEvidenceFeature(o.feature)) {
     prototype.feature = *feature;
@@ -371,7 +383,7 @@ int runFit(const FitOptions& o) {
   }
   const std::string header = fmt::format(
       "Likelihood model (paper Sec. V-D) fitted from simulated training pushes.\n"
-      "Made by: singulate fit-likelihood {} --out {} --bins {} --feature {} {}   (singulate {})\n"
+      "Made by: singulate fit-likelihood {} --out {} --bins {} --feature {} {}{}   (singulate {})\n"
       "Training set: {}\n"
       "{} sequences, {} segments, {} pushes. Histogram examples (evaluated pushes):\n"
       "  small motion: single {}, multiple {}\n"
@@ -380,10 +392,13 @@ int runFit(const FitOptions& o) {
       "Levels (the first evaluated push of each segment): single {}, multiple {}.\n"
       "Feature, motion split and smoothing: below (LikelihoodModel, src/perception/likelihood_model.h).",
       fmt::join(o.dirs, " "), o.out, o.bins, o.feature,
-      o.no_levels ? std::string("--no-levels") : fmt::format("--levels-step-edges {}", fmt::join(o.levels_step_edges_m, ",")),
-      sim::softwareVersion(), rows.source, sequences.size(),
-      segments.size(), rows.pushes.size(), c.used[0][0], c.used[0][1], c.used[1][0], c.used[1][1], c.topology_change,
-      c.no_motion, c.no_transform, c.levels_used[0], c.levels_used[1]);
+      o.no_levels ? std::string("--no-levels")
+                  : fmt::format("--levels-step-edges {}", fmt::join(o.levels_step_edges_m, ",")),
+      o.split_gain_edges.empty() ? std::string()
+                                 : fmt::format(" --split-gain-edges {}", fmt::join(o.split_gain_edges, ",")),
+      sim::softwareVersion(), rows.source, sequences.size(), segments.size(), rows.pushes.size(), c.used[0][0],
+      c.used[0][1], c.used[1][0], c.used[1][1], c.topology_change, c.no_motion, c.no_transform, c.levels_used[0],
+      c.levels_used[1]);
   model.save(o.out, header);
   fmt::print("small motion: single {}, multiple {}; large motion: single {}, multiple {}; kept out: topology change {}, "
              "no motion {}, no transform {}\n-> {}\n",
@@ -523,6 +538,10 @@ void addTrainingCommands(CLI::App& app, Run* run) {
                   "edges of the top-surface step classes, metres, ascending (default 0.005)")
       ->delimiter(',');
   fit->add_flag("--no-levels", f->no_levels, "fit no levels histograms (motion evidence only, as in the paper)");
+  fit->add_option("--split-gain-edges", f->split_gain_edges,
+                  "fit split-gain histograms, taken with every push, at these edges (fractions of the unit, "
+                  "ascending, e.g. 0.001,0.003,0.01,0.03; default: none)")
+      ->delimiter(',');
   fit->add_flag("--force", f->force, "overwrite an existing model file");
   fit->callback([run, f] { *run = [f] { return runFit(*f); }; });
 

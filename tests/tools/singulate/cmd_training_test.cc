@@ -165,6 +165,21 @@ TEST(CmdTraining, FitLikelihoodCountsHandMadePushes) {
       << single_motion;
   EXPECT_EQ(run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force --feature magic").exit_code,
             2);
+  // Split-gain histograms only when asked for; the hand-made rows have no split column (0).
+  EXPECT_EQ(fine.find("split_gain:"), std::string::npos) << fine;
+  ASSERT_EQ(
+      run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force --split-gain-edges 0.001,0.01")
+          .exit_code,
+      0);
+  const std::string split = readFile(model);
+  EXPECT_NE(split.find("split_gain:\n  edges: [0.001, 0.01]\n  single: [2, 0, 0]\n  multiple: [2, 0, 0]\n"),
+            std::string::npos)
+      << split;
+  EXPECT_NE(split.find("--split-gain-edges 0.001,0.01   (singulate"), std::string::npos) << split;
+  const Result descending =
+      run("fit-likelihood " + dir.string() + " --out " + model.string() + " --force --split-gain-edges 0.01,0.001");
+  EXPECT_EQ(descending.exit_code, 2) << descending.output;
+  EXPECT_NE(descending.output.find("--split-gain-edges"), std::string::npos) << descending.output;
   fs::remove_all(dir);
 }
 
