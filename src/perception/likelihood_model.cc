@@ -69,52 +69,36 @@ std::optional<std::vector<double>> readCounts(YamlFields& parent, const char* ke
   return c;
 }
 
-int edgeClass(const std::vector<double>& edges, double value) {
-  return static_cast<int>(std::upper_bound(edges.begin(), edges.end(), value) - edges.begin());
-}
-
-// Smoothed P(class of value | single) / P(class of value | multiple) over edges.size() + 1 classes.
-double edgeRatio(const std::vector<double>& edges, const std::array<std::vector<double>, 2>& counts, double value,
-                 double smoothing) {
-  if (edges.empty()) return 1.0;
-  const std::size_t classes = edges.size() + 1;
-  const auto k = static_cast<std::size_t>(edgeClass(edges, value));
-  return smoothedProbability(counts[0], k, classes, smoothing) / smoothedProbability(counts[1], k, classes, smoothing);
-}
-
-void checkEdges(Problems* p, const std::vector<double>& edges, const std::string& file, const std::string& field,
-                const std::string& unit) {
-  p->check(edges.size() <= 20, file, field, fmt::format("at most 20 edges, got {}", edges.size()));
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const double e = edges[i];
-    if (!(e > 0 && e <= 1 && (i == 0 || e > edges[i - 1]))) {
-      p->add(file, field, fmt::format("must be ascending in (0, 1]{}, got {}", unit, edges));
+void checkEdges(Problems* p, const EdgeHistogram& h, const std::string& file) {
+  const std::string field = h.name() + "." + h.edgesKey();
+  p->check(h.edges.size() <= 20, file, field, fmt::format("at most 20 edges, got {}", h.edges.size()));
+  for (std::size_t i = 0; i < h.edges.size(); ++i) {
+    const double e = h.edges[i];
+    if (!(e > 0 && e <= 1 && (i == 0 || e > h.edges[i - 1]))) {
+      p->add(file, field, fmt::format("must be ascending in (0, 1]{}, got {}", h.unit(), h.edges));
       return;
     }
   }
 }
 
-// `key:` with its edges under `edges_key` and one count list per label.
-std::string edgeHistogramYaml(const char* key, const char* edges_key, const std::vector<double>& edges,
-                              const std::array<std::vector<double>, 2>& counts) {
-  std::string out = fmt::format("{}:\n  {}: {}\n", key, edges_key, formatCounts(edges));
+// The section: its edges and one count list per label (zeros where nothing was counted).
+std::string edgeHistogramYaml(const EdgeHistogram& h) {
+  std::string out = fmt::format("{}:\n  {}: {}\n", h.name(), h.edgesKey(), formatCounts(h.edges));
   for (int l = 0; l < 2; ++l) {
-    std::vector<double> c = counts[static_cast<std::size_t>(l)];
-    c.resize(edges.size() + 1, 0.0);
+    std::vector<double> c = h.counts(static_cast<PileLabel>(l));
+    c.resize(h.edges.size() + 1, 0.0);
     out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(c));
   }
   return out;
 }
 
-void readEdgeHistogram(YamlFields& parent, const char* key, const char* edges_key, std::vector<double>* edges,
-                       std::array<std::vector<double>, 2>* counts, Problems* problems, const std::string& source) {
-  if (!parent.has(key)) return;
-  YamlFields section = parent.child(key);
-  section.read(edges_key, edges);
+void readEdgeHistogram(YamlFields& parent, EdgeHistogram* h, Problems* problems, const std::string& source) {
+  if (!parent.has(h->name().c_str())) return;
+  YamlFields section = parent.child(h->name().c_str());
+  section.read(h->edgesKey().c_str(), &h->edges);
   for (int l = 0; l < 2; ++l) {
-    if (auto c =
-            readCounts(section, kLabelKey[l], edges->size() + 1, std::string(edges_key) + " + 1", problems, source)) {
-      (*counts)[static_cast<std::size_t>(l)] = std::move(*c);
+    if (auto c = readCounts(section, kLabelKey[l], h->edges.size() + 1, h->edgesKey() + " + 1", problems, source)) {
+      h->setCounts(static_cast<PileLabel>(l), std::move(*c));
     }
   }
   section.finish();
@@ -173,48 +157,35 @@ double LikelihoodModel::ratio(double score, MotionClass motion) const {
   return probability(score, motion, PileLabel::kSingle) / probability(score, motion, PileLabel::kMultiple);
 }
 
-int LikelihoodModel::levelsClass(double step_m) const { return edgeClass(levels_step_edges_m, step_m); }
+EdgeHistogram::EdgeHistogram(std::string name, std::string edges_key, std::string unit)
+    : name_(std::move(name)), edges_key_(std::move(edges_key)), unit_(std::move(unit)) {}
 
-const std::vector<double>& LikelihoodModel::levelsCounts(PileLabel label) const {
-  return levels_counts_[static_cast<std::size_t>(label)];
+int EdgeHistogram::classOf(double value) const {
+  return static_cast<int>(std::upper_bound(edges.begin(), edges.end(), value) - edges.begin());
 }
 
-void LikelihoodModel::setLevelsCounts(PileLabel label, std::vector<double> counts) {
-  checkCounts(counts, levels_step_edges_m.size() + 1, "step_edges_m + 1",
-              fmt::format("levels.{}", kLabelKey[static_cast<int>(label)]));
-  levels_counts_[static_cast<std::size_t>(label)] = std::move(counts);
+const std::vector<double>& EdgeHistogram::counts(PileLabel label) const {
+  return counts_[static_cast<std::size_t>(label)];
 }
 
-void LikelihoodModel::addLevelsExample(double step_m, PileLabel label) {
-  std::vector<double>& c = levels_counts_[static_cast<std::size_t>(label)];
-  c.resize(levels_step_edges_m.size() + 1, 0.0);
-  c[static_cast<std::size_t>(levelsClass(step_m))] += 1.0;
+void EdgeHistogram::setCounts(PileLabel label, std::vector<double> counts) {
+  checkCounts(counts, edges.size() + 1, edges_key_ + " + 1",
+              fmt::format("{}.{}", name_, kLabelKey[static_cast<int>(label)]));
+  counts_[static_cast<std::size_t>(label)] = std::move(counts);
 }
 
-double LikelihoodModel::levelsRatio(double step_m) const {
-  return edgeRatio(levels_step_edges_m, levels_counts_, step_m, smoothing);
+void EdgeHistogram::add(double value, PileLabel label) {
+  std::vector<double>& c = counts_[static_cast<std::size_t>(label)];
+  c.resize(edges.size() + 1, 0.0);
+  c[static_cast<std::size_t>(classOf(value))] += 1.0;
 }
 
-int LikelihoodModel::splitGainClass(double split_gain) const { return edgeClass(split_gain_edges, split_gain); }
-
-const std::vector<double>& LikelihoodModel::splitGainCounts(PileLabel label) const {
-  return split_gain_counts_[static_cast<std::size_t>(label)];
-}
-
-void LikelihoodModel::setSplitGainCounts(PileLabel label, std::vector<double> counts) {
-  checkCounts(counts, split_gain_edges.size() + 1, "edges + 1",
-              fmt::format("split_gain.{}", kLabelKey[static_cast<int>(label)]));
-  split_gain_counts_[static_cast<std::size_t>(label)] = std::move(counts);
-}
-
-void LikelihoodModel::addSplitGainExample(double split_gain, PileLabel label) {
-  std::vector<double>& c = split_gain_counts_[static_cast<std::size_t>(label)];
-  c.resize(split_gain_edges.size() + 1, 0.0);
-  c[static_cast<std::size_t>(splitGainClass(split_gain))] += 1.0;
-}
-
-double LikelihoodModel::splitGainRatio(double split_gain) const {
-  return edgeRatio(split_gain_edges, split_gain_counts_, split_gain, smoothing);
+double EdgeHistogram::ratio(double value, double smoothing) const {
+  if (edges.empty()) return 1.0;
+  const std::size_t classes = edges.size() + 1;
+  const auto k = static_cast<std::size_t>(classOf(value));
+  return smoothedProbability(counts(PileLabel::kSingle), k, classes, smoothing) /
+         smoothedProbability(counts(PileLabel::kMultiple), k, classes, smoothing);
 }
 
 double LikelihoodModel::pushRatio(const PushScores& scores, MotionClass motion) const {
@@ -233,8 +204,8 @@ void LikelihoodModel::validate(Problems* p, const std::string& file) const {
                        kMaxCount, smoothing));
   p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
            fmt::format("must be in (0, 1], got {}", unexplained_scale));
-  checkEdges(p, levels_step_edges_m, file, "levels.step_edges_m", " m");
-  checkEdges(p, split_gain_edges, file, "split_gain.edges", "");
+  checkEdges(p, levels, file);
+  checkEdges(p, split_gain, file);
 }
 
 std::string LikelihoodModel::toYaml(const std::string& header) const {
@@ -262,10 +233,9 @@ std::string LikelihoodModel::toYaml(const std::string& header) const {
       out += fmt::format("  {}: {}\n", kLabelKey[l], formatCounts(counts_[static_cast<std::size_t>(m)][static_cast<std::size_t>(l)]));
     }
   }
-  if (!levels_step_edges_m.empty()) {
-    out += edgeHistogramYaml("levels", "step_edges_m", levels_step_edges_m, levels_counts_);
+  for (const EdgeHistogram* h : {&levels, &split_gain}) {
+    if (!h->empty()) out += edgeHistogramYaml(*h);
   }
-  if (!split_gain_edges.empty()) out += edgeHistogramYaml("split_gain", "edges", split_gain_edges, split_gain_counts_);
   return out;
 }
 
@@ -305,8 +275,8 @@ LikelihoodModel LikelihoodModel::fromYaml(const std::string& text, const std::st
     }
     motion.finish();
   }
-  readEdgeHistogram(y, "levels", "step_edges_m", &model.levels_step_edges_m, &model.levels_counts_, &problems, source);
-  readEdgeHistogram(y, "split_gain", "edges", &model.split_gain_edges, &model.split_gain_counts_, &problems, source);
+  readEdgeHistogram(y, &model.levels, &problems, source);
+  readEdgeHistogram(y, &model.split_gain, &problems, source);
   y.finish();
   model.validate(&problems, source);
   problems.throwIfAny();

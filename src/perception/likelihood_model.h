@@ -13,6 +13,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -42,6 +43,37 @@ struct PushScores {
 };
 /// Histogram counts per label.
 enum class PileLabel { kSingle, kMultiple };
+
+/// Evidence beside the feature's histograms: counts per label of a quantity in classes split
+/// at ascending edges. Without edges there is no such evidence and every ratio is 1.
+class EdgeHistogram {
+ public:
+  /// `name` is the model file's section and `edges_key` the key of its edges; `unit` follows
+  /// the range in messages (" m").
+  EdgeHistogram(std::string name, std::string edges_key, std::string unit);
+
+  std::vector<double> edges;  ///< ascending, in (0, 1]
+  bool empty() const { return edges.empty(); }
+  /// Class of a value: the number of edges at or below it.
+  int classOf(double value) const;
+  /// Counts of one label: (edges + 1) entries once set or added to, empty before.
+  const std::vector<double>& counts(PileLabel label) const;
+  /// Replaces one label's counts; throws InputError naming "<name>.<label>" when the size is
+  /// not edges + 1 or a count is out of range.
+  void setCounts(PileLabel label, std::vector<double> counts);
+  /// Adds one example of its label (the counts sized to the edges first).
+  void add(double value, PileLabel label);
+  /// Smoothed P(class | single) / P(class | multiple); 1 without edges.
+  double ratio(double value, double smoothing) const;
+
+  const std::string& name() const { return name_; }
+  const std::string& edgesKey() const { return edges_key_; }
+  const std::string& unit() const { return unit_; }
+
+ private:
+  std::string name_, edges_key_, unit_;
+  std::array<std::vector<double>, 2> counts_;  // [label] -> counts per class
+};
 
 class LikelihoodModel {
  public:
@@ -76,36 +108,19 @@ class LikelihoodModel {
   double ratio(double score, MotionClass motion) const;
 
   /// Evidence beyond motion, taken once per target (surface_levels.h): the height step in
-  /// the target's top surface, in classes split at these edges (ascending, metres). Empty:
-  /// no such evidence (files without a `levels` section), every levels ratio is 1.
-  std::vector<double> levels_step_edges_m;
-  /// Class of a step: the number of edges at or below it.
-  int levelsClass(double step_m) const;
-  /// Counts of the levels histogram of one label, (edges + 1) entries.
-  const std::vector<double>& levelsCounts(PileLabel label) const;
-  /// Replaces one levels histogram; throws InputError when the size is not edges + 1 or a count is negative.
-  void setLevelsCounts(PileLabel label, std::vector<double> counts);
-  /// Adds one target's step to the levels histogram of its label (sized to the edges first).
-  void addLevelsExample(double step_m, PileLabel label);
-  /// Smoothed P(step class | single) / P(step class | multiple); 1 without edges.
-  double levelsRatio(double step_m) const;
-
+  /// the target's top surface, in classes split at `levels.edges` (metres). Without edges
+  /// (files without a `levels` section) there is no such evidence.
+  EdgeHistogram levels{"levels", "step_edges_m", " m"};
   /// Evidence from inside the unit, taken with every evaluated push: the split gain
   /// (split_evidence.h), the fraction of the unit's before points that a second rigid motion
-  /// explains and the best one does not, in classes split at these edges (ascending). A single
-  /// item leaves nothing for a second motion; parts that moved a few millimetres apart do.
-  /// Empty: no such evidence (files without a `split_gain` section), every split ratio is 1.
-  std::vector<double> split_gain_edges;
-  /// Class of a split gain: the number of edges at or below it.
-  int splitGainClass(double split_gain) const;
-  /// Counts of the split-gain histogram of one label, (edges + 1) entries.
-  const std::vector<double>& splitGainCounts(PileLabel label) const;
-  /// Replaces one split-gain histogram; throws InputError when the size is not edges + 1 or a count is negative.
-  void setSplitGainCounts(PileLabel label, std::vector<double> counts);
-  /// Adds one push's split gain to the histogram of its label (sized to the edges first).
-  void addSplitGainExample(double split_gain, PileLabel label);
-  /// Smoothed P(split class | single) / P(split class | multiple); 1 without edges.
-  double splitGainRatio(double split_gain) const;
+  /// explains and the best one does not. A single item leaves nothing for a second motion;
+  /// parts that moved a few millimetres apart do. Without edges (files without a `split_gain`
+  /// section) there is no such evidence.
+  EdgeHistogram split_gain{"split_gain", "edges", ""};
+  /// levels.ratio at this model's smoothing; 1 without edges.
+  double levelsRatio(double step_m) const { return levels.ratio(step_m, smoothing); }
+  /// split_gain.ratio at this model's smoothing; 1 without edges.
+  double splitGainRatio(double split_gain_fraction) const { return split_gain.ratio(split_gain_fraction, smoothing); }
 
   /// One evaluated push's evidence: ratio(featureValue(scores), motion) times splitGainRatio.
   double pushRatio(const PushScores& scores, MotionClass motion) const;
@@ -124,10 +139,6 @@ class LikelihoodModel {
   int bins_;
   // [motion][label] -> counts
   std::array<std::array<std::vector<double>, 2>, 2> counts_;
-  // [label] -> counts per step class
-  std::array<std::vector<double>, 2> levels_counts_;
-  // [label] -> counts per split-gain class
-  std::array<std::vector<double>, 2> split_gain_counts_;
 };
 
 /// Evidence accumulated for one target: the product of per-push ratios (the first one with

@@ -182,8 +182,8 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
   model.split_translation_m = prototype.split_translation_m;
   model.split_rotation_deg = prototype.split_rotation_deg;
   model.smoothing = prototype.smoothing;
-  model.levels_step_edges_m = prototype.levels_step_edges_m;
-  model.split_gain_edges = prototype.split_gain_edges;
+  model.levels.edges = prototype.levels.edges;
+  model.split_gain.edges = prototype.split_gain.edges;
   FitCounts c;
   std::set<std::pair<int, int>> segments_seen;
   for (const TrainingPush& p : pushes) {
@@ -191,14 +191,14 @@ LikelihoodModel fitLikelihood(const std::vector<TrainingPush>& pushes, const Lik
     if (p.outcome == "no_motion") ++c.no_motion;
     if (p.outcome == "no_transform") ++c.no_transform;
     if (!p.evaluated()) continue;
-    if (!model.levels_step_edges_m.empty() && segments_seen.insert({p.sequence, p.segment}).second) {
-      model.addLevelsExample(p.levels_step_m, p.label);
+    if (!model.levels.empty() && segments_seen.insert({p.sequence, p.segment}).second) {
+      model.levels.add(p.levels_step_m, p.label);
       ++c.levels_used[static_cast<std::size_t>(p.label)];
     }
     // The class comes from the model's own split, as at run time (evaluatePush).
     const MotionClass motion = model.classify(p.translation_m, p.rotation_deg);
     model.addExample(model.featureValue(p.scores()), motion, p.label);
-    if (!model.split_gain_edges.empty()) model.addSplitGainExample(p.split_gain, p.label);
+    if (!model.split_gain.empty()) model.split_gain.add(p.split_gain, p.label);
     ++c.used[static_cast<std::size_t>(motion)][static_cast<std::size_t>(p.label)];
   }
   if (counts) *counts = c;

@@ -105,12 +105,12 @@ TEST(LikelihoodModel, TheLevelsHistogramsRoundTripAndAModelWithoutThemGivesRatio
   LikelihoodModel m(10);
   EXPECT_EQ(m.levelsRatio(0.05), 1.0);  // no levels section: no such evidence
   EXPECT_EQ(m.toYaml().find("levels:"), std::string::npos);
-  m.levels_step_edges_m = {0.005, 0.02};
-  EXPECT_EQ(m.levelsClass(0.0), 0);
-  EXPECT_EQ(m.levelsClass(0.005), 1);  // an edge belongs to the class above it
-  EXPECT_EQ(m.levelsClass(0.05), 2);
-  m.setLevelsCounts(PileLabel::kSingle, {97, 2, 1});
-  m.setLevelsCounts(PileLabel::kMultiple, {30, 30, 40});
+  m.levels.edges = {0.005, 0.02};
+  EXPECT_EQ(m.levels.classOf(0.0), 0);
+  EXPECT_EQ(m.levels.classOf(0.005), 1);  // an edge belongs to the class above it
+  EXPECT_EQ(m.levels.classOf(0.05), 2);
+  m.levels.setCounts(PileLabel::kSingle, {97, 2, 1});
+  m.levels.setCounts(PileLabel::kMultiple, {30, 30, 40});
   // Smoothing 1 over 3 classes: (97+1)/103 against (30+1)/103.
   EXPECT_NEAR(m.levelsRatio(0.001), 98.0 / 31.0, 1e-12);
   EXPECT_NEAR(m.levelsRatio(0.03), 2.0 / 41.0, 1e-12);
@@ -121,7 +121,7 @@ TEST(LikelihoodModel, TheLevelsHistogramsRoundTripAndAModelWithoutThemGivesRatio
   const LikelihoodModel back = LikelihoodModel::fromYaml(yaml, "mem");
   EXPECT_EQ(back.toYaml(), yaml);
   EXPECT_EQ(back.levelsRatio(0.03), m.levelsRatio(0.03));
-  EXPECT_THROW(m.setLevelsCounts(PileLabel::kSingle, {1, 2}), InputError);
+  EXPECT_THROW(m.levels.setCounts(PileLabel::kSingle, {1, 2}), InputError);
 
   std::string short_counts = yaml;
   short_counts.replace(short_counts.find("single: [97, 2, 1]"), 18, "single: [97, 2]");
@@ -144,12 +144,12 @@ TEST(LikelihoodModel, TheSplitGainHistogramsMultiplyIntoEveryPushsRatioAndRoundT
   EXPECT_EQ(m.pushRatio(scores, MotionClass::kLarge), m.ratio(0.95, MotionClass::kLarge));
   EXPECT_EQ(m.toYaml().find("split_gain:"), std::string::npos);
 
-  m.split_gain_edges = {0.001, 0.01};
-  EXPECT_EQ(m.splitGainClass(0.0), 0);
-  EXPECT_EQ(m.splitGainClass(0.001), 1);  // an edge belongs to the class above it
-  EXPECT_EQ(m.splitGainClass(0.02), 2);
-  m.setSplitGainCounts(PileLabel::kSingle, {80, 15, 5});
-  m.setSplitGainCounts(PileLabel::kMultiple, {10, 20, 70});
+  m.split_gain.edges = {0.001, 0.01};
+  EXPECT_EQ(m.split_gain.classOf(0.0), 0);
+  EXPECT_EQ(m.split_gain.classOf(0.001), 1);  // an edge belongs to the class above it
+  EXPECT_EQ(m.split_gain.classOf(0.02), 2);
+  m.split_gain.setCounts(PileLabel::kSingle, {80, 15, 5});
+  m.split_gain.setCounts(PileLabel::kMultiple, {10, 20, 70});
   // Smoothing 1 over 3 classes: (80+1)/103 against (10+1)/103.
   EXPECT_NEAR(m.splitGainRatio(0.0), 81.0 / 11.0, 1e-12);
   EXPECT_NEAR(m.splitGainRatio(0.02), 6.0 / 71.0, 1e-12);
@@ -164,7 +164,7 @@ TEST(LikelihoodModel, TheSplitGainHistogramsMultiplyIntoEveryPushsRatioAndRoundT
   const LikelihoodModel back = LikelihoodModel::fromYaml(yaml, "mem");
   EXPECT_EQ(back.toYaml(), yaml);
   EXPECT_EQ(back.splitGainRatio(0.02), m.splitGainRatio(0.02));
-  EXPECT_THROW(m.setSplitGainCounts(PileLabel::kMultiple, {1, 2}), InputError);
+  EXPECT_THROW(m.split_gain.setCounts(PileLabel::kMultiple, {1, 2}), InputError);
 
   std::string long_counts = yaml;
   long_counts.replace(long_counts.find("multiple: [10, 20, 70]"), 22, "multiple: [10, 20, 70, 1]");

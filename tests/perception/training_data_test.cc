@@ -72,12 +72,12 @@ TEST(TrainingData, TheLevelsStepCountsOncePerSegmentInTheFitAndTheAccumulation) 
   std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
   for (TrainingPush& p : rows) p.levels_step_m = p.label == PileLabel::kSingle ? 0.0 : 0.02;
   LikelihoodModel prototype(10);
-  prototype.levels_step_edges_m = {0.005};
+  prototype.levels.edges = {0.005};
   FitCounts c;
   const LikelihoodModel m = fitLikelihood(rows, prototype, &c);
   // One example per segment, not per push: the single segment has two evaluated pushes.
-  EXPECT_EQ(m.levelsCounts(PileLabel::kSingle), (std::vector<double>{1, 0}));
-  EXPECT_EQ(m.levelsCounts(PileLabel::kMultiple), (std::vector<double>{0, 1}));
+  EXPECT_EQ(m.levels.counts(PileLabel::kSingle), (std::vector<double>{1, 0}));
+  EXPECT_EQ(m.levels.counts(PileLabel::kMultiple), (std::vector<double>{0, 1}));
   EXPECT_EQ(c.levels_used[0], 1);
   EXPECT_EQ(c.levels_used[1], 1);
   // Smoothing 1 over 2 classes: no step (1+1)/3 against 1/3, a step 1/3 against 2/3.
@@ -99,11 +99,11 @@ TEST(TrainingData, EveryEvaluatedPushAddsItsSplitGainAndBringsItsRatioIntoTheAcc
   std::vector<TrainingPush> rows = parseTrainingCsv(kCsv, "<test>");
   for (TrainingPush& p : rows) p.split_gain = p.label == PileLabel::kSingle ? 0.0 : 0.05;
   LikelihoodModel prototype(10);
-  prototype.split_gain_edges = {0.001, 0.01};
+  prototype.split_gain.edges = {0.001, 0.01};
   const LikelihoodModel m = fitLikelihood(rows, prototype);
   // Per push, not per segment: each sequence has two evaluated pushes; kept-out rows add nothing.
-  EXPECT_EQ(m.splitGainCounts(PileLabel::kSingle), (std::vector<double>{2, 0, 0}));
-  EXPECT_EQ(m.splitGainCounts(PileLabel::kMultiple), (std::vector<double>{0, 0, 2}));
+  EXPECT_EQ(m.split_gain.counts(PileLabel::kSingle), (std::vector<double>{2, 0, 0}));
+  EXPECT_EQ(m.split_gain.counts(PileLabel::kMultiple), (std::vector<double>{0, 0, 2}));
   // Smoothing 1 over 3 classes: (2+1)/5 against 1/5, and the reverse.
   EXPECT_NEAR(m.splitGainRatio(0.0), 3.0, 1e-12);
   EXPECT_NEAR(m.splitGainRatio(0.05), 1.0 / 3.0, 1e-12);

@@ -358,11 +358,11 @@ int runFit(const FitOptions& o) {
   perception::LikelihoodModel prototype(o.bins);
   if (!o.no_levels) {
     checkEdgesFlag(o.levels_step_edges_m, "--levels-step-edges", " m");
-    prototype.levels_step_edges_m = o.levels_step_edges_m;
+    prototype.levels.edges = o.levels_step_edges_m;
   }
   if (!o.split_gain_edges.empty()) {
     checkEdgesFlag(o.split_gain_edges, "--split-gain-edges", "");
-    prototype.split_gain_edges = o.split_gain_edges;
+    prototype.split_gain.edges = o.split_gain_edges;
   }
   if (const auto feature = perception::parseEvidenceFeature(o.feature)) {
     prototype.feature = *feature;
