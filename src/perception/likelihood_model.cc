@@ -69,18 +69,6 @@ std::optional<std::vector<double>> readCounts(YamlFields& parent, const char* ke
   return c;
 }
 
-void checkEdges(Problems* p, const EdgeHistogram& h, const std::string& file) {
-  const std::string field = h.name() + "." + h.edgesKey();
-  p->check(h.edges.size() <= 20, file, field, fmt::format("at most 20 edges, got {}", h.edges.size()));
-  for (std::size_t i = 0; i < h.edges.size(); ++i) {
-    const double e = h.edges[i];
-    if (!(e > 0 && e <= 1 && (i == 0 || e > h.edges[i - 1]))) {
-      p->add(file, field, fmt::format("must be ascending in (0, 1]{}, got {}", h.unit(), h.edges));
-      return;
-    }
-  }
-}
-
 // The section: its edges and one count list per label (zeros where nothing was counted).
 std::string edgeHistogramYaml(const EdgeHistogram& h) {
   std::string out = fmt::format("{}:\n  {}: {}\n", h.name(), h.edgesKey(), formatCounts(h.edges));
@@ -188,6 +176,17 @@ double EdgeHistogram::ratio(double value, double smoothing) const {
          smoothedProbability(counts(PileLabel::kMultiple), k, classes, smoothing);
 }
 
+void EdgeHistogram::checkEdges(Problems* p, const std::string& file, const std::string& field) const {
+  p->check(edges.size() <= 20, file, field, fmt::format("at most 20 edges, got {}", edges.size()));
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const double e = edges[i];
+    if (!(e > 0 && e <= 1 && (i == 0 || e > edges[i - 1]))) {
+      p->add(file, field, fmt::format("must be ascending in (0, 1]{}, got {}", unit_, edges));
+      return;
+    }
+  }
+}
+
 double LikelihoodModel::pushRatio(const PushScores& scores, MotionClass motion) const {
   return ratio(featureValue(scores), motion) * splitGainRatio(scores.split_gain);
 }
@@ -204,8 +203,7 @@ void LikelihoodModel::validate(Problems* p, const std::string& file) const {
                        kMaxCount, smoothing));
   p->check(unexplained_scale > 0 && unexplained_scale <= 1, file, "unexplained_scale",
            fmt::format("must be in (0, 1], got {}", unexplained_scale));
-  checkEdges(p, levels, file);
-  checkEdges(p, split_gain, file);
+  for (const EdgeHistogram* h : {&levels, &split_gain}) h->checkEdges(p, file, h->name() + "." + h->edgesKey());
 }
 
 std::string LikelihoodModel::toYaml(const std::string& header) const {

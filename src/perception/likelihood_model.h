@@ -65,6 +65,8 @@ class EdgeHistogram {
   void add(double value, PileLabel label);
   /// Smoothed P(class | single) / P(class | multiple); 1 without edges.
   double ratio(double value, double smoothing) const;
+  /// Adds a problem naming `field` unless the edges are at most 20, ascending and in (0, 1].
+  void checkEdges(Problems* problems, const std::string& file, const std::string& field) const;
 
   const std::string& name() const { return name_; }
   const std::string& edgesKey() const { return edges_key_; }

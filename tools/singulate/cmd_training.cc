@@ -340,14 +340,14 @@ int runTrainSequences(const SequencesOptions& o) {
   return 0;
 }
 
-// Throws InputError naming `flag` unless `e` holds 1-20 ascending edges in (0, 1].
-void checkEdgesFlag(const std::vector<double>& e, const char* flag, const char* unit) {
-  bool ascending = true;
-  for (std::size_t i = 1; i < e.size(); ++i) ascending = ascending && e[i] > e[i - 1];
-  const bool in_range = std::all_of(e.begin(), e.end(), [](double x) { return x > 0 && x <= 1; });  // NaN fails
-  if (e.empty() || e.size() > 20 || !ascending || !in_range) {
-    throw InputError("<cli>", flag, fmt::format("expected 1-20 ascending edges in (0, 1]{}, got {}", unit, e));
-  }
+// Sets the prototype histogram's edges from `flag`; throws InputError naming it unless they are
+// 1-20 ascending edges in (0, 1] (the model file's rule, and at least one).
+void setEdgesFromFlag(const std::vector<double>& edges, const char* flag, perception::EdgeHistogram* h) {
+  h->edges = edges;
+  Problems problems;
+  if (edges.empty()) problems.add("<cli>", flag, "expected 1-20 ascending edges, got none");
+  h->checkEdges(&problems, "<cli>", flag);
+  problems.throwIfAny();
 }
 
 int runFit(const FitOptions& o) {
@@ -357,12 +357,10 @@ int runFit(const FitOptions& o) {
   }
   perception::LikelihoodModel prototype(o.bins);
   if (!o.no_levels) {
-    checkEdgesFlag(o.levels_step_edges_m, "--levels-step-edges", " m");
-    prototype.levels.edges = o.levels_step_edges_m;
+    setEdgesFromFlag(o.levels_step_edges_m, "--levels-step-edges", &prototype.levels);
   }
   if (!o.split_gain_edges.empty()) {
-    checkEdgesFlag(o.split_gain_edges, "--split-gain-edges", "");
-    prototype.split_gain.edges = o.split_gain_edges;
+    setEdgesFromFlag(o.split_gain_edges, "--split-gain-edges", &prototype.split_gain);
   }
   if (const auto feature = perception::parseEvidenceFeature(o.feature)) {
     prototype.feature = *feature;
