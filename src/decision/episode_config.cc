@@ -231,20 +231,26 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
   j["likelihood_model"] = c.likelihood_model;
 
   const planning::PushPlannerConfig& pp = c.push;
-  j["push_planner"] = {
-      {"boundary_samples", pp.boundary_samples},   {"max_push_length_m", pp.max_push_length_m},
-      {"min_push_length_m", pp.min_push_length_m}, {"push_height_fraction", pp.push_height_fraction},
-      {"min_push_height_m", pp.min_push_height_m}, {"gripper_clearance_m", pp.gripper_clearance_m},
-      {"start_offset_m", pp.start_offset_m},       {"clearance_horizon_m", pp.clearance_horizon_m},
-      {"backward_weight", pp.backward_weight},     {"repeat_penalty_angle_deg", pp.repeat_penalty_angle_deg},
-      {"repeat_penalty_m", pp.repeat_penalty_m},   {"check_reach", pp.check_reach},
-      {"reach_margin_m", pp.reach_margin_m},
-      {"inward_reach_out_m", pp.inward_reach_out_m},
-      {"inward_push_length_m", pp.inward_push_length_m},
-      {"contact_band_m", pp.contact_band_m},
-      {"contact_depth_m", pp.contact_depth_m},
-      {"keep_in_reach", pp.keep_in_reach},
-      {"reach_keep_margin_m", pp.reach_keep_margin_m}};
+  j["push_planner"] = {{"boundary_samples", pp.boundary_samples},
+                       {"max_push_length_m", pp.max_push_length_m},
+                       {"min_push_length_m", pp.min_push_length_m},
+                       {"push_height_fraction", pp.push_height_fraction},
+                       {"min_push_height_m", pp.min_push_height_m},
+                       {"gripper_clearance_m", pp.gripper_clearance_m},
+                       {"start_offset_m", pp.start_offset_m},
+                       {"clearance_horizon_m", pp.clearance_horizon_m},
+                       {"backward_weight", pp.backward_weight},
+                       {"repeat_penalty_angle_deg", pp.repeat_penalty_angle_deg},
+                       {"repeat_penalty_m", pp.repeat_penalty_m},
+                       {"check_reach", pp.check_reach},
+                       {"reach_margin_m", pp.reach_margin_m},
+                       {"inward_reach_out_m", pp.inward_reach_out_m},
+                       {"inward_push_length_m", pp.inward_push_length_m},
+                       {"contact_band_m", pp.contact_band_m},
+                       {"contact_depth_m", pp.contact_depth_m},
+                       {"keep_in_reach", pp.keep_in_reach},
+                       {"reach_keep_margin_m", pp.reach_keep_margin_m},
+                       {"aim_offset_m", pp.aim_offset_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},

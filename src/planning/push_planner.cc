@@ -153,17 +153,30 @@ std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit&
   return {};
 }
 
-// planPush's candidate from one boundary point: the direction d from it through the centroid,
-// and the gripper's start start_offset_m behind it. Returns the distance to the centroid, 0
-// for a point at the centroid (no direction; d and start are then unset).
-double candidateFrom(const Eigen::Vector2d& boundary, const Eigen::Vector2d& centroid, const PushPlannerConfig& config,
-                     Eigen::Vector2d* d, Eigen::Vector2d* start) {
-  const Eigen::Vector2d to_centroid = centroid - boundary;
-  const double reach = to_centroid.norm();
-  if (reach < 1e-6) return 0.0;
-  *d = to_centroid / reach;
-  *start = boundary - config.start_offset_m * *d;
-  return reach;
+// One candidate push line of planPush: its direction, the boundary point it starts from, the
+// gripper's start start_offset_m behind that, and the distance from the boundary point to the
+// point the line aims at.
+struct CandidateLine {
+  Eigen::Vector2d d, boundary, start;
+  double to_aim_m = 0.0;
+};
+
+// planPush's candidate from boundary sample number `k`: the push from that point toward the
+// centroid or, with aim_offset_m > 0, toward a point aim_offset_m beside it, square to the
+// line from the sample to the centroid, to the right for even k and to the left for odd k.
+// Returns false for a sample at the aim point (no direction).
+bool candidateFrom(const SpatialUnit& target, const Eigen::Vector2d& boundary, int k, double aim_offset_m,
+                   const PushPlannerConfig& config, CandidateLine* line) {
+  const Eigen::Vector2d to_centroid = target.centroid_B.head<2>() - boundary;
+  if (to_centroid.norm() < 1e-6) return false;
+  const Eigen::Vector2d left = Eigen::Vector2d(-to_centroid.y(), to_centroid.x()).normalized();
+  const Eigen::Vector2d to_aim = to_centroid + (k % 2 == 0 ? -1.0 : 1.0) * aim_offset_m * left;
+  line->to_aim_m = to_aim.norm();
+  if (line->to_aim_m < 1e-6) return false;
+  line->d = to_aim / line->to_aim_m;
+  line->boundary = boundary;
+  line->start = boundary - config.start_offset_m * line->d;
+  return true;
 }
 
 // Whether the gripper can stand at `start` (table-plane x, y) for a push of `target`: clear of
@@ -261,6 +274,7 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("contact_depth_m", &contact_depth_m);
   y.read("keep_in_reach", &keep_in_reach);
   y.read("reach_keep_margin_m", &reach_keep_margin_m);
+  y.read("aim_offset_m", &aim_offset_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -290,6 +304,8 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
   p->check(reach_keep_margin_m >= 0 && reach_keep_margin_m <= 0.2, file, f("reach_keep_margin_m"),
            fmt::format("must be in [0, 0.2] m, got {}", reach_keep_margin_m));
+  p->check(aim_offset_m >= 0 && aim_offset_m <= 0.05, file, f("aim_offset_m"),
+           fmt::format("must be in [0, 0.05] m (0: every push through the centroid), got {}", aim_offset_m));
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
@@ -300,12 +316,11 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   PushPlanResult result;
   result.plan.target_unit = target_id;
   const Polygon& footprint = target->footprint_B;
-  const Eigen::Vector2d centroid = target->centroid_B.head<2>();
   const double cos_repeat = std::cos(config.repeat_penalty_angle_deg * kDegToRad);
   const bool check_reach = robot != nullptr && config.check_reach;
   const TableReach table_reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
 
-  // Candidates: pushes from evenly spaced boundary points through the centroid.
+  // Candidates: pushes from evenly spaced boundary points through (or beside) the centroid.
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
   int inside_target = 0, near_other = 0;
   std::vector<int> blocking_ids;
@@ -314,11 +329,12 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     PushPlan plan;
   };
   std::vector<Candidate> clear_candidates;
-  for (const Eigen::Vector2d& boundary : samples) {
-    Eigen::Vector2d d, start;
-    const double reach = candidateFrom(boundary, centroid, config, &d, &start);
-    if (reach == 0.0) continue;  // a sample at the centroid gives no direction
+  for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
+    CandidateLine line;
+    if (!candidateFrom(*target, samples[k], k, config.aim_offset_m, config, &line)) continue;  // no direction
     ++result.candidates_considered;
+    const Eigen::Vector2d& d = line.d;
+    const Eigen::Vector2d& start = line.start;
 
     // The gripper starts behind the boundary point; it must be outside the target and clear of the others.
     if (insideConvex(footprint, start, -1e-6)) {
@@ -347,9 +363,10 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     PushPlan plan;
     plan.target_unit = target_id;
     plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
-    plan.length_m = std::clamp(reach, config.min_push_length_m, config.max_push_length_m);
+    plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, config.max_push_length_m);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
-    const double contact = config.contact_band_m > 0 ? contactHeight(scene, *target, boundary, d, config) : target->height_m;
+    const double contact =
+        config.contact_band_m > 0 ? contactHeight(scene, *target, line.boundary, d, config) : target->height_m;
     const double above = std::max(config.push_height_fraction * contact, config.min_push_height_m);
     plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
     plan.forward_clearance_m = forward;
@@ -403,15 +420,17 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
 PushRoom pushRoom(const SceneState& scene, int target_id, const PushPlannerConfig& config) {
   std::vector<Eigen::Vector2d> avoid;
   const SpatialUnit& target = checkPlanInputs(scene, target_id, config, {}, &avoid);
-  const Eigen::Vector2d centroid = target.centroid_B.head<2>();
   PushRoom room;
-  for (const Eigen::Vector2d& boundary : samplePerimeter(target.footprint_B, config.boundary_samples)) {
-    Eigen::Vector2d d, start;
-    if (candidateFrom(boundary, centroid, config, &d, &start) == 0.0) continue;
-    if (insideConvex(target.footprint_B, start, -1e-6) || !startIsClear(scene, target_id, start, config)) continue;
+  const std::vector<Eigen::Vector2d> samples = samplePerimeter(target.footprint_B, config.boundary_samples);
+  for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
+    CandidateLine line;
+    if (!candidateFrom(target, samples[k], k, 0.0, config, &line)) continue;
+    if (insideConvex(target.footprint_B, line.start, -1e-6) || !startIsClear(scene, target_id, line.start, config)) {
+      continue;
+    }
     ++room.clear_starts;
     room.most_room_ahead_m =
-        std::max(room.most_room_ahead_m, clearanceAlong(scene, target, d, config.clearance_horizon_m));
+        std::max(room.most_room_ahead_m, clearanceAlong(scene, target, line.d, config.clearance_horizon_m));
   }
   return room;
 }

@@ -1,15 +1,16 @@
 #pragma once
 // Push planning (paper Sec. IV): a straight push of the gripper through the
-// target's centroid, in the direction that moves the target away from the other
-// units. Candidate directions come from points sampled on the target's footprint
-// boundary, each pushing from that point through the centroid; a direction scores
-// well when the footprint has a large forward clearance (free distance to other
-// units, or to the edge of the workspace the camera sees, ahead) and a small
-// backward clearance. Given a robot that knows its table reach, the reach's edge counts
-// as such an edge too (keep_in_reach). The gripper's start position,
-// behind the boundary point, must be collision-free. The length is the distance
-// from the boundary point to the centroid, capped. The plan does not model
-// rotations or surface properties, as in the paper.
+// target's centroid (or beside it: aim_offset_m), in the direction that moves the
+// target away from the other units. Candidate directions come from points sampled
+// on the target's footprint boundary, each pushing from that point through the
+// centroid; a direction scores well when the footprint has a large forward
+// clearance (free distance to other units, or to the edge of the workspace the
+// camera sees, ahead) and a small backward clearance. Given a robot that knows its
+// table reach, the reach's edge counts as such an edge too (keep_in_reach). The
+// gripper's start position, behind the boundary point, must be collision-free. The
+// length is the distance from the boundary point to the centroid (or the aim
+// point), capped. The plan does not model rotations or surface properties, as in
+// the paper.
 //
 // Given a robot, the planner also asks it whether the arm can execute the push and
 // whether it could still act on the target where the push leaves it (grasp it, and
@@ -71,6 +72,13 @@ struct PushPlannerConfig {
   /// own end is checked, and pushes may carry items outward a little at a time.
   bool keep_in_reach = true;
   double reach_keep_margin_m = 0.03;
+  /// Pushes aimed beside the centroid: each candidate pushes from its boundary point toward a
+  /// point this far beside the centroid (square to the line to it), to the right and to the
+  /// left on alternate samples, so the candidates offer both. It is meant to push one of two
+  /// items lying side by side more than the other; in the simulated piles it costs pushes and
+  /// the parts do not move apart more often, so it is off. 0: every push through the centroid,
+  /// as in the paper.
+  double aim_offset_m = 0.0;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
@@ -99,7 +107,9 @@ PushPlanResult planPush(const perception::SceneState& scene, int target_id, cons
                         const std::vector<Eigen::Vector3d>& avoid_directions_B = {},
                         const RobotInterface* robot = nullptr);
 
-/// What room planPush's candidates around a unit have, asking no robot.
+/// What room planPush's candidates around a unit have, asking no robot. The candidates are
+/// the pushes through the centroid, whatever aim_offset_m: the room describes the unit's
+/// surroundings, not where in it a push aims.
 struct PushRoom {
   int clear_starts = 0;            ///< candidate starts clear of the other units
   /// The largest forward clearance (to the other units and the workspace's edge, up to

@@ -150,6 +150,10 @@ TEST(InteractionConfig, HashIsStableAndSeesEveryLevel) {
   InteractionConfig d;
   d.push.repeat_penalty_m = 0.06;
   EXPECT_NE(configHash(a), configHash(d));
+  InteractionConfig e;
+  e.push.aim_offset_m = 0.015;
+  EXPECT_NE(configHash(a), configHash(e));
+  EXPECT_EQ(toJson(e)["push_planner"]["aim_offset_m"], 0.015);
   // FNV-1a 64 reference values.
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
   EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);

@@ -197,6 +197,66 @@ TEST(PushPlanner, PushHeightIsThatOfWhatTheGripperMeetsFirst) {
   EXPECT_NEAR(w.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.10, kTol);
 }
 
+// The signed distance of the centroid from a plan's push line: positive when the centroid lies
+// to the line's right (the line passes to its left, counter-clockwise of it seen from above).
+double centroidRightOfLine(const PushPlan& plan, const PushPlannerConfig& config, const Eigen::Vector2d& centroid) {
+  const Eigen::Vector2d d = plan.direction_B.head<2>();
+  const Eigen::Vector2d to_c = centroid - boundaryPoint(plan, config);
+  return -(d.x() * to_c.y() - d.y() * to_c.x());
+}
+
+TEST(PushPlanner, AimOffsetPushesFromTheBoundaryPointTowardAPointBesideTheCentroid) {
+  // A 6 cm square with a wall 8 cm to one side: the push goes away from the wall, from one of
+  // the 24 boundary samples (1 cm apart, the first at the (-x, -y) corner, counter-clockwise).
+  // Aimed 1.5 cm beside the centroid, the line passes it at 1.5 r / sqrt(r^2 + 1.5^2) cm (r: the
+  // sample's distance to it), to the right of it from even samples, to the left from odd ones.
+  struct Wall {
+    double x, y, sx, sy;
+  };
+  int left = 0, right = 0;
+  for (const Wall& w : {Wall{0.7, -0.14, 0.4, 0.06}, Wall{0.7, 0.14, 0.4, 0.06}, Wall{0.56, 0.0, 0.06, 0.4},
+                        Wall{0.84, 0.0, 0.06, 0.4}}) {
+    const auto scene = makeScene({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05), makeBox(2, w.x, w.y, w.sx, w.sy, 0.05)});
+    const Eigen::Vector2d c = scene.units[0].centroid_B.head<2>();
+    PushPlannerConfig config;
+    const PushPlanResult through = planPush(scene, 1, config);
+    ASSERT_EQ(through.status, PlanStatus::kOk) << through.reason;
+    EXPECT_NEAR(centroidRightOfLine(through.plan, config, c), 0.0, kTol);
+    config.aim_offset_m = 0.015;
+    // The best candidate, then the best once the earlier winners are penalised (other samples win).
+    std::vector<Eigen::Vector3d> earlier;
+    for (int round = 0; round < 4; ++round) {
+      const PushPlanResult r = planPush(scene, 1, config, earlier);
+      ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+      earlier.push_back(r.plan.direction_B);
+      const Eigen::Vector2d entry = boundaryPoint(r.plan, config);
+      EXPECT_NEAR(distanceToAxisAlignedBox(entry, scene.units[0]), 0.0, kTol);
+      // The sample's index from its place on the perimeter.
+      const Eigen::Vector2d q = entry - c;
+      double arc = 0.0;
+      if (std::abs(q.y() + 0.03) < 1e-9) {
+        arc = q.x() + 0.03;
+      } else if (std::abs(q.x() - 0.03) < 1e-9) {
+        arc = 0.06 + q.y() + 0.03;
+      } else if (std::abs(q.y() - 0.03) < 1e-9) {
+        arc = 0.12 + 0.03 - q.x();
+      } else {
+        arc = 0.18 + 0.03 - q.y();
+      }
+      const int k = static_cast<int>(std::lround(arc / 0.01));
+      const double reach = q.norm();
+      const double side = centroidRightOfLine(r.plan, config, c);
+      EXPECT_NEAR(std::abs(side), 0.015 * reach / std::hypot(reach, 0.015), kTol) << "sample " << k;
+      EXPECT_EQ(side > 0, k % 2 == 1) << "sample " << k;
+      (side > 0 ? left : right) += 1;
+      EXPECT_NEAR(r.plan.length_m,
+                  std::clamp(std::hypot(reach, 0.015), config.min_push_length_m, config.max_push_length_m), kTol);
+    }
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_GT(right, 0);
+}
+
 TEST(PushPlanner, AUnitWithNeighboursCloseAllAroundIsBoxedIn) {
   const PushPlannerConfig config;
   // A 4 cm box with 6 cm boxes 1.5 cm away on all four sides.
@@ -433,6 +493,16 @@ TEST(PushPlannerConfig, ValidationNamesBadFields) {
   EXPECT_NE(p.list()[2].message.find("1.5"), std::string::npos);
   EXPECT_EQ(p.list()[3].field, "push_planner.reach_margin_m");
   EXPECT_NE(p.list()[3].message.find("-0.01"), std::string::npos);
+}
+
+TEST(PushPlannerConfig, AimOffsetOutsideItsRangeIsNamed) {
+  PushPlannerConfig c;
+  c.aim_offset_m = 0.06;
+  Problems p;
+  c.validate(&p, "planner.yaml", "push_planner");
+  ASSERT_EQ(p.list().size(), 1u);
+  EXPECT_EQ(p.list()[0].field, "push_planner.aim_offset_m");
+  EXPECT_NE(p.list()[0].message.find("0.06"), std::string::npos);
 }
 
 TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
