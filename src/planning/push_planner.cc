@@ -153,11 +153,11 @@ std::string whyPushStrandsTarget(const RobotInterface& robot, const SpatialUnit&
   return {};
 }
 
-// One candidate push line of planPush: its direction, the boundary point it starts from, the
-// gripper's start start_offset_m behind that, and the distance from the boundary point to the
-// point the line aims at.
+// One candidate push line of planPush from a boundary point: its direction, the gripper's
+// start start_offset_m behind the point, and the distance from the point to the one the line
+// aims at.
 struct CandidateLine {
-  Eigen::Vector2d d, boundary, start;
+  Eigen::Vector2d d, start;
   double to_aim_m = 0.0;
 };
 
@@ -166,7 +166,7 @@ struct CandidateLine {
 // line from the sample to the centroid, to the right for even k and to the left for odd k.
 // Returns false for a sample at the aim point (no direction).
 bool candidateFrom(const SpatialUnit& target, const Eigen::Vector2d& boundary, int k, double aim_offset_m,
-                   const PushPlannerConfig& config, CandidateLine* line) {
+                   double start_offset_m, CandidateLine* line) {
   const Eigen::Vector2d to_centroid = target.centroid_B.head<2>() - boundary;
   if (to_centroid.norm() < 1e-6) return false;
   const Eigen::Vector2d left = Eigen::Vector2d(-to_centroid.y(), to_centroid.x()).normalized();
@@ -174,8 +174,7 @@ bool candidateFrom(const SpatialUnit& target, const Eigen::Vector2d& boundary, i
   line->to_aim_m = to_aim.norm();
   if (line->to_aim_m < 1e-6) return false;
   line->d = to_aim / line->to_aim_m;
-  line->boundary = boundary;
-  line->start = boundary - config.start_offset_m * line->d;
+  line->start = boundary - start_offset_m * line->d;
   return true;
 }
 
@@ -331,7 +330,8 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   std::vector<Candidate> clear_candidates;
   for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
     CandidateLine line;
-    if (!candidateFrom(*target, samples[k], k, config.aim_offset_m, config, &line)) continue;  // no direction
+    if (!candidateFrom(*target, samples[k], k, config.aim_offset_m, config.start_offset_m, &line))
+      continue;  // no direction
     ++result.candidates_considered;
     const Eigen::Vector2d& d = line.d;
     const Eigen::Vector2d& start = line.start;
@@ -366,7 +366,7 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, config.max_push_length_m);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
     const double contact =
-        config.contact_band_m > 0 ? contactHeight(scene, *target, line.boundary, d, config) : target->height_m;
+        config.contact_band_m > 0 ? contactHeight(scene, *target, samples[k], d, config) : target->height_m;
     const double above = std::max(config.push_height_fraction * contact, config.min_push_height_m);
     plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
     plan.forward_clearance_m = forward;
@@ -424,7 +424,7 @@ PushRoom pushRoom(const SceneState& scene, int target_id, const PushPlannerConfi
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(target.footprint_B, config.boundary_samples);
   for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
     CandidateLine line;
-    if (!candidateFrom(target, samples[k], k, 0.0, config, &line)) continue;
+    if (!candidateFrom(target, samples[k], k, 0.0, config.start_offset_m, &line)) continue;
     if (insideConvex(target.footprint_B, line.start, -1e-6) || !startIsClear(scene, target_id, line.start, config)) {
       continue;
     }
