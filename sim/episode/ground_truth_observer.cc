@@ -110,6 +110,11 @@ void GroundTruthObserver::onAction(const decision::ActionRecord& record) {
     if (d >= ActionTruth::kMovedThresholdM) truth.moved_item_ids.push_back(b.id);
     if (std::find(truth.target_item_ids.begin(), truth.target_item_ids.end(), b.id) != truth.target_item_ids.end()) {
       truth.target_item_displacement_m.push_back(std::round(d * 1e5) / 1e5);
+      const Eigen::Matrix3d R_rel = world_.item(b.id).X_BM.linear() * b.X_BM.linear().transpose();
+      const double turn = Eigen::AngleAxisd(R_rel).angle();
+      const double tilt = std::acos(std::clamp((R_rel * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+      truth.target_item_rotation_deg.push_back(std::round(turn * 180.0 / M_PI * 100) / 100);
+      truth.target_item_tilt_deg.push_back(std::round(tilt * 180.0 / M_PI * 100) / 100);
     }
   }
   // Pushes: how stationary the units that truly stayed still looked to the perception.
@@ -143,6 +148,8 @@ nlohmann::ordered_json toJson(const ActionTruth& truth) {
   if (truth.outcome) j["outcome"] = metrics::toString(*truth.outcome);
   j["moved_item_ids"] = truth.moved_item_ids;
   j["target_item_displacement_m"] = truth.target_item_displacement_m;
+  j["target_item_rotation_deg"] = truth.target_item_rotation_deg;
+  j["target_item_tilt_deg"] = truth.target_item_tilt_deg;
   if (!truth.still_unit_unchanged_fraction.empty()) j["still_unit_unchanged_fraction"] = truth.still_unit_unchanged_fraction;
   return j;
 }

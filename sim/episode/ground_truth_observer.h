@@ -104,6 +104,10 @@ struct ActionTruth {
   std::vector<int> moved_item_ids;
   /// Displacement of the target's true items during the action, metres (same order as target_item_ids).
   std::vector<double> target_item_displacement_m;
+  /// Turn of the target's true items during the action (the angle of their relative
+  /// rotation), degrees, and how far their up axis tipped, degrees (same order).
+  std::vector<double> target_item_rotation_deg;
+  std::vector<double> target_item_tilt_deg;
   static constexpr double kMovedThresholdM = 0.003;
   /// Pushes, diagnostics of the stationary test: the unchanged-point fraction
   /// (perception::matchUnits, the loop's own matching config) of every before unit

@@ -186,8 +186,9 @@ void pushSequence(Scene& scene_ref, SimulatedPr2& robot, RandomGenerator& rng, F
         seq.end_reason = "segmentation failed after push " + std::to_string(k) + ": " + seg_after.reason;
         return;
       }
-      const perception::PushEvaluation e = perception::evaluatePush(
-          before, seg_before.scene, after, seg_after.scene, target, config.perception.push_evaluation, model, rng);
+      const perception::PushEvaluation e =
+          perception::evaluatePush(before, seg_before.scene, after, seg_after.scene, target,
+                                   config.perception.push_evaluation, model, rng, plan.plan.expectedShift_B());
 
       // Ground truth: over how many units of the after frame the target's items are spread.
       const std::vector<std::vector<int>> held = itemsPerUnit(after, seg_after.scene);

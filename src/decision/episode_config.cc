@@ -309,7 +309,8 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                     {"merged_min_fraction", e.matching.merged_min_fraction},
                     {"pair_moved_units", e.matching.pair_moved_units},
                     {"pair_max_distance_m", e.matching.pair_max_distance_m},
-                    {"pair_size_ratio", e.matching.pair_size_ratio}};
+                    {"pair_size_ratio", e.matching.pair_size_ratio},
+                    {"follow_expected_shift", e.matching.follow_expected_shift}};
   ev["sparse"] = {{"max_corners", e.sparse.max_corners},
                   {"quality_level", e.sparse.quality_level},
                   {"min_corner_distance_px", e.sparse.min_corner_distance_px},
@@ -340,6 +341,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                   {"join_step_m", e.levels.join_step_m},
                   {"min_region_area_m2", e.levels.min_region_area_m2},
                   {"min_points_per_cell", e.levels.min_points_per_cell}};
+  ev["visibility"] = {{"enabled", e.visibility.enabled},
+                      {"occlusion_margin_m", e.visibility.occlusion_margin_m},
+                      {"min_judged_fraction", e.visibility.min_judged_fraction}};
   ev["refinement"] = {{"max_tilt_deg", e.refinement.max_tilt_deg},
                       {"icp_iterations", e.refinement.icp_iterations},
                       {"max_correspondence_m", e.refinement.max_correspondence_m},

@@ -303,8 +303,9 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
       updateState(std::move(rec), std::move(frame_after), std::move(after.scene));
       return true;
     }
-    rec.push_evaluation = perception::evaluatePush(frame_, scene_, frame_after, after.scene, target_id,
-                                                   config_.perception.push_evaluation, model_, rng_);
+    rec.push_evaluation =
+        perception::evaluatePush(frame_, scene_, frame_after, after.scene, target_id,
+                                 config_.perception.push_evaluation, model_, rng_, rec.push_plan->expectedShift_B());
     const perception::PushEvaluation& e = *rec.push_evaluation;
     rec.push_ratio = e.likelihood_ratio;
     switch (e.outcome) {
@@ -358,8 +359,12 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
 void PileInteraction::matchAfterUntestedAction(const perception::SpatialUnit& target, const Frame& frame_after,
                                                const perception::SceneState& scene_after, const std::string& what,
                                                ActionRecord* rec) const {
-  const perception::UnitMatchResult m = perception::matchUnits(frame_, scene_, frame_after, scene_after, target.id,
-                                                               config_.perception.push_evaluation.matching);
+  // After a push the target is looked for where the push was to leave it; a grasp has no such place.
+  const Eigen::Vector2d expected_shift_B =
+      rec->kind == ActionKind::kPush && rec->push_plan ? rec->push_plan->expectedShift_B() : Eigen::Vector2d::Zero();
+  const perception::UnitMatchResult m =
+      perception::matchUnits(frame_, scene_, frame_after, scene_after, target.id,
+                             config_.perception.push_evaluation.matching, expected_shift_B);
   switch (m.outcome) {
     case perception::MatchOutcome::kTopologyChange:
       rec->target_fate = TargetFate::kTopologyChange;

@@ -22,11 +22,24 @@ void DenseCheckConfig::load(YamlFields& y) {
   y.read("color_threshold", &color_threshold);
 }
 
+void VisibilityConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
+  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
+  p->checkRange(occlusion_margin_m, 0.001, 0.1, file, f("occlusion_margin_m"), "m");
+  p->checkRange(min_judged_fraction, 0.01, 1, file, f("min_judged_fraction"));
+}
+
+void VisibilityConfig::load(YamlFields& y) {
+  y.read("enabled", &enabled);
+  y.read("occlusion_margin_m", &occlusion_margin_m);
+  y.read("min_judged_fraction", &min_judged_fraction);
+}
+
 // A dense grid over the after unit's bounding box with cells of side 2 * radius, the
 // points sorted by cell (counting sort): any ball of the radius touches at most 2x2x2 cells.
 struct DenseChecker::Impl {
   DenseCheckConfig config;
   std::vector<Eigen::Vector3f> before_points, after_points;
+  std::vector<int> after_pixels;  // the after unit's pixel indices (visibleScore)
   std::vector<Eigen::Vector3f> before_lab, after_lab;
   Eigen::Vector3f origin;
   float cell = 0;
@@ -92,6 +105,7 @@ DenseChecker::DenseChecker(const SpatialUnit& before, const SpatialUnit& after, 
       (*lab)[static_cast<std::size_t>(i)] = rgbToLab(u.colors_rgb(i, 0), u.colors_rgb(i, 1), u.colors_rgb(i, 2));
     }
   };
+  m.after_pixels = after.pixel_indices;
   copy(before, &m.before_points, &m.before_lab);
   copy(after, &m.after_points, &m.after_lab);
   if (m.after_points.empty()) return;
@@ -144,6 +158,43 @@ double DenseChecker::score(const Eigen::Isometry3d& motion_B, double radius) con
   int matched = 0;
   m.forEachMatch(motion_B, std::min(radius, m.config.match_radius), [&](std::size_t) { ++matched; });
   return static_cast<double>(matched) / static_cast<double>(m.before_points.size());
+}
+
+double DenseChecker::visibleScore(const Eigen::Isometry3d& motion_B, double radius, const Frame& after_frame,
+                                  const VisibilityConfig& visibility) const {
+  const Impl& m = *impl_;
+  if (!visibility.enabled) return score(motion_B, radius);
+  if (m.before_points.empty() || m.after_points.empty()) return 0.0;
+  std::vector<std::uint8_t> hit(m.before_points.size(), 0);
+  m.forEachMatch(motion_B, std::min(radius, m.config.match_radius), [&](std::size_t i) { hit[i] = 1; });
+  const CameraIntrinsics& k = after_frame.intrinsics;
+  std::vector<std::uint8_t> in_after_unit(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height), 0);
+  for (int pixel : m.after_pixels) {
+    if (pixel >= 0 && static_cast<std::size_t>(pixel) < in_after_unit.size())
+      in_after_unit[static_cast<std::size_t>(pixel)] = 1;
+  }
+  const Eigen::Isometry3d X_CB_motion = after_frame.X_BC.inverse() * motion_B;
+  std::size_t matched = 0, judged = 0;
+  for (std::size_t i = 0; i < m.before_points.size(); ++i) {
+    if (hit[i]) {
+      ++matched, ++judged;
+      continue;
+    }
+    const Eigen::Vector3d p_C = X_CB_motion * m.before_points[i].cast<double>();
+    if (p_C.z() <= 0) continue;
+    const int u = static_cast<int>(std::lround(k.fx * p_C.x() / p_C.z() + k.cx));
+    const int v = static_cast<int>(std::lround(k.fy * p_C.y() / p_C.z() + k.cy));
+    if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
+    const double z = after_frame.depthAt(u, v);
+    if (z <= 0) continue;
+    const bool hidden = z < p_C.z() - visibility.occlusion_margin_m;
+    if (hidden &&
+        !in_after_unit[static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) + static_cast<std::size_t>(u)])
+      continue;
+    ++judged;
+  }
+  const double floor = visibility.min_judged_fraction * static_cast<double>(m.before_points.size());
+  return static_cast<double>(matched) / std::max(static_cast<double>(judged), floor);
 }
 
 std::vector<std::uint8_t> DenseChecker::matched(const Eigen::Isometry3d& motion_B) const {

@@ -94,6 +94,7 @@ nlohmann::ordered_json toJson(const PushEvaluation& e) {
   if (e.best_candidate >= 0) {
     j["best_motion"] = motionToJson(e.best_motion_B, e.target_centroid_B);
     j["best_score"] = round(e.best_score, 1e-4);
+    j["all_points_score"] = round(e.all_points_score, 1e-4);
     j["tight_score"] = round(e.tight_score, 1e-4);
     j["split_gain"] = round(e.split_gain, 1e-4);
     j["feature_value"] = round(e.feature_value, 1e-4);

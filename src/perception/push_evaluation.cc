@@ -65,6 +65,7 @@ void PushEvaluationConfig::validate(Problems* p, const std::string& file, const 
   refinement.validate(p, file, f("refinement"));
   split.validate(p, file, f("split"));
   levels.validate(p, file, f("levels"));
+  visibility.validate(p, file, f("visibility"));
   // Checked only where both radii are valid on their own, so one bad value is one problem.
   const bool radii_valid = dense.match_radius > 0 && split.tight_radius > 0;
   p->check(!radii_valid || split.tight_radius <= dense.match_radius, file, f("split.tight_radius"),
@@ -86,6 +87,7 @@ void PushEvaluationConfig::load(YamlFields& y) {
   section("refinement", &refinement);
   section("split", &split);
   section("levels", &levels);
+  section("visibility", &visibility);
   std::string method;
   y.read("registration", &method);
   if (method == "sparse_then_shape") {
@@ -131,7 +133,8 @@ std::string toString(RegistrationMethod method) {
 
 PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
                             const SceneState& after_scene, int target_id, const PushEvaluationConfig& config,
-                            const LikelihoodModel& model, RandomGenerator& rng) {
+                            const LikelihoodModel& model, RandomGenerator& rng,
+                            const Eigen::Vector2d& expected_shift_B) {
   Problems problems;
   config.validate(&problems, "<config>", "push_evaluation");
   model.validate(&problems, "<likelihood model>");
@@ -150,7 +153,7 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
   PushEvaluation e;
   e.target_before_id = target_id;
   const UnitMatchResult match =
-      matchUnits(before_frame, before_scene, after_frame, after_scene, target_id, config.matching);
+      matchUnits(before_frame, before_scene, after_frame, after_scene, target_id, config.matching, expected_shift_B);
   e.moved_before_ids = match.moved_before_ids;
   e.moved_after_ids = match.moved_after_ids;
   e.reason = match.reason;
@@ -237,6 +240,13 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
   const SplitEvidence split = splitEvidence(before, after, checker, best.motion_B, others, config.refinement, config.split);
   e.tight_score = split.tight_score;
   e.split_gain = split.split_gain;
+  // The evidence scores count only the points the after frame can judge (the paper's count
+  // every before point, so a single item half hidden after the push scored as several).
+  e.all_points_score = e.best_score;
+  if (config.visibility.enabled) {
+    e.best_score = checker.visibleScore(best.motion_B, config.dense.match_radius, after_frame, config.visibility);
+    e.tight_score = checker.visibleScore(best.motion_B, tight_radius, after_frame, config.visibility);
+  }
   // Translation measured at the unit, not at the base origin, where the rotation would add to it.
   e.translation_m = (best.motion_B * before.centroid_B - before.centroid_B).norm();
   e.rotation_deg = rotationAngleDeg(best.motion_B);

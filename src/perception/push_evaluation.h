@@ -47,6 +47,7 @@ struct PushEvaluationConfig {
   MotionRefinementConfig refinement;  ///< the motion model and ICP on the best candidates
   SplitEvidenceConfig split;          ///< what the best motion leaves unexplained
   SurfaceLevelsConfig levels;         ///< height steps in the target's top surface (evidence beyond motion)
+  VisibilityConfig visibility;        ///< which points the evidence scores count
   RegistrationMethod registration = RegistrationMethod::kSparseThenShape;
   int min_sparse_pairs = 8;   ///< fewer pairs than this counts as "textureless"
 
@@ -78,8 +79,11 @@ struct PushEvaluation {
   std::vector<RigidCandidate> candidates;  ///< every candidate with its dense score, in generation order
   int best_candidate = -1;                 ///< index into candidates, -1 when none
   Eigen::Isometry3d best_motion_B = Eigen::Isometry3d::Identity();  ///< before -> after, base frame
+  /// The best motion's dense score, over the points the after frame can judge when
+  /// visibility.enabled (DenseChecker::visibleScore), else over all before points.
   double best_score = 0.0;
-  double tight_score = 0.0;  ///< the best motion's dense score at split.tight_radius (split_evidence.h)
+  double all_points_score = 0.0;  ///< the best motion's dense score over all before points (the paper's)
+  double tight_score = 0.0;       ///< best_score's counterpart at split.tight_radius (split_evidence.h)
   double split_gain = 0.0;   ///< before points a second motion explains and the best does not, fraction
   double feature_value = 0.0;  ///< what the model's histograms count (LikelihoodModel::featureValue)
   /// The before target's top-surface levels: set whenever the target was found, whatever the outcome.
@@ -98,11 +102,15 @@ struct PushEvaluation {
 };
 
 /// Evaluates a push of target `target_id` (a unit of before_scene). The scenes must be
-/// segmentations of the given frames. Throws InputError for an unknown target id, a bad
-/// config or frames of different cameras; everything else is an outcome. Draws from `rng` only.
+/// segmentations of the given frames. `expected_shift_B` is the push's expected motion of the
+/// target on the table (direction times length; zero when unknown), which unit matching uses
+/// to follow the target among changed neighbours. Throws InputError for an unknown target id,
+/// a bad config or frames of different cameras; everything else is an outcome. Draws from
+/// `rng` only.
 PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
                             const SceneState& after_scene, int target_id, const PushEvaluationConfig& config,
-                            const LikelihoodModel& model, RandomGenerator& rng);
+                            const LikelihoodModel& model, RandomGenerator& rng,
+                            const Eigen::Vector2d& expected_shift_B = Eigen::Vector2d::Zero());
 
 /// Folds one push into a target's evidence: a topology change resets it (the target is
 /// gone), an evaluated push multiplies in its ratio, and the first on the target its levels

@@ -97,26 +97,30 @@ std::pair<int, double> largestStillShare(const SceneState& before, int target_id
   return best;
 }
 
-// The after unit of `after_ids` whose centroid is nearest `unit`'s, and the distance; {0, inf}
-// when there is none.
-std::pair<int, double> nearestOf(const SpatialUnit& unit, const SceneState& scene, const std::vector<int>& ids) {
+// The after unit of `ids` whose centroid is nearest `point_B` on the table, and the distance;
+// {0, inf} when there is none.
+std::pair<int, double> nearestOf(const Eigen::Vector2d& point_B, const SceneState& scene, const std::vector<int>& ids) {
   std::pair<int, double> best{0, std::numeric_limits<double>::infinity()};
   for (int id : ids) {
-    const double d = (scene.find(id)->centroid_B - unit.centroid_B).head<2>().norm();
+    const double d = (scene.find(id)->centroid_B.head<2>() - point_B).norm();
     if (d < best.second) best = {id, d};
   }
   return best;
 }
 
 // The before unit of `ids` whose footprint lies nearest `unit`'s centroid (ties, as when the
-// centroid lies inside several: the nearest centroid); 0 when there is none. A footprint,
-// unlike a centroid, stays near a pushed small item when a large unit lies beside it.
-int nearestFootprintOf(const SpatialUnit& unit, const SceneState& scene, const std::vector<int>& ids) {
+// centroid lies inside several: the nearest centroid); 0 when there is none. The target's
+// footprint and centroid are taken where the push was expected to leave them (shifted by
+// `target_shift_B`), the others' where they were. A footprint, unlike a centroid, stays near a
+// pushed small item when a large unit lies beside it.
+int nearestFootprintOf(const SpatialUnit& unit, const SceneState& scene, const std::vector<int>& ids, int target_id,
+                       const Eigen::Vector2d& target_shift_B) {
   std::pair<double, double> best{std::numeric_limits<double>::infinity(), 0.0};
   int best_id = 0;
-  const Eigen::Vector2d c = unit.centroid_B.head<2>();
   for (int id : ids) {
     const SpatialUnit& u = *scene.find(id);
+    const Eigen::Vector2d shift_B = id == target_id ? target_shift_B : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d c = unit.centroid_B.head<2>() - shift_B;  // the centroid in the unit's before place
     const std::pair<double, double> key{distanceToConvexPolygon(c, u.footprint_B), (u.centroid_B.head<2>() - c).norm()};
     if (key < best) best = key, best_id = id;
   }
@@ -131,20 +135,23 @@ bool similarSize(const SpatialUnit& a, const SpatialUnit& b, double ratio) {
 // Follows the target through a push that changed other units too (see UnitMatchingConfig::
 // pair_moved_units). Returns the target's after unit, or 0 and why not in `why`.
 int followTarget(const SceneState& before, const SceneState& after, const UnitMatchResult& r, int target_id,
-                 const UnitMatchingConfig& config, std::string* why) {
+                 const Eigen::Vector2d& expected_shift_B, const UnitMatchingConfig& config, std::string* why) {
   const SpatialUnit& target = *before.find(target_id);
-  const auto [a_id, d] = nearestOf(target, after, r.moved_after_ids);
+  const Eigen::Vector2d shift_B = config.follow_expected_shift ? expected_shift_B : Eigen::Vector2d::Zero();
+  const auto [a_id, d] = nearestOf(target.centroid_B.head<2>() + shift_B, after, r.moved_after_ids);
   if (a_id == 0) {
     *why = "no changed unit after the push";
     return 0;
   }
   const SpatialUnit& a = *after.find(a_id);
   if (d > config.pair_max_distance_m) {
-    *why = fmt::format("the nearest changed after unit {} is {:.3f} m away, more than pair_max_distance_m {}", a_id, d,
-                       config.pair_max_distance_m);
+    *why = fmt::format(
+        "the changed after unit {} nearest where the target was expected is {:.3f} m away, more than "
+        "pair_max_distance_m {}",
+        a_id, d, config.pair_max_distance_m);
     return 0;
   }
-  if (nearestFootprintOf(a, before, r.moved_before_ids) != target_id) {
+  if (nearestFootprintOf(a, before, r.moved_before_ids, target_id, shift_B) != target_id) {
     *why = fmt::format("after unit {}, the nearest to the target, lies nearer another changed unit's footprint", a_id);
     return 0;
   }
@@ -155,7 +162,8 @@ int followTarget(const SceneState& before, const SceneState& after, const UnitMa
     return 0;
   }
   for (int other : r.moved_after_ids) {
-    if (other != a_id && nearestFootprintOf(*after.find(other), before, r.moved_before_ids) == target_id) {
+    if (other != a_id &&
+        nearestFootprintOf(*after.find(other), before, r.moved_before_ids, target_id, shift_B) == target_id) {
       *why = fmt::format("the target split: after units {} and {} are both nearest it", a_id, other);
       return 0;
     }
@@ -203,6 +211,7 @@ void UnitMatchingConfig::load(YamlFields& y) {
   y.read("pair_moved_units", &pair_moved_units);
   y.read("pair_max_distance_m", &pair_max_distance_m);
   y.read("pair_size_ratio", &pair_size_ratio);
+  y.read("follow_expected_shift", &follow_expected_shift);
 }
 
 std::string toString(MatchOutcome outcome) {
@@ -224,7 +233,8 @@ const SpatialUnit& requireUnit(const SceneState& scene, int target_id) {
 }
 
 UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
-                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config) {
+                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config,
+                           const Eigen::Vector2d& expected_shift_B) {
   Problems problems;
   config.validate(&problems, "<config>", "matching");
   problems.throwIfAny();
@@ -266,7 +276,7 @@ UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_s
                            r.moved_after_ids.size(), r.moved_after_ids);
   } else if (r.moved_before_ids.size() > 1 || r.moved_after_ids.size() > 1) {
     std::string why;
-    const int after_id = followTarget(before_scene, after_scene, r, target_id, config, &why);
+    const int after_id = followTarget(before_scene, after_scene, r, target_id, expected_shift_B, config, &why);
     const SpatialUnit* after = after_scene.find(after_id);
     const auto [still_id, share] = after ? largestStillShare(before_scene, target_id, *after) : std::pair<int, double>{};
     if (after_id == 0) {

@@ -48,6 +48,11 @@ struct UnitMatchingConfig {
   bool pair_moved_units = true;
   double pair_max_distance_m = 0.08;
   double pair_size_ratio = 1.3;
+  /// Followed among changed units, the target is looked for where the push was expected to
+  /// leave it (its before centroid and footprint shifted by the caller's expected shift), not
+  /// where it was: a pushed item slides about the push's length, and measured from its old
+  /// place it often lies nearer a neighbour it pushed along. False: where it was.
+  bool follow_expected_shift = true;
 
   /// Distance under which a point at camera depth z_m counts as unchanged, m.
   double nearDistance(double z_m, double fx_px) const;
@@ -74,9 +79,12 @@ struct UnitMatchResult {
 };
 
 /// Matches the target unit across a push. Both scenes must come from the given frames
-/// (same camera). Throws InputError when target_id is not a unit of before_scene.
+/// (same camera). `expected_shift_B` is where the action was expected to move the target on
+/// the table (a push's direction times its length; zero when unknown, as after a grasp).
+/// Throws InputError when target_id is not a unit of before_scene.
 UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
-                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config);
+                           const SceneState& after_scene, int target_id, const UnitMatchingConfig& config,
+                           const Eigen::Vector2d& expected_shift_B = Eigen::Vector2d::Zero());
 
 std::string toString(MatchOutcome outcome);
 

@@ -23,6 +23,9 @@ struct PushPlan {
   double length_m = 0.0;     ///< how far the unit should move once touched (the robot travels approach_m + length_m)
   double forward_clearance_m = 0.0;   ///< free distance ahead of the target along the push (planner's score)
   double backward_clearance_m = 0.0;  ///< free distance behind the target (planner's score)
+
+  /// Where the push should move the unit on the table: length_m along the direction.
+  Eigen::Vector2d expectedShift_B() const { return length_m * direction_B.head<2>(); }
 };
 
 /// The pre-grasp pose's default height above the grasp: the grasp planner's default, and what

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "common/random.h"
+#include "tests/perception/synthetic_scene.h"
 
 namespace singulate::perception {
 namespace {
@@ -73,6 +74,19 @@ TEST(DenseCheckConfig, DefaultsValidate) {
   EXPECT_THROW(DenseChecker(SpatialUnit{}, SpatialUnit{}, bad), InputError);
 }
 
+TEST(VisibilityConfig, OutOfRangeFieldsAreNamed) {
+  Problems p;
+  VisibilityConfig{}.validate(&p, "f", "visibility");
+  EXPECT_TRUE(p.empty());
+  VisibilityConfig bad;
+  bad.occlusion_margin_m = 0.5;
+  bad.min_judged_fraction = 0.0;
+  bad.validate(&p, "f", "visibility");
+  ASSERT_EQ(p.list().size(), 2u);
+  EXPECT_EQ(p.list()[0].field, "visibility.occlusion_margin_m");
+  EXPECT_EQ(p.list()[1].field, "visibility.min_judged_fraction");
+}
+
 TEST(DenseCheck, OneRigidObjectScoresHigh) {
   const Eigen::Vector3d c(0.75, 0.0, 0.8);
   const SpatialUnit before = boxSurface(c, {0.08, 0.06, 0.05}, 1);
@@ -105,6 +119,60 @@ TEST(DenseCheck, TwoObjectsMovingDifferentlyScoreClearlyLower) {
   EXPECT_LT(s1, 0.65);
   EXPECT_LT(s2, 0.65);
   EXPECT_GT(s1, 0.4);
+}
+
+// A box on the table at y = 0 and a tall box (top at 0.91 m) between it and the camera at
+// y = 0.06-0.16, so a push of the box 5 cm toward +y hides its far part behind the tall box.
+testing::SyntheticScene besideATallBox(double target_dy) {
+  testing::SyntheticScene s;
+  s.boxes.push_back(testing::boxOnTable(0.80, 0.0, 0.0, {0.06, 0.06, 0.04}, 1));
+  s.boxes.push_back(testing::boxOnTable(0.68, 0.11, 0.0, {0.04, 0.10, 0.16}, 2));
+  s.boxes[0] = testing::movedBox(s.boxes[0], 0.0, target_dy, 0.0);
+  return s;
+}
+
+TEST(DenseCheck, PointsTheAfterFrameCannotSeeSayNothing) {
+  const Frame before_frame = testing::renderScene(besideATallBox(0.0));
+  const Frame after_frame = testing::renderScene(besideATallBox(0.05));
+  const SceneState before = testing::segmentOrDie(before_frame), after = testing::segmentOrDie(after_frame);
+  const SpatialUnit& box_before = *before.find(testing::unitIdNear(before, 0.80, 0.0));
+  const SpatialUnit& box_after = *after.find(testing::unitIdNear(after, 0.80, 0.05));
+  ASSERT_LT(box_after.size(), 0.9 * box_before.size()) << "the tall box should hide part of the pushed one";
+  const DenseChecker box_checker(box_before, box_after, DenseCheckConfig{});
+  const Eigen::Isometry3d push(Eigen::Translation3d(0.0, 0.05, 0.0));
+  const VisibilityConfig visibility;
+  // The paper's score counts the hidden points against the right motion; the judged score does not.
+  EXPECT_LT(box_checker.score(push), 0.9);
+  EXPECT_GE(box_checker.visibleScore(push, 0.006, after_frame, visibility), 0.97);
+  VisibilityConfig off;
+  off.enabled = false;
+  EXPECT_DOUBLE_EQ(box_checker.visibleScore(push, 0.006, after_frame, off), box_checker.score(push));
+  // A wrong motion, whose places the camera sees, stays low.
+  const Eigen::Isometry3d wrong(Eigen::Translation3d(0.0, -0.03, 0.0));
+  EXPECT_LT(box_checker.visibleScore(wrong, 0.006, after_frame, visibility), 0.5);
+  // A motion that hides most points behind the tall box cannot score above the judged floor's share.
+  VisibilityConfig strict_floor;
+  strict_floor.min_judged_fraction = 1.0;
+  EXPECT_DOUBLE_EQ(box_checker.visibleScore(push, 0.006, after_frame, strict_floor), box_checker.score(push));
+}
+
+TEST(DenseCheck, ThePartLeftBehindStillCountsAgainstTheMotion) {
+  // Two touching boxes make one unit; only one of them moves 4 cm, the other stays in view.
+  testing::SyntheticScene s;
+  s.boxes.push_back(testing::boxOnTable(0.80, -0.03, 0.0, {0.06, 0.06, 0.04}, 1));
+  s.boxes.push_back(testing::boxOnTable(0.80, 0.03, 0.0, {0.06, 0.06, 0.04}, 2));
+  testing::SyntheticScene a = s;
+  a.boxes[0] = testing::movedBox(a.boxes[0], 0.0, -0.04, 0.0);
+  const Frame before_frame = testing::renderScene(s), after_frame = testing::renderScene(a);
+  const SceneState before = testing::segmentOrDie(before_frame), after = testing::segmentOrDie(after_frame);
+  ASSERT_EQ(before.units.size(), 1u);
+  ASSERT_EQ(after.units.size(), 2u);
+  const SpatialUnit& moved_part = *after.find(testing::unitIdNear(after, 0.80, -0.07));
+  const DenseChecker checker(before.units[0], moved_part, DenseCheckConfig{});
+  const Eigen::Isometry3d push(Eigen::Translation3d(0.0, -0.04, 0.0));
+  const double judged = checker.visibleScore(push, 0.006, after_frame, VisibilityConfig{});
+  EXPECT_LT(judged, 0.7);
+  EXPECT_NEAR(judged, checker.score(push), 0.1);
 }
 
 TEST(DenseCheck, EmptyUnitsScoreZero) {

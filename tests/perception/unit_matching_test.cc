@@ -227,6 +227,43 @@ TEST(UnitMatching, TheTargetIsFollowedThroughANeighboursSplitButNotThroughItsOwn
   EXPECT_NE(halves.reason.find("the target split"), std::string::npos) << halves.reason;
 }
 
+TEST(UnitMatching, TheTargetIsLookedForWhereThePushWasExpectedToLeaveIt) {
+  // A small box pushed 5 cm toward a large one, which it pushes 4 cm along: the small box's
+  // new centroid lies inside the large box's old footprint, 3 cm from its own.
+  SyntheticScene before;
+  before.boxes.push_back(boxOnTable(0.70, -0.065, 0.0, {0.04, 0.04, 0.05}, 1));
+  before.boxes.push_back(boxOnTable(0.70, 0.03, 0.0, {0.10, 0.10, 0.05}, 2));
+  before.boxes.push_back(boxOnTable(0.90, -0.20, 0.0, {0.06, 0.06, 0.05}, 3));
+  SyntheticScene after = before;
+  after.boxes[0] = movedBox(after.boxes[0], 0.0, 0.05, 0.0);
+  after.boxes[1] = movedBox(after.boxes[1], 0.0, 0.04, 0.0);
+  const Pair p = render(before, after);
+  ASSERT_EQ(p.before.units.size(), 3u);
+  ASSERT_EQ(p.after.units.size(), 3u);
+  const int target = unitIdNear(p.before, 0.70, -0.065);
+  const Eigen::Vector2d push_shift_B(0.0, 0.05);
+  const UnitMatchResult r =
+      matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, UnitMatchingConfig{}, push_shift_B);
+  ASSERT_EQ(r.outcome, MatchOutcome::kSingleMoved) << r.reason;
+  EXPECT_EQ(r.target_after_id, unitIdNear(p.after, 0.70, -0.015));
+  // Looked for where it was, the small box seems to have become part of the large one.
+  const UnitMatchResult unknown_shift = match(p, target);
+  EXPECT_EQ(unknown_shift.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(unknown_shift.reason.find("nearer another changed unit's footprint"), std::string::npos)
+      << unknown_shift.reason;
+  UnitMatchingConfig where_it_was;
+  where_it_was.follow_expected_shift = false;
+  const UnitMatchResult off =
+      matchUnits(p.before_frame, p.before, p.after_frame, p.after, target, where_it_was, push_shift_B);
+  EXPECT_EQ(off.outcome, MatchOutcome::kTopologyChange) << off.reason;
+  // The large box as the target, pushed 4 cm the same way, is followed either way.
+  const int large = unitIdNear(p.before, 0.70, 0.03);
+  const UnitMatchResult l = matchUnits(p.before_frame, p.before, p.after_frame, p.after, large, UnitMatchingConfig{},
+                                       Eigen::Vector2d(0.0, 0.04));
+  ASSERT_EQ(l.outcome, MatchOutcome::kSingleMoved) << l.reason;
+  EXPECT_EQ(l.target_after_id, unitIdNear(p.after, 0.70, 0.07));
+}
+
 TEST(UnitMatching, VanishedTargetIsATopologyChange) {
   SyntheticScene after = threeBoxes();
   after.boxes.erase(after.boxes.begin());

@@ -137,6 +137,13 @@ TEST(Cli, SegmentAndEvaluatePushOnARenderedFrame) {
   const Result bad = run("evaluate-push --before " + frame + " --after " + frame + " --target 99");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--target"), std::string::npos) << bad.output;
+  const Result shifted =
+      run("evaluate-push --before " + frame + " --after " + frame + " --target 1 --push-shift 0.03 0");
+  EXPECT_EQ(shifted.exit_code, 0) << shifted.output;
+  EXPECT_NE(shifted.output.find("no_motion"), std::string::npos) << shifted.output;
+  const Result far = run("evaluate-push --before " + frame + " --after " + frame + " --target 1 --push-shift 0.9 0");
+  EXPECT_EQ(far.exit_code, 2) << far.output;
+  EXPECT_NE(far.output.find("--push-shift"), std::string::npos) << far.output;
   fs::remove_all(base);
 }
 

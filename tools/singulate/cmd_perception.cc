@@ -41,6 +41,7 @@ struct EvaluateOptions {
   std::string config;
   std::string out;
   std::uint64_t seed = 0;
+  std::vector<double> push_shift_m;  ///< the push's expected motion of the target on the table (x, y), or empty
   bool force = false;
 };
 
@@ -117,8 +118,10 @@ int runEvaluate(const EvaluateOptions& o) {
   }
 
   RandomGenerator rng(deriveSeed(o.seed, kStreamEvaluate));
+  const Eigen::Vector2d push_shift_B =
+      o.push_shift_m.size() == 2 ? Eigen::Vector2d(o.push_shift_m[0], o.push_shift_m[1]) : Eigen::Vector2d::Zero();
   const PushEvaluation e = evaluatePush(before, seg_before.scene, after, seg_after.scene, o.target,
-                                        config.push_evaluation, model, rng);
+                                        config.push_evaluation, model, rng, push_shift_B);
   const nlohmann::ordered_json evaluation = toJson(e);
   for (const auto& [key, value] : evaluation.items()) out[key] = value;
   if (!o.out.empty()) {
@@ -159,6 +162,12 @@ void addPerceptionCommands(CLI::App& app, Run* run) {
       ->check(CLI::ExistingFile);
   evaluate->add_option("--out", ev->out, "folder for correspondences.png and the unit overlays")->check(nonEmptyPath());
   evaluate->add_option("--seed", ev->seed, "seed of all random choices (default 0)")->check(seedCheck());
+  evaluate
+      ->add_option("--push-shift", ev->push_shift_m,
+                   "where the push was to move the target on the table, X Y in m in the base frame (direction times "
+                   "length; default: unknown), used to follow it among moved neighbours")
+      ->expected(2)
+      ->check(CLI::Range(-0.5, 0.5));
   evaluate->add_flag("--force", ev->force, "write into a non-empty --out folder");
   evaluate->callback([run, ev] { *run = [ev] { return runEvaluate(*ev); }; });
 }
