@@ -29,9 +29,8 @@ Eigen::Isometry3d topDownCamera(const Eigen::Vector3d& centre_B) {
 }
 
 cv::Point project(const CameraIntrinsics& k, const Eigen::Isometry3d& X_BC, const Eigen::Vector3d& p_B) {
-  const Eigen::Vector3d p_C = X_BC.inverse() * p_B;
-  return {static_cast<int>(std::lround(k.fx * p_C.x() / p_C.z() + k.cx)),
-          static_cast<int>(std::lround(k.fy * p_C.y() / p_C.z() + k.cy))};
+  const Eigen::Vector2d pixel = singulate::project(k, X_BC.inverse() * p_B);
+  return {static_cast<int>(std::lround(pixel.x())), static_cast<int>(std::lround(pixel.y()))};
 }
 
 // Text centred on `at`, white on a black outline so it reads on any item colour.

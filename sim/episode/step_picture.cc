@@ -148,7 +148,8 @@ bool projectToImage(const Frame& frame, const Eigen::Vector3d& p_B, cv::Point2d*
   const Eigen::Vector3d p_C = frame.X_BC.inverse() * p_B;
   if (p_C.z() <= 1e-6) return false;
   const CameraIntrinsics& k = frame.intrinsics;
-  *uv = {k.fx * p_C.x() / p_C.z() + k.cx, k.fy * p_C.y() / p_C.z() + k.cy};
+  const Eigen::Vector2d pixel = project(k, p_C);
+  *uv = {pixel.x(), pixel.y()};
   return std::isfinite(uv->x) && std::isfinite(uv->y);
 }
 

@@ -29,4 +29,9 @@ inline Eigen::Vector3d backProject(const CameraIntrinsics& k, double u, double v
   return {(u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z};
 }
 
+/// Projects a point of the camera frame C (z > 0) to its pixel coordinates (u, v): backProject's inverse.
+inline Eigen::Vector2d project(const CameraIntrinsics& k, const Eigen::Vector3d& p_C) {
+  return {k.fx * p_C.x() / p_C.z() + k.cx, k.fy * p_C.y() / p_C.z() + k.cy};
+}
+
 }  // namespace singulate

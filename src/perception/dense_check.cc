@@ -39,7 +39,7 @@ void VisibilityConfig::load(YamlFields& y) {
 struct DenseChecker::Impl {
   DenseCheckConfig config;
   std::vector<Eigen::Vector3f> before_points, after_points;
-  std::vector<int> after_pixels;  // the after unit's pixel indices (visibleScore)
+  std::vector<int> after_pixels;  // the after unit's pixel indices, ascending (visibleScore)
   std::vector<Eigen::Vector3f> before_lab, after_lab;
   Eigen::Vector3f origin;
   float cell = 0;
@@ -106,6 +106,7 @@ DenseChecker::DenseChecker(const SpatialUnit& before, const SpatialUnit& after, 
     }
   };
   m.after_pixels = after.pixel_indices;
+  std::sort(m.after_pixels.begin(), m.after_pixels.end());
   copy(before, &m.before_points, &m.before_lab);
   copy(after, &m.after_points, &m.after_lab);
   if (m.after_points.empty()) return;
@@ -168,11 +169,6 @@ double DenseChecker::visibleScore(const Eigen::Isometry3d& motion_B, double radi
   std::vector<std::uint8_t> hit(m.before_points.size(), 0);
   m.forEachMatch(motion_B, std::min(radius, m.config.match_radius), [&](std::size_t i) { hit[i] = 1; });
   const CameraIntrinsics& k = after_frame.intrinsics;
-  std::vector<std::uint8_t> in_after_unit(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height), 0);
-  for (int pixel : m.after_pixels) {
-    if (pixel >= 0 && static_cast<std::size_t>(pixel) < in_after_unit.size())
-      in_after_unit[static_cast<std::size_t>(pixel)] = 1;
-  }
   const Eigen::Isometry3d X_CB_motion = after_frame.X_BC.inverse() * motion_B;
   std::size_t matched = 0, judged = 0;
   for (std::size_t i = 0; i < m.before_points.size(); ++i) {
@@ -182,15 +178,13 @@ double DenseChecker::visibleScore(const Eigen::Isometry3d& motion_B, double radi
     }
     const Eigen::Vector3d p_C = X_CB_motion * m.before_points[i].cast<double>();
     if (p_C.z() <= 0) continue;
-    const int u = static_cast<int>(std::lround(k.fx * p_C.x() / p_C.z() + k.cx));
-    const int v = static_cast<int>(std::lround(k.fy * p_C.y() / p_C.z() + k.cy));
+    const Eigen::Vector2d pixel = project(k, p_C);
+    const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
     if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
     const double z = after_frame.depthAt(u, v);
     if (z <= 0) continue;
     const bool hidden = z < p_C.z() - visibility.occlusion_margin_m;
-    if (hidden &&
-        !in_after_unit[static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) + static_cast<std::size_t>(u)])
-      continue;
+    if (hidden && !std::binary_search(m.after_pixels.begin(), m.after_pixels.end(), v * k.width + u)) continue;
     ++judged;
   }
   const double floor = visibility.min_judged_fraction * static_cast<double>(m.before_points.size());
