@@ -1,6 +1,7 @@
 #include "decision/pile_interaction.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +121,19 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
     if (!spot || spot->times_given_up < config_.max_give_ups_at_spot) return false;
   }
   return true;
+}
+
+std::string PileInteraction::whyAbandoned() const {
+  std::string out;
+  std::vector<const FailedSpot*> listed;
+  for (const perception::SpatialUnit* u : actionableUnits()) {
+    const FailedSpot* spot = failedSpotOf(*u);
+    if (!spot || std::find(listed.begin(), listed.end(), spot) != listed.end()) continue;
+    listed.push_back(spot);
+    out += fmt::format("{}at ({:.3f}, {:.3f}) m, given up on {} times: {}", out.empty() ? "" : "; ",
+                       spot->centroid_B.x(), spot->centroid_B.y(), spot->times_given_up, spot->why);
+  }
+  return out;
 }
 
 PileInteraction::Crowding PileInteraction::crowding(const perception::SpatialUnit& u) const {
@@ -245,9 +259,9 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
     planning::PushPlanResult plan = planning::planInwardPush(scene_, target_id, config_.push, failed_here, &robot_);
     if (plan.status != planning::PlanStatus::kOk) {
-      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot);
-      history_.target = TargetState{};
       history_.reset_reason = "cut by the workspace's edge and no inward push: " + plan.reason;
+      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, history_.reset_reason);
+      history_.target = TargetState{};
       return true;
     }
     rec.kind = ActionKind::kPush;
@@ -268,7 +282,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   }
   // A confident grasp with no clear plan: push the unit away from its neighbours first.
   if (action == ActionKind::kGrasp && !rec.inward_push) {
-    rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
+    rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening(), &robot_);
     if (!rec.grasp_plan->why_not_clear.empty() && strategy_.continuesTesting() &&
         history_.target.freeing_pushes < config_.max_freeing_pushes &&
         history_.target.pushes_on_target < config_.max_pushes_per_target) {
@@ -281,6 +295,25 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
         rec.push_plan = plan.plan;
         rec.grasp_plan.reset();
       }
+    }
+  }
+
+  // A grasp the arm cannot reach is not sent: the kinematics will not change, so the spot is
+  // given up on for good, as an edge unit without an inward push (a far unit otherwise took
+  // 2 x 3 failed grasps before the episode ended on it).
+  if (rec.kind == ActionKind::kGrasp) {
+    if (!rec.grasp_plan) {
+      rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening(), &robot_);
+    }
+    if (!rec.grasp_plan->why_unreachable.empty()) {
+      history_.reset_reason = "out of the arm's reach: " + rec.grasp_plan->why_unreachable;
+      spdlog::info("unit {} at ({:.3f}, {:.3f}) m left alone: {}", target_id, target.centroid_B.x(),
+                   target.centroid_B.y(), history_.reset_reason);
+      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, history_.reset_reason);
+      history_.target = TargetState{};
+      accumulator_.reset();
+      avoid_directions_B_.clear();
+      return true;
     }
   }
 
@@ -326,9 +359,6 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
   } else {
     // Grasp; whatever the hand holds is counted and placed in the arrangement area.
-    if (!rec.grasp_plan) {
-      rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening());
-    }
     if (observer_) observer_->onActionPlanned(rec);
     const GraspReport report = robot_.grasp(*rec.grasp_plan);
     rec.grasp_report = report;
@@ -382,13 +412,14 @@ void PileInteraction::matchAfterUntestedAction(const perception::SpatialUnit& ta
   }
 }
 
-void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times) {
+void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why) {
   FailedSpot* known = nullptr;
   for (FailedSpot& spot : failed_spots_) {
     if (sameSpot(centroid_B, spot.centroid_B)) known = &spot;
   }
-  if (!known) known = &failed_spots_.emplace_back(FailedSpot{centroid_B, 0});
+  if (!known) known = &failed_spots_.emplace_back(FailedSpot{centroid_B, 0, {}});
   known->times_given_up += times;
+  known->why = std::move(why);
 }
 
 void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perception::SceneState scene_after) {
@@ -420,7 +451,8 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
     last_failed_centroid_B_ = rec.target_centroid_B;
     if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {
-      giveUpSpot(rec.target_centroid_B, 1);
+      giveUpSpot(rec.target_centroid_B, 1,
+                 fmt::format("{} futile actions in a row", config_.max_failed_actions_at_spot));
       failed_in_a_row_ = 0;
       drop_target_ = true;
     }
@@ -490,9 +522,8 @@ EpisodeResult PileInteraction::run() {
     }
   } else if (onlyAbandonedUnitsRemain()) {
     r.status = EpisodeStatus::kIncomplete;
-    r.reason = fmt::format("the robot could not act on the {} units left on the table ({} times {} futile actions "
-                           "in a row at each of their spots)",
-                           r.units_remaining, config_.max_give_ups_at_spot, config_.max_failed_actions_at_spot);
+    r.reason = fmt::format("the robot could not act on the {} units left on the table ({})", r.units_remaining,
+                           whyAbandoned());
   } else {
     r.status = EpisodeStatus::kIncomplete;
     r.reason =

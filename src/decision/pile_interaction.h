@@ -125,6 +125,7 @@ class PileInteraction {
   struct FailedSpot {
     Eigen::Vector3d centroid_B;
     int times_given_up = 0;
+    std::string why;  // why it was last given up on
   };
   std::vector<FailedSpot> failed_spots_;
   // Inward pushes that failed or moved nothing: (target centroid, direction), base frame.
@@ -133,8 +134,10 @@ class PileInteraction {
   bool sameSpot(const Eigen::Vector3d& a_B, const Eigen::Vector3d& b_B) const;
   /// The failed spot `u` lies at, or null.
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
-  /// Counts `times` give-ups at the spot around centroid_B.
-  void giveUpSpot(const Eigen::Vector3d& centroid_B, int times);
+  /// Why the units left were given up on, one clause per spot.
+  std::string whyAbandoned() const;
+  /// Counts `times` give-ups at the spot around centroid_B, for the reason `why`.
+  void giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why);
   /// Cut by the workspace's edge, with its centroid edge_unit_min_inside_m or more inside.
   bool isRecoverableEdgeUnit(const perception::SpatialUnit& u) const;
   /// Fills rec's target fate after an action that tests nothing (an empty grasp, an inward

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "common/yaml_fields.h"
 #include "planning/gripper_geometry.h"
@@ -87,6 +88,7 @@ void GraspPlannerConfig::load(YamlFields& y) {
   y.read("min_grasp_height_m", &min_grasp_height_m);
   y.read("max_grasp_height_m", &max_grasp_height_m);
   y.read("method", &method);
+  y.read("max_reach_checks", &max_reach_checks);
   YamlFields sp = y.child("seen_points");
   sp.read("yaw_steps", &seen_points.yaw_steps);
   sp.read("offset_step_m", &seen_points.offset_step_m);
@@ -122,6 +124,9 @@ void GraspPlannerConfig::validate(Problems* p, const std::string& file, const st
            fmt::format("must be in [min_grasp_height_m = {}, 0.3] m, got {}", min_grasp_height_m, max_grasp_height_m));
   p->check(method == "seen_points" || method == "footprint" || method == "centroid", file, f("method"),
            fmt::format("must be seen_points, footprint or centroid, got '{}'", method));
+  // Each reach check is a few inverse-kinematics solves: the range bounds their number per plan.
+  p->check(max_reach_checks >= 0 && max_reach_checks <= 500, file, f("max_reach_checks"),
+           fmt::format("must be in [0, 500], got {}", max_reach_checks));
   const SeenPointsGraspParams& s = seen_points;
   auto g = [&](const char* name) { return f("seen_points") + "." + name; };
   // The search's ranges bound its work: at most 72 directions x 500 offsets per unit.
@@ -168,7 +173,26 @@ void GraspPlannerConfig::validate(Problems* p, const std::string& file, const st
   }
 }
 
-GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerConfig& config, double max_opening_m) {
+namespace {
+
+// The plan of one seen-points candidate.
+void applySeenPointsGrasp(const SceneState& scene, const SeenPointsGrasp& g, double max_opening_m, GraspPlan* plan) {
+  plan->grasp_B << g.centre_xy, scene.table.zAt(g.centre_xy) + g.tool_above_table_m;
+  plan->closing_yaw_rad = g.closing_yaw_rad;
+  plan->unit_width_m = g.width_m;
+  plan->opening_m = std::min(g.opening_m, max_opening_m);
+}
+
+// The plan as planned, with why the arm cannot reach it when a robot is asked and it cannot.
+GraspPlan checkedReach(GraspPlan plan, const GraspPlannerConfig& config, const RobotInterface* robot) {
+  if (robot && config.max_reach_checks > 0) plan.why_unreachable = robot->whyUnreachable(plan);
+  return plan;
+}
+
+}  // namespace
+
+GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerConfig& config, double max_opening_m,
+                    const RobotInterface* robot) {
   // Input contracts: a valid config, a known target with a footprint, a usable table plane.
   Problems problems;
   config.validate(&problems, "<config>", "grasp_planner");
@@ -202,7 +226,8 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
     params.grasp_depth_fraction = config.grasp_depth_fraction;
     params.min_grasp_height_m = config.min_grasp_height_m;
     params.max_grasp_height_m = config.max_grasp_height_m;
-    const SeenPointsGrasp g = planSeenPointsGrasp(scene, *target, params, max_opening_m);
+    std::vector<SeenPointsGrasp> feasible;
+    const SeenPointsGrasp g = planSeenPointsGrasp(scene, *target, params, max_opening_m, &feasible);
     spdlog::debug("grasp plan for unit {} from its {} seen points: {} of {} candidates; centre ({:.3f}, {:.3f}), "
                   "yaw {:.0f} deg, width {:.1f} mm, opening {:.1f} mm, tool {:.1f} mm above the table, {} points "
                   "under the pads, {:.0f} % of their landing unseen, cost {:.3f}{}",
@@ -210,10 +235,30 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
                   g.centre_xy.y(), g.closing_yaw_rad * 180 / M_PI, 1000 * g.width_m, 1000 * g.opening_m,
                   1000 * g.tool_above_table_m, g.blocking_points, 100 * g.unseen_landing_fraction, g.cost, g.why_not.empty() ? "" : ": " + g.why_not);
     if (g.feasible) {
-      plan.grasp_B << g.centre_xy, scene.table.zAt(g.centre_xy) + g.tool_above_table_m;
-      plan.closing_yaw_rad = g.closing_yaw_rad;
-      plan.unit_width_m = g.width_m;
-      plan.opening_m = std::min(g.opening_m, max_opening_m);
+      applySeenPointsGrasp(scene, g, max_opening_m, &plan);
+      if (!robot || config.max_reach_checks == 0) return plan;
+      // The cheapest clear candidate the arm reaches.
+      const std::size_t checks = std::min(feasible.size(), static_cast<std::size_t>(config.max_reach_checks));
+      std::string why_cheapest;
+      for (std::size_t k = 0; k < checks; ++k) {
+        GraspPlan candidate = plan;
+        applySeenPointsGrasp(scene, feasible[k], max_opening_m, &candidate);
+        const std::string why = robot->whyUnreachable(candidate);
+        if (why.empty()) {
+          if (k > 0) {
+            spdlog::debug(
+                "grasp plan for unit {}: the {} cheapest clear candidates are out of the arm's reach; "
+                "taking the next, at ({:.3f}, {:.3f}), yaw {:.0f} deg",
+                target_id, k, feasible[k].centre_xy.x(), feasible[k].centre_xy.y(),
+                feasible[k].closing_yaw_rad * 180 / M_PI);
+          }
+          return candidate;
+        }
+        if (k == 0) why_cheapest = why;
+      }
+      plan.why_unreachable =
+          fmt::format("none of the {} cheapest of {} clear grasps is in the arm's reach (the cheapest: {})", checks,
+                      feasible.size(), why_cheapest);
       return plan;
     }
     // None clear: the least blocked seen-points candidate or the footprint plan, whichever
@@ -265,12 +310,8 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   // centroid across it, so both fingers clear the seen extent by the same margin.
   if (!avoid_neighbours) best.centre_xy = target->centroid_B.head<2>();
   if (least_blocked && least_blocked->blocking_points < best.blocked_points) {
-    plan.grasp_B << least_blocked->centre_xy, scene.table.zAt(least_blocked->centre_xy) +
-                                                  least_blocked->tool_above_table_m;
-    plan.closing_yaw_rad = least_blocked->closing_yaw_rad;
-    plan.unit_width_m = least_blocked->width_m;
-    plan.opening_m = std::min(least_blocked->opening_m, max_opening_m);
-    return plan;
+    applySeenPointsGrasp(scene, *least_blocked, max_opening_m, &plan);
+    return checkedReach(plan, config, robot);
   }
   plan.grasp_B << best.centre_xy, scene.table.zAt(best.centre_xy) + above;
   // Yaw folded into [-pi/2, pi/2) since the two fingers make the direction's sign irrelevant.
@@ -280,7 +321,7 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
   plan.closing_yaw_rad = yaw;
   plan.unit_width_m = best.width_m;
   plan.wider_than_gripper = best.width_m > max_opening_m;
-  return plan;
+  return checkedReach(plan, config, robot);
 }
 
 }  // namespace singulate::planning

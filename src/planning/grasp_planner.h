@@ -41,15 +41,20 @@ struct GraspPlannerConfig {
   std::string method = "seen_points";
   /// The seen_points method's search and costs (its depth settings are the three above).
   SeenPointsGraspParams seen_points;
+  /// With a robot to ask: the clear seen-points candidates checked for the arm's reach,
+  /// cheapest first, until one is reachable. Near the edge of the arm's reach the unit's
+  /// centre can be out of reach while its near end is not. 0: reach is not checked.
+  int max_reach_checks = 40;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
 
 /// Plans a top-down grasp of unit `target_id`; `max_opening_m` is the gripper's widest gap.
-/// The other units' points_B are the obstacles the fingers must not land on.
-/// Throws InputError for an unknown target id or an invalid config.
+/// The other units' points_B are the obstacles the fingers must not land on. With `robot`,
+/// the plan is one its arm reaches (see max_reach_checks), or GraspPlan::why_unreachable
+/// says why none is. Throws InputError for an unknown target id or an invalid config.
 GraspPlan planGrasp(const perception::SceneState& scene, int target_id, const GraspPlannerConfig& config,
-                    double max_opening_m);
+                    double max_opening_m, const RobotInterface* robot = nullptr);
 
 }  // namespace singulate::planning

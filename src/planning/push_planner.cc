@@ -95,9 +95,15 @@ double workspaceClearance(const SceneState& scene, const Polygon& footprint, con
 // workspace's edge, and to where its centroid would come within `reach_margin_m` of the edge of
 // the arm's `reach` (unbounded by default).
 double clearanceAlong(const SceneState& scene, const SpatialUnit& target, const Eigen::Vector2d& d, double horizon,
-                      const TableReach& reach = {}, double reach_margin_m = 0.0) {
+                      const TableReach& reach = {}, double reach_margin_m = 0.0,
+                      double reach_footprint_margin_m = -1.0) {
   double best = std::min(horizon, workspaceClearance(scene, target.footprint_B, d));
   best = std::min(best, reach.freeDistance(target.centroid_B.head<2>(), d, reach_margin_m, horizon));
+  if (reach_footprint_margin_m >= 0 && reach.bounded()) {
+    for (const Eigen::Vector2d& v : target.footprint_B) {
+      best = std::min(best, reach.freeDistance(v, d, reach_footprint_margin_m, horizon));
+    }
+  }
   const Eigen::Vector2d c = target.centroid_B.head<2>();
   for (const SpatialUnit& u : scene.units) {
     if (u.id == target.id) continue;
@@ -257,6 +263,7 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("boundary_samples", &boundary_samples);
   y.read("max_push_length_m", &max_push_length_m);
   y.read("min_push_length_m", &min_push_length_m);
+  y.read("clearance_margin_m", &clearance_margin_m);
   y.read("push_height_fraction", &push_height_fraction);
   y.read("min_push_height_m", &min_push_height_m);
   y.read("gripper_clearance_m", &gripper_clearance_m);
@@ -273,6 +280,7 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("contact_depth_m", &contact_depth_m);
   y.read("keep_in_reach", &keep_in_reach);
   y.read("reach_keep_margin_m", &reach_keep_margin_m);
+  y.read("reach_keep_footprint_margin_m", &reach_keep_footprint_margin_m);
   y.read("aim_offset_m", &aim_offset_m);
 }
 
@@ -280,6 +288,9 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
   auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
   p->checkRange(boundary_samples, 3, 360, file, f("boundary_samples"));
   p->checkRange(min_push_length_m, 0.001, 0.1, file, f("min_push_length_m"), "m");
+  p->check(
+      clearance_margin_m >= -1 && clearance_margin_m <= 0.05, file, f("clearance_margin_m"),
+      fmt::format("must be in [-1, 0.05] m (negative: the length ignores the clearance), got {}", clearance_margin_m));
   p->check(max_push_length_m >= min_push_length_m, file, f("max_push_length_m"),
            fmt::format("must be at least min_push_length_m ({}), got {}", min_push_length_m, max_push_length_m));
   p->check(push_height_fraction > 0 && push_height_fraction <= 1, file, f("push_height_fraction"),
@@ -303,6 +314,10 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
            fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
   p->check(reach_keep_margin_m >= 0 && reach_keep_margin_m <= 0.2, file, f("reach_keep_margin_m"),
            fmt::format("must be in [0, 0.2] m, got {}", reach_keep_margin_m));
+  p->check(reach_keep_footprint_margin_m >= -1 && reach_keep_footprint_margin_m <= 0.2, file,
+           f("reach_keep_footprint_margin_m"),
+           fmt::format("must be in [-1, 0.2] m (negative: the footprint is not kept in reach), got {}",
+                       reach_keep_footprint_margin_m));
   p->check(aim_offset_m >= 0 && aim_offset_m <= 0.05, file, f("aim_offset_m"),
            fmt::format("must be in [0, 0.05] m (0: every push through the centroid), got {}", aim_offset_m));
 }
@@ -350,9 +365,9 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     // Score: room ahead, little room behind (the target moves away from its neighbours),
     // minus a penalty for repeating an earlier direction.
     const double forward = clearanceAlong(scene, *target, d, config.clearance_horizon_m, table_reach,
-                                          config.reach_keep_margin_m);
+                                          config.reach_keep_margin_m, config.reach_keep_footprint_margin_m);
     const double backward = clearanceAlong(scene, *target, -d, config.clearance_horizon_m, table_reach,
-                                           config.reach_keep_margin_m);
+                                           config.reach_keep_margin_m, config.reach_keep_footprint_margin_m);
     double score = forward - config.backward_weight * backward;
     for (const Eigen::Vector2d& a : avoid) {
       if (d.dot(a) >= cos_repeat - 1e-12) {
@@ -363,7 +378,11 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     PushPlan plan;
     plan.target_unit = target_id;
     plan.direction_B = Eigen::Vector3d(d.x(), d.y(), 0.0);
-    plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, config.max_push_length_m);
+    double max_length = config.max_push_length_m;
+    if (config.clearance_margin_m >= 0) {
+      max_length = std::clamp(forward - config.clearance_margin_m, config.min_push_length_m, max_length);
+    }
+    plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, max_length);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
     const double contact =
         config.contact_band_m > 0 ? contactHeight(scene, *target, samples[k], d, config) : target->height_m;

@@ -9,8 +9,8 @@
 // table reach, the reach's edge counts as such an edge too (keep_in_reach). The
 // gripper's start position, behind the boundary point, must be collision-free. The
 // length is the distance from the boundary point to the centroid (or the aim
-// point), capped. The plan does not model rotations or surface properties, as in
-// the paper.
+// point), capped (optionally to the room ahead: clearance_margin_m). The plan does not model rotations or surface
+// properties, as in the paper.
 //
 // Given a robot, the planner also asks it whether the arm can execute the push and
 // whether it could still act on the target where the push leaves it (grasp it, and
@@ -37,6 +37,11 @@ struct PushPlannerConfig {
   int boundary_samples = 24;            ///< candidate boundary points on the footprint
   double max_push_length_m = 0.04;      ///< cap on the push length (the paper's pushes moved items 1-4 cm)
   double min_push_length_m = 0.01;      ///< shorter pushes are lengthened to this
+  /// When not negative, a push stops this short of its forward clearance (down to
+  /// min_push_length_m), so the target does not run into the unit ahead. Off (negative), as
+  /// in the paper: in the simulated piles the shortened pushes ended in more merges and splits
+  /// of the target, not fewer, and cost pushes.
+  double clearance_margin_m = -1.0;
   double push_height_fraction = 0.5;    ///< tool height above the table as a fraction of the unit's height
   double min_push_height_m = 0.012;     ///< never lower than this above the table (fingers clear the table)
   double gripper_clearance_m = 0.03;    ///< free radius the gripper needs around its start position
@@ -72,6 +77,12 @@ struct PushPlannerConfig {
   /// own end is checked, and pushes may carry items outward a little at a time.
   bool keep_in_reach = true;
   double reach_keep_margin_m = 0.03;
+  /// When not negative, likewise where any vertex of the target's footprint would come within
+  /// this of the reach's edge: a unit of several items has items far from its centroid, which
+  /// pushes that keep the centroid in reach can leave beyond it. Off (negative): in the
+  /// simulated piles it cost pushes (about 0.4 more per counted item) for no clear gain in
+  /// items counted.
+  double reach_keep_footprint_margin_m = -1.0;
   /// Pushes aimed beside the centroid: each candidate pushes from its boundary point toward a
   /// point this far beside the centroid (square to the line to it), to the right and to the
   /// left on alternate samples, so the candidates offer both. It is meant to push one of two

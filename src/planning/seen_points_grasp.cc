@@ -120,7 +120,9 @@ struct Rejections {
 }  // namespace
 
 SeenPointsGrasp planSeenPointsGrasp(const SceneState& scene, const SpatialUnit& target,
-                                    const SeenPointsGraspParams& params, double max_opening_m) {
+                                    const SeenPointsGraspParams& params, double max_opening_m,
+                                    std::vector<SeenPointsGrasp>* feasible_by_cost) {
+  if (feasible_by_cost) feasible_by_cost->clear();
   const std::vector<TablePoint> own = tablePoints(target, scene.table);
   Eigen::Vector2d c0 = Eigen::Vector2d::Zero();
   for (const TablePoint& p : own) c0 += p.xy;
@@ -291,11 +293,18 @@ SeenPointsGrasp planSeenPointsGrasp(const SceneState& scene, const SpatialUnit& 
         continue;
       }
       g.feasible = true;
+      if (feasible_by_cost) feasible_by_cost->push_back(g);
       if (!best.feasible || g.cost < best.cost) best = g;
     }
   }
   if (best.feasible) {
     best.candidates = candidates;
+    if (feasible_by_cost) {
+      // Stable: among equal costs the search order decides, as it does for `best`.
+      std::stable_sort(feasible_by_cost->begin(), feasible_by_cost->end(),
+                       [](const SeenPointsGrasp& a, const SeenPointsGrasp& b) { return a.cost < b.cost; });
+      for (SeenPointsGrasp& g : *feasible_by_cost) g.candidates = candidates;
+    }
     return best;
   }
   // least_blocked still holds int max when no candidate reached the pad check.

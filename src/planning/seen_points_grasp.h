@@ -30,6 +30,7 @@
 // Frames: base frame B, metres, radians.
 
 #include <string>
+#include <vector>
 
 #include "perception/segmentation.h"
 
@@ -82,8 +83,11 @@ struct SeenPointsGrasp {
 };
 
 /// Plans a grasp of `target` among the scene's units from the seen points (see above). The
-/// target must have points; `max_opening_m` is the gripper's widest gap.
+/// target must have points; `max_opening_m` is the gripper's widest gap. When
+/// `feasible_by_cost` is given it receives every feasible candidate, cheapest first (the
+/// returned grasp is its front), for a caller that checks more than the camera can (reach).
 SeenPointsGrasp planSeenPointsGrasp(const perception::SceneState& scene, const perception::SpatialUnit& target,
-                                    const SeenPointsGraspParams& params, double max_opening_m);
+                                    const SeenPointsGraspParams& params, double max_opening_m,
+                                    std::vector<SeenPointsGrasp>* feasible_by_cost = nullptr);
 
 }  // namespace singulate::planning

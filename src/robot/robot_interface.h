@@ -46,6 +46,10 @@ struct GraspPlan {
   /// Why no grasp with both pads clear was found (empty when one was): the plan is planned
   /// anyway (grasp_planner.h says how).
   std::string why_not_clear;
+  /// Why the arm reaches none of the grasps the planner considered, when it was asked to check
+  /// (empty when the plan is reachable or reach was not checked): the plan is the best
+  /// unreachable one, for the caller to act on, not to send.
+  std::string why_unreachable;
   /// The centroid of the target unit's seen points, when the plan came from a seen unit: a
   /// robot that holds the unit places it with this point, not the hand, over the slot.
   std::optional<Eigen::Vector3d> unit_centroid_B;

@@ -361,7 +361,9 @@ TEST(PileInteraction, ACrampedUnitWaitsForANeighbourWithRoomToBePushed) {
 TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
   // A 6 x 5 cm box at x = 0.75 with a long neighbour 6 cm behind it: the best push is along
   // +x, towards the reach limit at x = 0.77. Unchecked, two such pushes (2 cm each) leave the
-  // box where the grasp fails; with the planner asking the robot, the pushes go elsewhere.
+  // box where the grasp fails (the grasp planner not asking for reach either, or it would
+  // take the box by its near end); with the push planner asking the robot, the pushes go
+  // elsewhere.
   auto make_robot = [] {
     ScriptedRobot robot(scene({boxOnTable(0.75, 0.0, 0.0, {0.06, 0.05, 0.04}, 1),
                                boxOnTable(0.63, 0.0, 0.0, {0.06, 0.40, 0.04}, 2)}),
@@ -372,6 +374,7 @@ TEST(PileInteraction, PushesDoNotStrandTheTargetBeyondTheArmsReach) {
   InteractionConfig c = config("fixed");
   c.max_actions = 3;
   c.push.check_reach = false;
+  c.grasp.max_reach_checks = 0;
   ScriptedRobot unchecked_robot = make_robot();
   const Outcome unchecked = runEpisode(c, unchecked_robot, constantModel(true));
   ASSERT_EQ(unchecked.kinds, "PPG");
@@ -508,6 +511,37 @@ TEST(PileInteraction, UnitsTheRobotCannotActOnEndTheEpisodeTakingTurns) {
     const bool on_small = (r.result.actions[i].target_centroid_B - small).norm() < 0.01;
     EXPECT_EQ(on_small, (i / 3) % 2 == 0) << "action " << i;
   }
+}
+
+TEST(PileInteraction, AGraspTheArmCannotReachIsNotSentAndItsSpotIsLeft) {
+  // Two boxes, the far one wholly beyond the arm's reach (x > 0.80): grasp-only takes the
+  // near one, sends no grasp to the far one, and ends naming the spot and the reason. With
+  // the grasp planner not asking for reach (max_reach_checks 0) the far box takes futile
+  // grasps until its spot is given up on.
+  auto make_robot = [] {
+    ScriptedRobot robot(
+        scene({boxOnTable(0.70, -0.1, 0.0, {0.08, 0.06, 0.04}, 1), boxOnTable(0.86, 0.15, 0.0, {0.04, 0.04, 0.04}, 2)}),
+        {0, 1});
+    robot.max_reach_x_m = 0.80;
+    return robot;
+  };
+  InteractionConfig c = config("grasp-only");
+  c.max_actions = 30;
+  ScriptedRobot robot = make_robot();
+  const Outcome r = runEpisode(c, robot, constantModel(true));
+  EXPECT_EQ(r.kinds, "G");
+  EXPECT_EQ(r.result.items_counted, 1);
+  EXPECT_EQ(r.result.failed_actions, 0);
+  EXPECT_EQ(r.result.status, EpisodeStatus::kIncomplete);
+  EXPECT_NE(r.result.reason.find("out of the arm's reach"), std::string::npos) << r.result.reason;
+  EXPECT_NE(r.result.reason.find("at (0.8"), std::string::npos) << r.result.reason;
+
+  c.grasp.max_reach_checks = 0;
+  ScriptedRobot unchecked = make_robot();
+  const Outcome blind = runEpisode(c, unchecked, constantModel(true));
+  EXPECT_EQ(blind.result.items_counted, 1);
+  EXPECT_EQ(blind.result.failed_actions, c.max_failed_actions_at_spot * c.max_give_ups_at_spot);
+  EXPECT_NE(blind.result.reason.find("futile actions in a row"), std::string::npos) << blind.result.reason;
 }
 
 TEST(PileInteraction, ActionsThatChangeNothingGiveUpTheSpotLikeFailedOnes) {

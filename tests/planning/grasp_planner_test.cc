@@ -206,17 +206,21 @@ TEST(GraspPlannerConfig, ValidationNamesBadFields) {
   GraspPlannerConfig c;
   c.grasp_depth_fraction = 0.0;
   c.max_grasp_height_m = 0.001;  // below min_grasp_height_m
+  c.max_reach_checks = 501;
   Problems p;
   c.validate(&p, "planner.yaml", "grasp_planner");
-  ASSERT_EQ(p.list().size(), 2u);
+  ASSERT_EQ(p.list().size(), 3u);
   EXPECT_EQ(p.list()[0].field, "grasp_planner.grasp_depth_fraction");
   EXPECT_EQ(p.list()[1].field, "grasp_planner.max_grasp_height_m");
+  EXPECT_EQ(p.list()[2].field, "grasp_planner.max_reach_checks");
+  EXPECT_NE(p.list()[2].message.find("501"), std::string::npos) << p.list()[2].message;
   EXPECT_THROW(planGrasp(makeScene({makeBox(1, 0.7, 0.0, 0.05, 0.03, 0.04)}), 1, c, 0.08), InputError);
 }
 
 TEST(GraspPlannerConfig, LoadsYaml) {
   Problems p;
-  const YAML::Node node = parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\nmethod: centroid\n", "mem");
+  const YAML::Node node =
+      parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\nmethod: centroid\nmax_reach_checks: 7\n", "mem");
   YamlFields fields(node, "planner.yaml", "grasp_planner", &p);
   GraspPlannerConfig c;
   c.load(fields);
@@ -225,6 +229,7 @@ TEST(GraspPlannerConfig, LoadsYaml) {
   EXPECT_EQ(c.pregrasp_height_m, 0.12);
   EXPECT_EQ(c.grasp_depth_fraction, 0.6);
   EXPECT_EQ(c.method, "centroid");
+  EXPECT_EQ(c.max_reach_checks, 7);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/yaml_fields.h"
+#include "planning/reach_up_to_x.h"
 #include "planning/test_scenes.h"
 
 namespace singulate::planning {
@@ -17,6 +18,7 @@ namespace {
 using testing::distanceToAxisAlignedBox;
 using testing::makeBox;
 using testing::makeScene;
+using testing::ReachUpToX;
 
 // Geometry here is exact up to floating point; 1e-9 m is far above the observed residual (~1e-16).
 constexpr double kTol = 1e-9;
@@ -65,6 +67,30 @@ TEST(PushPlanner, LengthIsRaisedToMin) {
   const PushPlanResult r = planPush(scene, 1, config);
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
   EXPECT_DOUBLE_EQ(r.plan.length_m, config.min_push_length_m);
+}
+
+TEST(PushPlanner, APushStopsShortOfTheUnitAhead) {
+  // A 6 cm box in a channel: walls 1 cm away on +-y block the side starts, a wall 6 cm
+  // behind it on -x leaves the starts there clear, and a box 2 cm ahead on +x is where every
+  // clear push heads. The centroid is 3 cm from the boundary; with clearance_margin_m at 5 mm
+  // the push stops that short of the box ahead (forward clearance 2 cm), and off (the
+  // default) it goes 3 cm.
+  const auto scene = makeScene(
+      {makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05), makeBox(2, 0.7 + 0.03 + 0.02 + 0.03, 0.0, 0.06, 0.3, 0.05),
+       makeBox(3, 0.7 - 0.03 - 0.06 - 0.03, 0.0, 0.06, 0.3, 0.05), makeBox(4, 0.7, 0.03 + 0.01 + 0.03, 0.1, 0.06, 0.05),
+       makeBox(5, 0.7, -0.03 - 0.01 - 0.03, 0.1, 0.06, 0.05)});
+  PushPlannerConfig config;
+  config.clearance_margin_m = 0.005;
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  ASSERT_GT(r.plan.direction_B.x(), 0.9) << "the test's premise: the clear pushes head +x";
+  ASSERT_LE(r.plan.forward_clearance_m, 0.02 + 1e-9);
+  EXPECT_LE(r.plan.length_m, r.plan.forward_clearance_m - config.clearance_margin_m + 1e-9);
+  EXPECT_GE(r.plan.length_m, config.min_push_length_m);
+
+  const PushPlanResult paper = planPush(scene, 1, PushPlannerConfig{});
+  ASSERT_EQ(paper.status, PlanStatus::kOk) << paper.reason;
+  EXPECT_GT(paper.plan.length_m, 0.025);
 }
 
 TEST(PushPlanner, PushesAwayFromNeighbour) {
@@ -321,34 +347,6 @@ TEST(PushPlanner, IsDeterministic) {
   EXPECT_EQ(a.candidates_feasible, b.candidates_feasible);
 }
 
-// A robot whose arm reaches every pose at x <= max_x and none beyond; it only answers reach queries.
-class ReachUpToX : public RobotInterface {
- public:
-  explicit ReachUpToX(double max_x) : max_x_(max_x) {}
-  Frame observe() override { throw std::logic_error("not used"); }
-  ActionReport push(const PushPlan&) override { throw std::logic_error("not used"); }
-  GraspReport grasp(const GraspPlan&) override { throw std::logic_error("not used"); }
-  PlaceReport place() override { throw std::logic_error("not used"); }
-  double clockSeconds() const override { return 0.0; }
-  double maxGripperOpening() const override { return 0.09; }
-  std::string whyUnreachable(const PushPlan& plan) const override {
-    ++push_queries;
-    const Eigen::Vector3d end = plan.start_B + (plan.approach_m + plan.length_m) * plan.direction_B;
-    return std::max(plan.start_B.x(), end.x()) > max_x_ ? "push start or end beyond x = " + std::to_string(max_x_)
-                                                        : std::string();
-  }
-  std::string whyUnreachable(const GraspPlan& plan) const override {
-    ++grasp_queries;
-    return plan.grasp_B.x() > max_x_ ? "grasp beyond x = " + std::to_string(max_x_) : std::string();
-  }
-  TableReach tableReach() const override { return table_reach; }
-  mutable int push_queries = 0, grasp_queries = 0;
-  TableReach table_reach;  ///< unbounded unless a test sets it
-
- private:
-  double max_x_;
-};
-
 // A 6 cm target at (0.7, 0) and a long neighbour 6 cm to its -x: the best push is along +x.
 perception::SceneState neighbourOnMinusX() {
   return makeScene({makeBox(1, 0.7, 0.0, 0.06, 0.06, 0.05), makeBox(2, 0.7 - 0.03 - 0.06 - 0.03, 0.0, 0.06, 0.4, 0.05)});
@@ -440,6 +438,32 @@ TEST(PushPlanner, PushesKeepTheTargetInsideTheRobotsTableReach) {
   EXPECT_LT(c_after.norm(), c.norm()) << "nearer the shoulder, at the origin";
 }
 
+TEST(PushPlanner, TheFarEndOfALongUnitIsKeptInReachToo) {
+  // A 30 cm bar along x from 0.47 to 0.77 m, its centroid at 0.62, in a channel (walls 1 cm
+  // away on +-y, one 6 cm behind its near end), the reach's outer edge at 0.8 m. Keeping only
+  // the centroid in reach leaves it 15 cm of room outward, and the push carries the far end
+  // towards the edge (the default); keeping the footprint in reach (margin 0) leaves 3 cm,
+  // and the push goes back in.
+  const auto scene =
+      makeScene({makeBox(1, 0.62, 0.0, 0.30, 0.05, 0.05), makeBox(2, 0.47 - 0.06 - 0.03, 0.0, 0.06, 0.3, 0.05),
+                 makeBox(3, 0.62, 0.025 + 0.01 + 0.03, 0.4, 0.06, 0.05),
+                 makeBox(4, 0.62, -0.025 - 0.01 - 0.03, 0.4, 0.06, 0.05)});
+  ReachUpToX robot(10.0);
+  robot.table_reach.bearing_rad = {-1.0, 1.0};
+  robot.table_reach.inner_m = {0.3, 0.3};
+  robot.table_reach.outer_m = {0.8, 0.8};
+  const PushPlanResult outward = planPush(scene, 1, PushPlannerConfig{}, {}, &robot);
+  ASSERT_EQ(outward.status, PlanStatus::kOk) << outward.reason;
+  EXPECT_GT(outward.plan.direction_B.x(), 0.9) << "the test's premise";
+
+  PushPlannerConfig config;
+  config.reach_keep_footprint_margin_m = 0.0;
+  const PushPlanResult r = planPush(scene, 1, config, {}, &robot);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_LT(r.plan.direction_B.x(), -0.9);
+  EXPECT_LE(0.77 + r.plan.length_m * r.plan.direction_B.x(), 0.8);
+}
+
 TEST(PushPlanner, ReachCheckOffIgnoresTheRobot) {
   PushPlannerConfig config;
   config.check_reach = false;
@@ -483,16 +507,19 @@ TEST(PushPlannerConfig, ValidationNamesBadFields) {
   c.push_height_fraction = 1.5;
   c.max_push_length_m = 0.005;  // below min_push_length_m
   c.reach_margin_m = -0.01;
+  c.clearance_margin_m = 0.06;
   Problems p;
   c.validate(&p, "planner.yaml", "push_planner");
-  ASSERT_EQ(p.list().size(), 4u);
+  ASSERT_EQ(p.list().size(), 5u);
   EXPECT_EQ(p.list()[0].file, "planner.yaml");
   EXPECT_EQ(p.list()[0].field, "push_planner.boundary_samples");
-  EXPECT_EQ(p.list()[1].field, "push_planner.max_push_length_m");
-  EXPECT_EQ(p.list()[2].field, "push_planner.push_height_fraction");
-  EXPECT_NE(p.list()[2].message.find("1.5"), std::string::npos);
-  EXPECT_EQ(p.list()[3].field, "push_planner.reach_margin_m");
-  EXPECT_NE(p.list()[3].message.find("-0.01"), std::string::npos);
+  EXPECT_EQ(p.list()[1].field, "push_planner.clearance_margin_m");
+  EXPECT_NE(p.list()[1].message.find("0.06"), std::string::npos);
+  EXPECT_EQ(p.list()[2].field, "push_planner.max_push_length_m");
+  EXPECT_EQ(p.list()[3].field, "push_planner.push_height_fraction");
+  EXPECT_NE(p.list()[3].message.find("1.5"), std::string::npos);
+  EXPECT_EQ(p.list()[4].field, "push_planner.reach_margin_m");
+  EXPECT_NE(p.list()[4].message.find("-0.01"), std::string::npos);
 }
 
 TEST(PushPlannerConfig, AimOffsetOutsideItsRangeIsNamed) {

@@ -10,6 +10,7 @@
 #include "common/yaml_fields.h"
 #include "planning/grasp_planner.h"
 #include "planning/gripper_geometry.h"
+#include "planning/reach_up_to_x.h"
 #include "planning/test_scenes.h"
 
 namespace singulate::planning {
@@ -243,6 +244,44 @@ TEST(SeenPointsGrasp, ConfigRangesAreNamedAndTheNestedMapLoads) {
   bad.finish();
   ASSERT_EQ(r.list().size(), 1u);
   EXPECT_EQ(r.list()[0].field, "grasp_planner.seen_points.yaw_step");
+}
+
+TEST(SeenPointsGrasp, AUnitWhoseCentreIsOutOfReachIsGraspedByItsNearEnd) {
+  // A 10 x 4 cm bar lying along x from 0.75 to 0.85 m, the arm reaching to x = 0.78: the
+  // cheapest grasp (across the bar at its centre, x = 0.80) is out of reach, one nearer the
+  // robot across the same bar is not.
+  const Rect bar{0.75, -0.02, 0.85, 0.02};
+  const auto scene = testing::makeScene({unitOf(1, {bar}, 0.03)});
+  const GraspPlan blind = planGrasp(scene, 1, GraspPlannerConfig{}, 0.09);
+  ASSERT_GT(blind.grasp_B.x(), 0.78) << "the test's premise: the cheapest grasp is beyond the reach";
+
+  const testing::ReachUpToX robot(0.78);
+  const GraspPlan g = planGrasp(scene, 1, GraspPlannerConfig{}, 0.09, &robot);
+  EXPECT_TRUE(g.why_unreachable.empty()) << g.why_unreachable;
+  EXPECT_TRUE(g.why_not_clear.empty()) << g.why_not_clear;
+  EXPECT_LE(g.grasp_B.x(), 0.78);
+  EXPECT_TRUE(bar.contains(g.grasp_B.head<2>())) << g.grasp_B.transpose();
+  EXPECT_GT(robot.grasp_queries, 1);
+  EXPECT_LE(robot.grasp_queries, GraspPlannerConfig{}.max_reach_checks);
+}
+
+TEST(SeenPointsGrasp, AUnitWhollyOutOfReachSaysSoAndAsksABoundedNumberOfTimes) {
+  const auto scene = testing::makeScene({unitOf(1, {{0.85, -0.02, 0.89, 0.02}}, 0.03)});
+  GraspPlannerConfig config;
+  config.max_reach_checks = 5;
+  const testing::ReachUpToX robot(0.78);
+  const GraspPlan g = planGrasp(scene, 1, config, 0.09, &robot);
+  EXPECT_NE(g.why_unreachable.find("none of the 5 cheapest"), std::string::npos) << g.why_unreachable;
+  EXPECT_NE(g.why_unreachable.find("grasp beyond x"), std::string::npos) << g.why_unreachable;
+  EXPECT_EQ(robot.grasp_queries, 5);
+  // The plan is still the cheapest, for a caller that reports it.
+  EXPECT_EQ(g.grasp_B, planGrasp(scene, 1, config, 0.09).grasp_B);
+
+  // 0 checks: reach is not asked and nothing is said about it.
+  config.max_reach_checks = 0;
+  const testing::ReachUpToX unasked(0.78);
+  EXPECT_TRUE(planGrasp(scene, 1, config, 0.09, &unasked).why_unreachable.empty());
+  EXPECT_EQ(unasked.grasp_queries, 0);
 }
 
 }  // namespace
