@@ -259,9 +259,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
     planning::PushPlanResult plan = planning::planInwardPush(scene_, target_id, config_.push, failed_here, &robot_);
     if (plan.status != planning::PlanStatus::kOk) {
-      history_.reset_reason = "cut by the workspace's edge and no inward push: " + plan.reason;
-      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, history_.reset_reason);
-      history_.target = TargetState{};
+      leaveForGood(target, "cut by the workspace's edge and no inward push: " + plan.reason);
       return true;
     }
     rec.kind = ActionKind::kPush;
@@ -298,21 +296,14 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     }
   }
 
-  // A grasp the arm cannot reach is not sent: the kinematics will not change, so the spot is
-  // given up on for good, as an edge unit without an inward push (a far unit otherwise took
-  // 2 x 3 failed grasps before the episode ended on it).
+  // A grasp the arm cannot reach is not sent: the kinematics do not change between tries, so
+  // every try would fail until the futile-action rule gave the spot up; it is given up now.
   if (rec.kind == ActionKind::kGrasp) {
     if (!rec.grasp_plan) {
       rec.grasp_plan = planning::planGrasp(scene_, target_id, config_.grasp, robot_.maxGripperOpening(), &robot_);
     }
     if (!rec.grasp_plan->why_unreachable.empty()) {
-      history_.reset_reason = "out of the arm's reach: " + rec.grasp_plan->why_unreachable;
-      spdlog::info("unit {} at ({:.3f}, {:.3f}) m left alone: {}", target_id, target.centroid_B.x(),
-                   target.centroid_B.y(), history_.reset_reason);
-      giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, history_.reset_reason);
-      history_.target = TargetState{};
-      accumulator_.reset();
-      avoid_directions_B_.clear();
+      leaveForGood(target, "out of the arm's reach: " + rec.grasp_plan->why_unreachable);
       return true;
     }
   }
@@ -410,6 +401,16 @@ void PileInteraction::matchAfterUntestedAction(const perception::SpatialUnit& ta
       rec->moved_nothing = rec->robot_report.status == ActionStatus::kDone;
       break;
   }
+}
+
+void PileInteraction::leaveForGood(const perception::SpatialUnit& target, std::string why) {
+  spdlog::info("unit {} at ({:.3f}, {:.3f}) m left alone: {}", target.id, target.centroid_B.x(), target.centroid_B.y(),
+               why);
+  history_.reset_reason = why;
+  giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, std::move(why));
+  history_.target = TargetState{};
+  accumulator_.reset();
+  avoid_directions_B_.clear();
 }
 
 void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why) {

@@ -136,6 +136,9 @@ class PileInteraction {
   const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
   /// Why the units left were given up on, one clause per spot.
   std::string whyAbandoned() const;
+  /// Gives up on the target's spot for good (max_give_ups_at_spot at once) without an action,
+  /// for the reason `why`, and drops the target and its evidence.
+  void leaveForGood(const perception::SpatialUnit& target, std::string why);
   /// Counts `times` give-ups at the spot around centroid_B, for the reason `why`.
   void giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why);
   /// Cut by the workspace's edge, with its centroid edge_unit_min_inside_m or more inside.
