@@ -20,13 +20,19 @@ nlohmann::ordered_json toJson(const ActionReport& r) {
 }
 
 nlohmann::ordered_json toJson(const PushPlan& p) {
-  return {{"target_unit", p.target_unit},
-          {"start_B", mm(p.start_B)},
-          {"direction_B", nlohmann::ordered_json::array({round(p.direction_B.x(), 1e-6), round(p.direction_B.y(), 1e-6),
-                                                         round(p.direction_B.z(), 1e-6)})},
-          {"length_m", round(p.length_m, 1e-4)},
-          {"forward_clearance_m", round(p.forward_clearance_m, 1e-4)},
-          {"backward_clearance_m", round(p.backward_clearance_m, 1e-4)}};
+  nlohmann::ordered_json j = {
+      {"target_unit", p.target_unit},
+      {"start_B", mm(p.start_B)},
+      {"direction_B", nlohmann::ordered_json::array({round(p.direction_B.x(), 1e-6), round(p.direction_B.y(), 1e-6),
+                                                     round(p.direction_B.z(), 1e-6)})},
+      {"length_m", round(p.length_m, 1e-4)},
+      {"forward_clearance_m", round(p.forward_clearance_m, 1e-4)},
+      {"backward_clearance_m", round(p.backward_clearance_m, 1e-4)}};
+  if (p.upper_part) {
+    j["upper_part"] = true;
+    j["approach_m"] = round(p.approach_m, 1e-4);
+  }
+  return j;
 }
 
 nlohmann::ordered_json toJson(const GraspPlan& g) {

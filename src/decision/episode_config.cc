@@ -250,7 +250,9 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                        {"contact_depth_m", pp.contact_depth_m},
                        {"keep_in_reach", pp.keep_in_reach},
                        {"reach_keep_margin_m", pp.reach_keep_margin_m},
-                       {"aim_offset_m", pp.aim_offset_m}};
+                       {"aim_offset_m", pp.aim_offset_m},
+                       {"upper_part_min_step_m", pp.upper_part_min_step_m},
+                       {"upper_part_clearance_m", pp.upper_part_clearance_m}};
   const planning::GraspPlannerConfig& gp = c.grasp;
   j["grasp_planner"] = {{"pregrasp_height_m", gp.pregrasp_height_m},
                         {"grasp_depth_fraction", gp.grasp_depth_fraction},
@@ -310,6 +312,7 @@ nlohmann::ordered_json toJson(const InteractionConfig& c) {
                     {"pair_moved_units", e.matching.pair_moved_units},
                     {"pair_max_distance_m", e.matching.pair_max_distance_m},
                     {"pair_size_ratio", e.matching.pair_size_ratio},
+                    {"moved_size_ratio", e.matching.moved_size_ratio},
                     {"follow_expected_shift", e.matching.follow_expected_shift}};
   ev["sparse"] = {{"max_corners", e.sparse.max_corners},
                   {"quality_level", e.sparse.quality_level},

@@ -214,8 +214,7 @@ int PileInteraction::selectTarget() {
   drop_target_ = false;
   history_.target = TargetState{};
   history_.target.unit_id = highestUtilityTarget();
-  accumulator_.reset();
-  avoid_directions_B_.clear();
+  forgetTargetHistory();
   selection_ = "highest_utility";
   return history_.target.unit_id;
 }
@@ -270,7 +269,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   // Plan the push; with no feasible push there is nothing left to test with, so the
   // complete action is tried instead (it perturbs the unit too, as in grasp-only).
   if (action == ActionKind::kPush && !rec.inward_push) {
-    planning::PushPlanResult plan = planning::planPush(scene_, target_id, config_.push, avoid_directions_B_, &robot_);
+    planning::PushPlanResult plan = planning::planPush(scene_, target_id, pushConfig(), avoid_directions_B_, &robot_);
     if (plan.status == planning::PlanStatus::kOk) {
       rec.push_plan = plan.plan;
     } else {
@@ -284,8 +283,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
     if (!rec.grasp_plan->why_not_clear.empty() && strategy_.continuesTesting() &&
         history_.target.freeing_pushes < config_.max_freeing_pushes &&
         history_.target.pushes_on_target < config_.max_pushes_per_target) {
-      planning::PushPlanResult plan =
-          planning::planPush(scene_, target_id, config_.push, avoid_directions_B_, &robot_);
+      planning::PushPlanResult plan = planning::planPush(scene_, target_id, pushConfig(), avoid_directions_B_, &robot_);
       if (plan.status == planning::PlanStatus::kOk) {
         rec.kind = ActionKind::kPush;
         rec.freeing_push = true;
@@ -409,8 +407,19 @@ void PileInteraction::leaveForGood(const perception::SpatialUnit& target, std::s
   history_.reset_reason = why;
   giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, std::move(why));
   history_.target = TargetState{};
+  forgetTargetHistory();
+}
+
+void PileInteraction::forgetTargetHistory() {
   accumulator_.reset();
   avoid_directions_B_.clear();
+  upper_part_moved_as_one_ = false;
+}
+
+planning::PushPlannerConfig PileInteraction::pushConfig() const {
+  planning::PushPlannerConfig push = config_.push;
+  if (upper_part_moved_as_one_) push.upper_part_min_step_m = 0.0;
+  return push;
 }
 
 void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why) {
@@ -433,6 +442,9 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     if (rec.push_evaluation) {
       perception::accumulate(*rec.push_evaluation, &accumulator_);
       if (rec.push_evaluation->likelihood_ratio) ++t.evaluated_pushes;
+      if (rec.push_plan->upper_part && rec.push_evaluation->likelihood_ratio.value_or(0.0) > 1.0) {
+        upper_part_moved_as_one_ = true;
+      }
     }
     // Steer the next push on this target (or spot, for an inward push) away from a direction that did nothing.
     if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
@@ -472,8 +484,7 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
     history_.reset_reason =
         rec.inward_push ? "pushed back in from the workspace's edge" : toString(rec.target_fate) + ": " + rec.fate_reason;
     t = TargetState{};
-    accumulator_.reset();
-    avoid_directions_B_.clear();
+    forgetTargetHistory();
   }
   rec.target_after = t;
   rec.robot_clock_s = robot_.clockSeconds() - clock_start_s_;

@@ -104,6 +104,10 @@ class PileInteraction {
  private:
   bool observe(Frame* frame, perception::SegmentationResult* segmentation);
   void updateState(ActionRecord record, Frame frame_after, perception::SceneState scene_after);
+  // Forgets the current target's evidence and push history (a new target, or none).
+  void forgetTargetHistory();
+  // The push planner's config for the current target.
+  planning::PushPlannerConfig pushConfig() const;
 
   const InteractionConfig& config_;
   const Strategy& strategy_;
@@ -117,6 +121,9 @@ class PileInteraction {
   ActionHistory history_;                            // ActionHistory
   perception::LikelihoodAccumulator accumulator_;    // evidence of the current target
   std::vector<Eigen::Vector3d> avoid_directions_B_;  // pushes on the current target that moved nothing
+  // A push of the current target's upper part moved it as one (its ratio favoured one item):
+  // its levels are one item's (an L standing on its edge), so further pushes meet its near side.
+  bool upper_part_moved_as_one_ = false;
   std::string selection_;                            // how the last selectTarget chose
   // Robot-failed actions in a row at one spot (target centroids within failed_spot_radius_m),
   // and the spots given up on.

@@ -80,11 +80,13 @@ SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, co
   // Regions: flood fill over neighbours whose heights differ by at most join_step_m.
   std::vector<int> region_cells;
   std::vector<double> region_height_sum;
+  std::vector<Eigen::Vector2d> region_xy_sum;
   for (std::size_t start : kept) {
     if (cells[start].region >= 0) continue;
     const int r = static_cast<int>(region_cells.size());
     region_cells.push_back(0);
     region_height_sum.push_back(0.0);
+    region_xy_sum.emplace_back(Eigen::Vector2d::Zero());
     std::vector<Cell*> stack = {&cells[start]};
     cells[start].region = r;
     while (!stack.empty()) {
@@ -92,6 +94,7 @@ SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, co
       stack.pop_back();
       ++region_cells[static_cast<std::size_t>(r)];
       region_height_sum[static_cast<std::size_t>(r)] += c->height_m;
+      region_xy_sum[static_cast<std::size_t>(r)] += config.cell_m * Eigen::Vector2d(c->ix + 0.5, c->iy + 0.5);
       for (const auto& d : kNeighbours) {
         Cell* n = keptCell(c->ix + d[0], c->iy + d[1]);
         if (n && n->region < 0 && std::abs(n->height_m - c->height_m) <= config.join_step_m) {
@@ -123,14 +126,26 @@ SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, co
     is_level[r] = interior[r] > 0 && interior[r] * cell_area >= config.min_region_area_m2 - 1e-12;
   }
   double lowest = 0.0, highest = 0.0;
+  std::size_t highest_region = 0;
   for (std::size_t r = 0; r < region_cells.size(); ++r) {
     if (!is_level[r]) continue;
     const double h = region_height_sum[r] / region_cells[r];
     ++out.levels;
     if (out.levels == 1 || h < lowest) lowest = h;
-    if (out.levels == 1 || h > highest) highest = h;
+    if (out.levels == 1 || h > highest) {
+      highest = h;
+      highest_region = r;
+    }
   }
   out.step_m = out.levels >= 2 ? highest - lowest : 0.0;
+  if (out.levels == 0) return out;
+  out.highest_m = highest;
+  out.highest_xy_B = region_xy_sum[highest_region] / region_cells[highest_region];
+  out.highest_area_m2 = region_cells[highest_region] * cell_area;
+  for (std::size_t r = 0; r < region_cells.size(); ++r) {
+    if (!is_level[r] || r == highest_region) continue;
+    out.next_below_m = std::max(out.next_below_m, region_height_sum[r] / region_cells[r]);
+  }
   return out;
 }
 

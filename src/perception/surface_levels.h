@@ -40,6 +40,14 @@ struct SurfaceLevels {
   int levels = 0;       ///< regions of at least min_region_area_m2
   double step_m = 0.0;  ///< highest level's mean height minus the lowest's; 0 with one level
   double top_area_m2 = 0.0;  ///< area of the occupied cells
+  /// The highest level (where there is one): the mean (x, y) of its cells' centres in B, its
+  /// mean height above the table and its area; and the mean height of the next level down
+  /// (0 with fewer than two levels). A push aimed at the highest level above the next one's
+  /// top meets only the upper part (push_planner.h).
+  Eigen::Vector2d highest_xy_B = Eigen::Vector2d::Zero();
+  double highest_m = 0.0;
+  double highest_area_m2 = 0.0;
+  double next_below_m = 0.0;
 };
 
 /// The levels of `unit`'s top surface above `table`. Throws InputError for a bad config.

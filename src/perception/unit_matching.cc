@@ -196,6 +196,8 @@ void UnitMatchingConfig::validate(Problems* p, const std::string& file, const st
            fmt::format("must be in (0, 0.5] m, got {}", pair_max_distance_m));
   p->check(pair_size_ratio >= 1 && pair_size_ratio <= 10, file, f("pair_size_ratio"),
            fmt::format("must be in [1, 10], got {}", pair_size_ratio));
+  p->check(moved_size_ratio == 0 || (moved_size_ratio >= 1 && moved_size_ratio <= 10), file, f("moved_size_ratio"),
+           fmt::format("must be 0 (no check) or in [1, 10], got {}", moved_size_ratio));
 }
 
 void UnitMatchingConfig::load(YamlFields& y) {
@@ -211,6 +213,7 @@ void UnitMatchingConfig::load(YamlFields& y) {
   y.read("pair_moved_units", &pair_moved_units);
   y.read("pair_max_distance_m", &pair_max_distance_m);
   y.read("pair_size_ratio", &pair_size_ratio);
+  y.read("moved_size_ratio", &moved_size_ratio);
   y.read("follow_expected_shift", &follow_expected_shift);
 }
 
@@ -310,6 +313,13 @@ UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_s
       r.outcome = MatchOutcome::kTopologyChange;
       r.reason = fmt::format("the only changed after unit {} is {:.3f} m from the target, more than {} m", after.id, d,
                              config.max_match_distance);
+    } else if (config.moved_size_ratio > 0 && !similarSize(target, after, config.moved_size_ratio)) {
+      r.outcome = MatchOutcome::kTopologyChange;
+      r.reason = fmt::format(
+          "the target ({} points, {:.1f} cm2) became after unit {} ({} points, {:.1f} cm2), more than {} times "
+          "smaller or larger: it shed or gained a part",
+          target.size(), target.footprint_area_m2 * 1e4, after.id, after.size(), after.footprint_area_m2 * 1e4,
+          config.moved_size_ratio);
     } else {
       r.outcome = MatchOutcome::kSingleMoved;
       r.target_after_id = after.id;

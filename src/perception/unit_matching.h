@@ -48,6 +48,12 @@ struct UnitMatchingConfig {
   bool pair_moved_units = true;
   double pair_max_distance_m = 0.08;
   double pair_size_ratio = 1.3;
+  /// When only the target changed, into one after unit, that unit must be of a similar size
+  /// too (point count and footprint area within this factor): a target that came out much
+  /// smaller or larger shed or gained a part the frames do not show apart (a box pushed off
+  /// an item under it, the item still hidden), and what it became is a new unit whose
+  /// evidence starts afresh. 0: no check, the paper's rule.
+  double moved_size_ratio = 1.3;
   /// Followed among changed units, the target is looked for where the push was expected to
   /// leave it (its before centroid and footprint shifted by the caller's expected shift), not
   /// where it was: a pushed item slides about the push's length, and measured from its old

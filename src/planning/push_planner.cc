@@ -8,6 +8,7 @@
 
 #include "common/polygon.h"
 #include "common/yaml_fields.h"
+#include "perception/surface_levels.h"
 
 namespace singulate::planning {
 namespace {
@@ -167,13 +168,13 @@ struct CandidateLine {
   double to_aim_m = 0.0;
 };
 
-// planPush's candidate from boundary sample number `k`: the push from that point toward the
-// centroid or, with aim_offset_m > 0, toward a point aim_offset_m beside it, square to the
-// line from the sample to the centroid, to the right for even k and to the left for odd k.
-// Returns false for a sample at the aim point (no direction).
-bool candidateFrom(const SpatialUnit& target, const Eigen::Vector2d& boundary, int k, double aim_offset_m,
+// planPush's candidate from boundary sample number `k`: the push from that point toward
+// `centre_xy_B` (the centroid, or the upper part's centre) or, with aim_offset_m > 0, toward a
+// point aim_offset_m beside it, square to the line from the sample to the centre, to the right
+// for even k and to the left for odd k. Returns false for a sample at the aim point (no direction).
+bool candidateFrom(const Eigen::Vector2d& centre_xy_B, const Eigen::Vector2d& boundary, int k, double aim_offset_m,
                    double start_offset_m, CandidateLine* line) {
-  const Eigen::Vector2d to_centroid = target.centroid_B.head<2>() - boundary;
+  const Eigen::Vector2d to_centroid = centre_xy_B - boundary;
   if (to_centroid.norm() < 1e-6) return false;
   const Eigen::Vector2d left = Eigen::Vector2d(-to_centroid.y(), to_centroid.x()).normalized();
   const Eigen::Vector2d to_aim = to_centroid + (k % 2 == 0 ? -1.0 : 1.0) * aim_offset_m * left;
@@ -217,6 +218,26 @@ double contactHeight(const SceneState& scene, const SpatialUnit& target, const E
     highest = std::max(highest, scene.table.height(p));
   }
   return std::isfinite(highest) ? std::min(highest, target.height_m) : target.height_m;
+}
+
+// The part of a unit that a push above its lower part meets (upper_part_min_step_m).
+struct UpperPart {
+  bool found = false;
+  Eigen::Vector2d centre_xy_B = Eigen::Vector2d::Zero();  ///< the highest level's centre
+  double radius_m = 0.0;                                  ///< of a disc of the highest level's area
+  double tool_height_m = 0.0;                             ///< the push's tool point above the table
+};
+
+UpperPart upperPart(const SceneState& scene, const SpatialUnit& target, const PushPlannerConfig& config) {
+  UpperPart upper;
+  if (config.upper_part_min_step_m <= 0) return upper;
+  const perception::SurfaceLevels levels = perception::surfaceLevels(target, scene.table, {});
+  if (levels.levels < 2 || levels.highest_m - levels.next_below_m < config.upper_part_min_step_m) return upper;
+  upper.found = true;
+  upper.centre_xy_B = levels.highest_xy_B;
+  upper.radius_m = std::sqrt(levels.highest_area_m2 / M_PI);
+  upper.tool_height_m = std::max(levels.next_below_m + config.upper_part_clearance_m, config.min_push_height_m);
+  return upper;
 }
 
 std::string validIds(const SceneState& scene) {
@@ -282,6 +303,8 @@ void PushPlannerConfig::load(YamlFields& y) {
   y.read("reach_keep_margin_m", &reach_keep_margin_m);
   y.read("reach_keep_footprint_margin_m", &reach_keep_footprint_margin_m);
   y.read("aim_offset_m", &aim_offset_m);
+  y.read("upper_part_min_step_m", &upper_part_min_step_m);
+  y.read("upper_part_clearance_m", &upper_part_clearance_m);
 }
 
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
@@ -320,6 +343,9 @@ void PushPlannerConfig::validate(Problems* p, const std::string& file, const std
                        reach_keep_footprint_margin_m));
   p->check(aim_offset_m >= 0 && aim_offset_m <= 0.05, file, f("aim_offset_m"),
            fmt::format("must be in [0, 0.05] m (0: every push through the centroid), got {}", aim_offset_m));
+  p->check(upper_part_min_step_m >= 0 && upper_part_min_step_m <= 0.2, file, f("upper_part_min_step_m"),
+           fmt::format("must be in [0, 0.2] m (0: no pushes of the upper part), got {}", upper_part_min_step_m));
+  p->checkRange(upper_part_clearance_m, 0, 0.1, file, f("upper_part_clearance_m"), "m");
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,
@@ -334,7 +360,11 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   const bool check_reach = robot != nullptr && config.check_reach;
   const TableReach table_reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
 
-  // Candidates: pushes from evenly spaced boundary points through (or beside) the centroid.
+  // Where the pushes aim: the centroid, or the upper part's centre above the lower part's top.
+  const UpperPart upper = upperPart(scene, *target, config);
+  const Eigen::Vector2d aim_centre_B = upper.found ? upper.centre_xy_B : Eigen::Vector2d(target->centroid_B.head<2>());
+
+  // Candidates: pushes from evenly spaced boundary points through (or beside) the aim's centre.
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
   int inside_target = 0, near_other = 0;
   std::vector<int> blocking_ids;
@@ -345,7 +375,7 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   std::vector<Candidate> clear_candidates;
   for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
     CandidateLine line;
-    if (!candidateFrom(*target, samples[k], k, config.aim_offset_m, config.start_offset_m, &line))
+    if (!candidateFrom(aim_centre_B, samples[k], k, config.aim_offset_m, config.start_offset_m, &line))
       continue;  // no direction
     ++result.candidates_considered;
     const Eigen::Vector2d& d = line.d;
@@ -384,9 +414,17 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     }
     plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, max_length);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
-    const double contact =
-        config.contact_band_m > 0 ? contactHeight(scene, *target, samples[k], d, config) : target->height_m;
-    const double above = std::max(config.push_height_fraction * contact, config.min_push_height_m);
+    double above = 0.0;
+    if (upper.found) {
+      // Over the lower part to the upper one's near edge (its level taken as a disc).
+      plan.upper_part = true;
+      plan.approach_m += std::max(0.0, line.to_aim_m - upper.radius_m);
+      above = upper.tool_height_m;
+    } else {
+      const double contact =
+          config.contact_band_m > 0 ? contactHeight(scene, *target, samples[k], d, config) : target->height_m;
+      above = std::max(config.push_height_fraction * contact, config.min_push_height_m);
+    }
     plan.start_B = Eigen::Vector3d(start.x(), start.y(), scene.table.zAt(start) + above);
     plan.forward_clearance_m = forward;
     plan.backward_clearance_m = backward;
@@ -443,7 +481,7 @@ PushRoom pushRoom(const SceneState& scene, int target_id, const PushPlannerConfi
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(target.footprint_B, config.boundary_samples);
   for (int k = 0; k < static_cast<int>(samples.size()); ++k) {
     CandidateLine line;
-    if (!candidateFrom(target, samples[k], k, 0.0, config.start_offset_m, &line)) continue;
+    if (!candidateFrom(target.centroid_B.head<2>(), samples[k], k, 0.0, config.start_offset_m, &line)) continue;
     if (insideConvex(target.footprint_B, line.start, -1e-6) || !startIsClear(scene, target_id, line.start, config)) {
       continue;
     }

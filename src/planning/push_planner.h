@@ -1,7 +1,8 @@
 #pragma once
 // Push planning (paper Sec. IV): a straight push of the gripper through the
-// target's centroid (or beside it: aim_offset_m), in the direction that moves the
-// target away from the other units. Candidate directions come from points sampled
+// target's centroid (or beside it: aim_offset_m; or through its upper part, above the
+// lower part's top, when its top has levels: upper_part_min_step_m), in the direction
+// that moves the target away from the other units. Candidate directions come from points sampled
 // on the target's footprint boundary, each pushing from that point through the
 // centroid; a direction scores well when the footprint has a large forward
 // clearance (free distance to other units, or to the edge of the workspace the
@@ -90,6 +91,16 @@ struct PushPlannerConfig {
   /// the parts do not move apart more often, so it is off. 0: every push through the centroid,
   /// as in the paper.
   double aim_offset_m = 0.0;
+  /// Pushes of the upper part: when the target's top shows levels (surface_levels.h, at its
+  /// default config) and the highest stands at least upper_part_min_step_m above the next one
+  /// down, every candidate pushes toward the highest level's centre with the tool point
+  /// upper_part_clearance_m above the next level's top. The fingers reach 1 cm below the tool
+  /// point, so they pass over the lower part and meet only the upper one. Items stacked, or
+  /// standing side by side at different heights, move as one under a push at their near side
+  /// (contact_band_m), however often it is repeated; pushed above the lower one, the upper one
+  /// moves alone. 0: off, every push meets the near side.
+  double upper_part_min_step_m = 0.012;
+  double upper_part_clearance_m = 0.015;
 
   void load(YamlFields& fields);
   void validate(Problems* problems, const std::string& file, const std::string& path) const;

@@ -23,6 +23,9 @@ struct PushPlan {
   double length_m = 0.0;     ///< how far the unit should move once touched (the robot travels approach_m + length_m)
   double forward_clearance_m = 0.0;   ///< free distance ahead of the target along the push (planner's score)
   double backward_clearance_m = 0.0;  ///< free distance behind the target (planner's score)
+  /// The push aims at the unit's upper part, above its lower part's top (push_planner.h):
+  /// approach_m then runs over the lower part to the upper one.
+  bool upper_part = false;
 
   /// Where the push should move the unit on the table: length_m along the direction.
   Eigen::Vector2d expectedShift_B() const { return length_m * direction_B.head<2>(); }

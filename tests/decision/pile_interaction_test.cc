@@ -213,6 +213,38 @@ TEST(PileInteraction, TopologyChangeResetsTheTarget) {
   EXPECT_EQ(next.target_after.pushes_on_target, 1);
 }
 
+// A 4 cm tall box touching an 8 cm tall one: one unit whose top has two levels.
+SyntheticScene lowBoxBesideTallBox() {
+  return scene(
+      {boxOnTable(0.75, -0.03, 0.0, {0.06, 0.06, 0.04}, 1), boxOnTable(0.75, 0.03, 0.0, {0.06, 0.06, 0.08}, 2)});
+}
+
+TEST(PileInteraction, TheUpperPartIsPushedUntilAPushOfItMovesTheUnitAsOne) {
+  InteractionConfig c = config("adaptive");
+  c.max_actions = 3;
+  // Evidence of several items after every push: the upper part is pushed each time.
+  ScriptedRobot several(lowBoxBesideTallBox(), {0, 0});
+  several.push_scale = 0.3;
+  const Outcome s = runEpisode(c, several, constantModel(false));
+  ASSERT_EQ(s.kinds, "PPP");
+  for (const ActionRecord& a : s.result.actions) {
+    ASSERT_TRUE(a.push_plan.has_value());
+    EXPECT_TRUE(a.push_plan->upper_part) << a.step;
+    ASSERT_TRUE(a.push_ratio.has_value()) << a.step << ": " << a.fate_reason;
+  }
+  // Evidence of one item: after the first push of the upper part moved the unit as one, the
+  // pushes meet its near side.
+  ScriptedRobot one(lowBoxBesideTallBox(), {0, 0});
+  one.push_scale = 0.3;
+  const Outcome o = runEpisode(c, one, constantModel(true));
+  ASSERT_EQ(o.kinds, "PPP");
+  ASSERT_TRUE(o.result.actions[0].push_ratio.has_value()) << o.result.actions[0].fate_reason;
+  EXPECT_GT(*o.result.actions[0].push_ratio, 1.0);
+  EXPECT_TRUE(o.result.actions[0].push_plan->upper_part);
+  EXPECT_FALSE(o.result.actions[1].push_plan->upper_part);
+  EXPECT_FALSE(o.result.actions[2].push_plan->upper_part);
+}
+
 TEST(PileInteraction, GraspRemovesTheTargetAndTheTaskEndsWhenNoUnitsRemain) {
   ScriptedRobot robot(
       scene({boxOnTable(0.72, -0.1, 0.0, {0.05, 0.05, 0.04}, 1), boxOnTable(0.78, 0.1, 0.0, {0.06, 0.06, 0.04}, 2)}));

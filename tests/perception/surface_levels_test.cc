@@ -72,7 +72,23 @@ TEST(SurfaceLevels, ABoxBesideAFlatToyIsTwoLevelsWithTheirHeightDifference) {
     const SurfaceLevels l = surfaceLevels(u, table(), {});
     EXPECT_EQ(l.levels, 2) << "noise " << noise;
     EXPECT_NEAR(l.step_m, 0.028, 0.002) << "noise " << noise;
+    // The highest level is the box's top, the next one down the toy's (each cell at its
+    // highest point: the noise lifts a level by a sigma or so).
+    EXPECT_NEAR(l.highest_m, 0.04, 0.003) << "noise " << noise;
+    EXPECT_NEAR(l.next_below_m, 0.012, 0.003) << "noise " << noise;
+    EXPECT_NEAR(l.highest_xy_B.x(), 0.63, 0.004) << "noise " << noise;
+    EXPECT_NEAR(l.highest_xy_B.y(), 0.02, 0.004) << "noise " << noise;
+    EXPECT_NEAR(l.highest_area_m2, 0.06 * 0.04, 0.0006) << "noise " << noise;
   }
+}
+
+TEST(SurfaceLevels, OneLevelHasNothingBelowIt) {
+  const SurfaceLevels l = surfaceLevels(UnitBuilder().box(0.60, 0.66, 0.0, 0.04, 0.04).unit(), table(), {});
+  ASSERT_EQ(l.levels, 1);
+  EXPECT_NEAR(l.highest_m, 0.04, 1e-9);
+  EXPECT_EQ(l.next_below_m, 0.0);
+  // The box's top cells, without the side face's strip at x = 0.60.
+  EXPECT_NEAR(l.highest_xy_B.x(), 0.63, 0.004);
 }
 
 TEST(SurfaceLevels, ACanLyingOnItsSideIsOneLevel) {

@@ -51,6 +51,24 @@ TEST(UnitMatchingConfig, DefaultsValidate) {
   EXPECT_EQ(p.list()[0].field, "matching.stationary_min_fraction");
 }
 
+TEST(UnitMatchingConfig, AMovedSizeRatioBetweenZeroAndOneIsNamed) {
+  for (const double ratio : {0.0, 1.0, 10.0}) {
+    Problems p;
+    UnitMatchingConfig c;
+    c.moved_size_ratio = ratio;
+    c.validate(&p, "f", "matching");
+    EXPECT_TRUE(p.empty()) << ratio;
+  }
+  for (const double ratio : {0.5, -1.0, 11.0}) {
+    Problems p;
+    UnitMatchingConfig c;
+    c.moved_size_ratio = ratio;
+    c.validate(&p, "f", "matching");
+    ASSERT_EQ(p.list().size(), 1u) << ratio;
+    EXPECT_EQ(p.list()[0].field, "matching.moved_size_ratio");
+  }
+}
+
 TEST(UnitMatchingConfig, NearDistanceGrowsWithRangeLikeKinectQuantisation) {
   const UnitMatchingConfig c;
   // Step at z: z^2 * 0.125 px / (525 px * 0.075 m); "near" = max(5 mm, 2.5 steps).
@@ -136,6 +154,28 @@ TEST(UnitMatching, TargetSplitIsATopologyChange) {
   const UnitMatchResult r = match(p, 1);
   EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
   EXPECT_NE(r.reason.find("split"), std::string::npos) << r.reason;
+}
+
+TEST(UnitMatching, ATargetThatCameOutHalfItsSizeShedAPart) {
+  // Two touching boxes, one unit; after the push one of them lies 4 cm on and the other is
+  // not seen at all (a box pushed off an item that stays hidden under or behind it).
+  SyntheticScene before;
+  before.boxes.push_back(boxOnTable(0.75, -0.04, 0.0, {0.08, 0.08, 0.05}, 1));
+  before.boxes.push_back(boxOnTable(0.75, 0.04, 0.0, {0.08, 0.08, 0.05}, 2));
+  SyntheticScene after;
+  after.boxes.push_back(movedBox(before.boxes[0], 0.0, -0.04, 0.0));
+  const Pair p = render(before, after);
+  ASSERT_EQ(p.before.units.size(), 1u);
+  ASSERT_EQ(p.after.units.size(), 1u);
+  const UnitMatchResult r = match(p, 1);
+  EXPECT_EQ(r.outcome, MatchOutcome::kTopologyChange);
+  EXPECT_NE(r.reason.find("shed or gained a part"), std::string::npos) << r.reason;
+  // The paper's rule: the one changed unit is the target, whatever its size.
+  UnitMatchingConfig paper;
+  paper.moved_size_ratio = 0.0;
+  const UnitMatchResult q = match(p, 1, paper);
+  EXPECT_EQ(q.outcome, MatchOutcome::kSingleMoved) << q.reason;
+  EXPECT_EQ(q.target_after_id, 1);
 }
 
 TEST(UnitMatching, TargetPushedAgainstAStillUnitIsAMergeNotASingleMove) {

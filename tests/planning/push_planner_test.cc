@@ -188,13 +188,16 @@ TEST(PushPlanner, PushHeightIsFractionOfUnitHeightNeverBelowMin) {
   EXPECT_NEAR(flat.plan.start_B.z(), 0.75 + config.min_push_height_m, kTol);
 }
 
-// Fills a box unit with a 5 mm grid of points on its top face: height `low_m` where x is
-// above `split_x`, `high_m` elsewhere (a flat item beside a tall one, as one unit).
+// Fills a box unit with a 2.5 mm grid of points on its top face (several per 5 mm cell of
+// surface_levels.h): height `low_m` where x is above `split_x`, `high_m` elsewhere (a flat
+// item beside a tall one, as one unit).
 void fillTwoHeights(perception::SpatialUnit* u, double split_x, double low_m, double high_m, double table_z = 0.75) {
   const testing::FootprintBounds b = testing::footprintBounds(*u);
   std::vector<Eigen::Vector3d> points;
-  for (double x = b.lo_x; x <= b.hi_x + 1e-9; x += 0.005) {
-    for (double y = b.lo_y; y <= b.hi_y + 1e-9; y += 0.005) points.emplace_back(x, y, table_z + (x > split_x ? low_m : high_m));
+  for (double x = b.lo_x; x <= b.hi_x + 1e-9; x += 0.0025) {
+    for (double y = b.lo_y; y <= b.hi_y + 1e-9; y += 0.0025) {
+      points.emplace_back(x, y, table_z + (x > split_x ? low_m : high_m));
+    }
   }
   u->points_B.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (std::size_t i = 0; i < points.size(); ++i) u->points_B.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
@@ -203,7 +206,9 @@ void fillTwoHeights(perception::SpatialUnit* u, double split_x, double low_m, do
 
 TEST(PushPlanner, PushHeightIsThatOfWhatTheGripperMeetsFirst) {
   // The push goes along -x (a neighbour 8 cm to +x), so the gripper meets the +x half first.
-  const PushPlannerConfig config;
+  // (Pushes of the upper part off: they aim above the lower part whatever its side.)
+  PushPlannerConfig config;
+  config.upper_part_min_step_m = 0.0;
   perception::SceneState low_first = neighbourOnPlusX(0.08);
   fillTwoHeights(&low_first.units[0], 0.7, 0.04, 0.10);
   const PushPlanResult r = planPush(low_first, 1, config);
@@ -229,6 +234,44 @@ double centroidRightOfLine(const PushPlan& plan, const PushPlannerConfig& config
   const Eigen::Vector2d d = plan.direction_B.head<2>();
   const Eigen::Vector2d to_c = centroid - boundaryPoint(plan, config);
   return -(d.x() * to_c.y() - d.y() * to_c.x());
+}
+
+TEST(PushPlanner, AUnitWithATallPartIsPushedAtThatPartAboveTheLowerOnesTop) {
+  // A 6 cm square unit: a 10 cm tall part on -x of x = 0.7, a 4 cm one on +x; a neighbour 8 cm
+  // to +x, so the push heads to -x and starts beside the low part.
+  const PushPlannerConfig config;
+  perception::SceneState scene = neighbourOnPlusX(0.08);
+  fillTwoHeights(&scene.units[0], 0.7, 0.04, 0.10);
+  const PushPlanResult r = planPush(scene, 1, config);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.reason;
+  EXPECT_TRUE(r.plan.upper_part);
+  // The tool point runs upper_part_clearance_m over the low part's top.
+  EXPECT_NEAR(r.plan.start_B.z(), 0.75 + 0.04 + config.upper_part_clearance_m, 0.003);
+  // The line passes through the tall part's centre (x about 0.685 m, y 0), not the unit's.
+  const Eigen::Vector2d d = r.plan.direction_B.head<2>();
+  const Eigen::Vector2d to_centre = Eigen::Vector2d(0.685, 0.0) - r.plan.start_B.head<2>();
+  EXPECT_LT(std::abs(d.x() * to_centre.y() - d.y() * to_centre.x()), 0.004);
+  // It travels over the low part before it meets the tall one.
+  EXPECT_GT(r.plan.approach_m, config.start_offset_m);
+
+  // One height: the usual push, at half the unit's height through its centroid.
+  perception::SceneState flat = neighbourOnPlusX(0.08);
+  fillTwoHeights(&flat.units[0], 0.7, 0.05, 0.05);
+  const PushPlanResult f = planPush(flat, 1, config);
+  ASSERT_EQ(f.status, PlanStatus::kOk) << f.reason;
+  EXPECT_FALSE(f.plan.upper_part);
+  EXPECT_NEAR(f.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.05, kTol);
+  EXPECT_NEAR(f.plan.approach_m, config.start_offset_m, kTol);
+
+  // A step below upper_part_min_step_m, or the rule off: the near side's height.
+  perception::SceneState small_step = neighbourOnPlusX(0.08);
+  fillTwoHeights(&small_step.units[0], 0.7, 0.04, 0.04 + config.upper_part_min_step_m - 0.004);
+  EXPECT_FALSE(planPush(small_step, 1, config).plan.upper_part);
+  PushPlannerConfig off = config;
+  off.upper_part_min_step_m = 0.0;
+  const PushPlanResult o = planPush(scene, 1, off);
+  EXPECT_FALSE(o.plan.upper_part);
+  EXPECT_NEAR(o.plan.start_B.z(), 0.75 + config.push_height_fraction * 0.04, kTol);
 }
 
 TEST(PushPlanner, AimOffsetPushesFromTheBoundaryPointTowardAPointBesideTheCentroid) {
@@ -530,6 +573,18 @@ TEST(PushPlannerConfig, AimOffsetOutsideItsRangeIsNamed) {
   ASSERT_EQ(p.list().size(), 1u);
   EXPECT_EQ(p.list()[0].field, "push_planner.aim_offset_m");
   EXPECT_NE(p.list()[0].message.find("0.06"), std::string::npos);
+}
+
+TEST(PushPlannerConfig, UpperPartSettingsOutsideTheirRangesAreNamed) {
+  PushPlannerConfig c;
+  c.upper_part_min_step_m = 0.3;
+  c.upper_part_clearance_m = -0.01;
+  Problems p;
+  c.validate(&p, "planner.yaml", "push_planner");
+  ASSERT_EQ(p.list().size(), 2u);
+  EXPECT_EQ(p.list()[0].field, "push_planner.upper_part_min_step_m");
+  EXPECT_NE(p.list()[0].message.find("0.3"), std::string::npos);
+  EXPECT_EQ(p.list()[1].field, "push_planner.upper_part_clearance_m");
 }
 
 TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
