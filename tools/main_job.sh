@@ -10,7 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/main}
 bin=build/release/tools/singulate
-# 6 episodes x 3 strategies, capped at 60 actions each: about a minute on 2 cores.
+# 6 episodes x 3 strategies, capped at 100 actions each: the adaptive episodes take 40-75
+# actions to finish, and a lower cap cuts them short and biases the comparison. About 1.5
+# minutes on 2 cores.
 "$bin" batch --scenarios scenarios/default.yaml --strategies grasp-only fixed adaptive --episodes 6 \
-  --set max_actions=60 --out "$out" --resume
+  --set max_actions=100 --out "$out" --resume
 "$bin" report "$out" --out "$out/report" --force
