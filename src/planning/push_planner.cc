@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "common/polygon.h"
 #include "common/yaml_fields.h"
@@ -174,10 +175,10 @@ struct CandidateLine {
 // for even k and to the left for odd k. Returns false for a sample at the aim point (no direction).
 bool candidateFrom(const Eigen::Vector2d& centre_xy_B, const Eigen::Vector2d& boundary, int k, double aim_offset_m,
                    double start_offset_m, CandidateLine* line) {
-  const Eigen::Vector2d to_centroid = centre_xy_B - boundary;
-  if (to_centroid.norm() < 1e-6) return false;
-  const Eigen::Vector2d left = Eigen::Vector2d(-to_centroid.y(), to_centroid.x()).normalized();
-  const Eigen::Vector2d to_aim = to_centroid + (k % 2 == 0 ? -1.0 : 1.0) * aim_offset_m * left;
+  const Eigen::Vector2d to_centre = centre_xy_B - boundary;
+  if (to_centre.norm() < 1e-6) return false;
+  const Eigen::Vector2d left = Eigen::Vector2d(-to_centre.y(), to_centre.x()).normalized();
+  const Eigen::Vector2d to_aim = to_centre + (k % 2 == 0 ? -1.0 : 1.0) * aim_offset_m * left;
   line->to_aim_m = to_aim.norm();
   if (line->to_aim_m < 1e-6) return false;
   line->d = to_aim / line->to_aim_m;
@@ -222,18 +223,18 @@ double contactHeight(const SceneState& scene, const SpatialUnit& target, const E
 
 // The part of a unit that a push above its lower part meets (upper_part_min_step_m).
 struct UpperPart {
-  bool found = false;
   Eigen::Vector2d centre_xy_B = Eigen::Vector2d::Zero();  ///< the highest level's centre
   double radius_m = 0.0;                                  ///< of a disc of the highest level's area
   double tool_height_m = 0.0;                             ///< the push's tool point above the table
 };
 
-UpperPart upperPart(const SceneState& scene, const SpatialUnit& target, const PushPlannerConfig& config) {
-  UpperPart upper;
-  if (config.upper_part_min_step_m <= 0) return upper;
+// The target's upper part, or nothing when its top has no step of upper_part_min_step_m.
+std::optional<UpperPart> upperPart(const SceneState& scene, const SpatialUnit& target,
+                                   const PushPlannerConfig& config) {
+  if (config.upper_part_min_step_m <= 0) return std::nullopt;
   const perception::SurfaceLevels levels = perception::surfaceLevels(target, scene.table, {});
-  if (levels.levels < 2 || levels.highest_m - levels.next_below_m < config.upper_part_min_step_m) return upper;
-  upper.found = true;
+  if (levels.levels < 2 || levels.highest_m - levels.next_below_m < config.upper_part_min_step_m) return std::nullopt;
+  UpperPart upper;
   upper.centre_xy_B = levels.highest_xy_B;
   upper.radius_m = std::sqrt(levels.highest_area_m2 / M_PI);
   upper.tool_height_m = std::max(levels.next_below_m + config.upper_part_clearance_m, config.min_push_height_m);
@@ -361,8 +362,8 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
   const TableReach table_reach = check_reach && config.keep_in_reach ? robot->tableReach() : TableReach{};
 
   // Where the pushes aim: the centroid, or the upper part's centre above the lower part's top.
-  const UpperPart upper = upperPart(scene, *target, config);
-  const Eigen::Vector2d aim_centre_B = upper.found ? upper.centre_xy_B : Eigen::Vector2d(target->centroid_B.head<2>());
+  const std::optional<UpperPart> upper = upperPart(scene, *target, config);
+  const Eigen::Vector2d aim_centre_B = upper ? upper->centre_xy_B : Eigen::Vector2d(target->centroid_B.head<2>());
 
   // Candidates: pushes from evenly spaced boundary points through (or beside) the aim's centre.
   const std::vector<Eigen::Vector2d> samples = samplePerimeter(footprint, config.boundary_samples);
@@ -415,11 +416,11 @@ PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlanne
     plan.length_m = std::clamp(line.to_aim_m, config.min_push_length_m, max_length);
     plan.approach_m = config.start_offset_m;  // free travel from the start to the boundary point
     double above = 0.0;
-    if (upper.found) {
+    if (upper) {
       // Over the lower part to the upper one's near edge (its level taken as a disc).
       plan.upper_part = true;
-      plan.approach_m += std::max(0.0, line.to_aim_m - upper.radius_m);
-      above = upper.tool_height_m;
+      plan.approach_m += std::max(0.0, line.to_aim_m - upper->radius_m);
+      above = upper->tool_height_m;
     } else {
       const double contact =
           config.contact_band_m > 0 ? contactHeight(scene, *target, samples[k], d, config) : target->height_m;
