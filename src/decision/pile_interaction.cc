@@ -52,7 +52,13 @@ void keepByOverlap(const perception::SpatialUnit& target, const perception::Scen
 PileInteraction::PileInteraction(const InteractionConfig& config, const Strategy& strategy,
                                  const perception::LikelihoodModel& model, RobotInterface& robot, RandomGenerator& rng,
                                  EpisodeObserver* observer)
-    : config_(config), strategy_(strategy), model_(model), robot_(robot), rng_(rng), observer_(observer) {
+    : config_(config),
+      strategy_(strategy),
+      model_(model),
+      robot_(robot),
+      rng_(rng),
+      observer_(observer),
+      failed_spots_(config.failed_spot_radius_m) {
   Problems problems;
   config_.validate(&problems, "<interaction config>");
   problems.throwIfAny();
@@ -102,22 +108,15 @@ std::vector<const perception::SpatialUnit*> PileInteraction::actionableUnits() c
   return units;
 }
 
-bool PileInteraction::sameSpot(const Eigen::Vector3d& a_B, const Eigen::Vector3d& b_B) const {
-  return (a_B - b_B).head<2>().norm() <= config_.failed_spot_radius_m;
-}
-
-const PileInteraction::FailedSpot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
-  for (const FailedSpot& spot : failed_spots_) {
-    if (sameSpot(u.centroid_B, spot.centroid_B)) return &spot;
-  }
-  return nullptr;
+const FailedSpots::Spot* PileInteraction::failedSpotOf(const perception::SpatialUnit& u) const {
+  return failed_spots_.at(u.centroid_B);
 }
 
 bool PileInteraction::onlyAbandonedUnitsRemain() const {
   const std::vector<const perception::SpatialUnit*> units = actionableUnits();
   if (units.empty()) return false;
   for (const perception::SpatialUnit* u : units) {
-    const FailedSpot* spot = failedSpotOf(*u);
+    const FailedSpots::Spot* spot = failedSpotOf(*u);
     if (!spot || spot->times_given_up < config_.max_give_ups_at_spot) return false;
   }
   return true;
@@ -125,9 +124,9 @@ bool PileInteraction::onlyAbandonedUnitsRemain() const {
 
 std::string PileInteraction::whyAbandoned() const {
   std::string out;
-  std::vector<const FailedSpot*> listed;
+  std::vector<const FailedSpots::Spot*> listed;
   for (const perception::SpatialUnit* u : actionableUnits()) {
-    const FailedSpot* spot = failedSpotOf(*u);
+    const FailedSpots::Spot* spot = failedSpotOf(*u);
     if (!spot || std::find(listed.begin(), listed.end(), spot) != listed.end()) continue;
     listed.push_back(spot);
     out += fmt::format("{}at ({:.3f}, {:.3f}) m, given up on {} times: {}", out.empty() ? "" : "; ",
@@ -176,7 +175,7 @@ int PileInteraction::highestUtilityTarget() const {
   // the fully seen ones; and units at spots given up on after all others, the least given
   // up on first, so each gets its turn.
   const auto key = [&](const perception::SpatialUnit& u) {
-    const FailedSpot* spot = failedSpotOf(u);
+    const FailedSpots::Spot* spot = failedSpotOf(u);
     return std::make_tuple(spot ? spot->times_given_up : 0, crowding(u), u.cut_by_workspace, u.footprint_area_m2,
                            u.size(), u.id);
   };
@@ -252,7 +251,7 @@ bool PileInteraction::evaluateAction(int target_id, ActionKind action) {
   if (target.cut_by_workspace) {
     std::vector<Eigen::Vector3d> failed_here;
     for (const auto& [centroid_B, direction_B] : failed_inward_pushes_) {
-      if (sameSpot(centroid_B, target.centroid_B)) {
+      if (failed_spots_.sameSpot(centroid_B, target.centroid_B)) {
         failed_here.push_back(direction_B);
       }
     }
@@ -405,7 +404,7 @@ void PileInteraction::leaveForGood(const perception::SpatialUnit& target, std::s
   spdlog::info("unit {} at ({:.3f}, {:.3f}) m left alone: {}", target.id, target.centroid_B.x(), target.centroid_B.y(),
                why);
   history_.reset_reason = why;
-  giveUpSpot(target.centroid_B, config_.max_give_ups_at_spot, std::move(why));
+  failed_spots_.giveUp(target.centroid_B, config_.max_give_ups_at_spot, std::move(why));
   history_.target = TargetState{};
   forgetTargetHistory();
 }
@@ -420,16 +419,6 @@ planning::PushPlannerConfig PileInteraction::pushConfig() const {
   planning::PushPlannerConfig push = config_.push;
   if (upper_part_moved_as_one_) push.upper_part_min_step_m = 0.0;
   return push;
-}
-
-void PileInteraction::giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why) {
-  FailedSpot* known = nullptr;
-  for (FailedSpot& spot : failed_spots_) {
-    if (sameSpot(centroid_B, spot.centroid_B)) known = &spot;
-  }
-  if (!known) known = &failed_spots_.emplace_back(FailedSpot{centroid_B, 0, {}});
-  known->times_given_up += times;
-  known->why = std::move(why);
 }
 
 void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perception::SceneState scene_after) {
@@ -460,12 +449,13 @@ void PileInteraction::updateState(ActionRecord rec, Frame frame_after, perceptio
   // Give up on a spot where the robot keeps failing (out of reach, say) or keeps changing
   // nothing (the same empty grasp on a wedged box), whatever the target.
   if (rec.robot_report.status == ActionStatus::kFailed || rec.moved_nothing) {
-    const bool same_spot = failed_in_a_row_ > 0 && sameSpot(rec.target_centroid_B, last_failed_centroid_B_);
+    const bool same_spot =
+        failed_in_a_row_ > 0 && failed_spots_.sameSpot(rec.target_centroid_B, last_failed_centroid_B_);
     failed_in_a_row_ = same_spot ? failed_in_a_row_ + 1 : 1;
     last_failed_centroid_B_ = rec.target_centroid_B;
     if (failed_in_a_row_ >= config_.max_failed_actions_at_spot) {
-      giveUpSpot(rec.target_centroid_B, 1,
-                 fmt::format("{} futile actions in a row", config_.max_failed_actions_at_spot));
+      failed_spots_.giveUp(rec.target_centroid_B, 1,
+                           fmt::format("{} futile actions in a row", config_.max_failed_actions_at_spot));
       failed_in_a_row_ = 0;
       drop_target_ = true;
     }

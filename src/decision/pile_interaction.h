@@ -14,14 +14,15 @@
 // Frames: base frame B, metres.
 
 #include <nlohmann/json.hpp>
-#include <utility>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/random.h"
 #include "decision/action_history.h"
 #include "decision/episode_config.h"
+#include "decision/failed_spots.h"
 #include "decision/strategy.h"
 #include "perception/likelihood_model.h"
 #include "perception/segmentation.h"
@@ -129,25 +130,16 @@ class PileInteraction {
   // and the spots given up on.
   int failed_in_a_row_ = 0;
   Eigen::Vector3d last_failed_centroid_B_ = Eigen::Vector3d::Zero();
-  struct FailedSpot {
-    Eigen::Vector3d centroid_B;
-    int times_given_up = 0;
-    std::string why;  // why it was last given up on
-  };
-  std::vector<FailedSpot> failed_spots_;
+  FailedSpots failed_spots_;
   // Inward pushes that failed or moved nothing: (target centroid, direction), base frame.
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> failed_inward_pushes_;
-  /// Two centroids within failed_spot_radius_m of each other on the table: one spot.
-  bool sameSpot(const Eigen::Vector3d& a_B, const Eigen::Vector3d& b_B) const;
   /// The failed spot `u` lies at, or null.
-  const FailedSpot* failedSpotOf(const perception::SpatialUnit& u) const;
+  const FailedSpots::Spot* failedSpotOf(const perception::SpatialUnit& u) const;
   /// Why the units left were given up on, one clause per spot.
   std::string whyAbandoned() const;
   /// Gives up on the target's spot for good (max_give_ups_at_spot at once) without an action,
   /// for the reason `why`, and drops the target and its evidence.
   void leaveForGood(const perception::SpatialUnit& target, std::string why);
-  /// Counts `times` give-ups at the spot around centroid_B, for the reason `why`.
-  void giveUpSpot(const Eigen::Vector3d& centroid_B, int times, std::string why);
   /// Cut by the workspace's edge, with its centroid edge_unit_min_inside_m or more inside.
   bool isRecoverableEdgeUnit(const perception::SpatialUnit& u) const;
   /// Fills rec's target fate after an action that tests nothing (an empty grasp, an inward
