@@ -13,8 +13,6 @@
 //
 //   grasp_trials [--seeds N] [--types a,b,...] [--layouts alone,...] [--noise on|off]
 //                [--planner FILE] [--perception FILE] [--piles a.yaml,... --picks K] [--list-misses]
-#include "sim/robot/grasp_trial.h"
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -27,9 +25,11 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 #include "perception/perception_config.h"
+#include "sim/robot/grasp_trial.h"
 
 namespace singulate::sim {
 namespace {
@@ -162,7 +162,7 @@ int run(int argc, char** argv) {
   if (!planner_file.empty()) {
     Problems problems;
     YamlFields fields(loadYamlFile(planner_file), planner_file, "", &problems);
-    planner.load(fields);
+    readConfig(fields, &planner);
     fields.finish();
     planner.validate(&problems, planner_file, "");
     problems.throwIfAny();

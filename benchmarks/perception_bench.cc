@@ -4,6 +4,7 @@
 // <= 20 ms median. Run with --benchmark_repetitions=10 --benchmark_report_aggregates_only.
 #include <benchmark/benchmark.h>
 
+#include "common/config_fields.h"
 #include "common/paths.h"
 #include "frame/point_cloud.h"
 #include "perception/push_evaluation.h"
@@ -46,7 +47,7 @@ void BM_SegmentFrame(benchmark::State& state) {
   const Fixture& f = fixture();
   SegmentationConfig config;
   config.clustering = state.range(0) == 0 ? ClusteringMethod::kOrganized : ClusteringMethod::kEuclidean;
-  state.SetLabel(toString(config.clustering));
+  state.SetLabel(enumName(config.clustering));
   for (auto _ : state) {
     RandomGenerator rng(1);
     const SegmentationResult r = segmentScene(f.before, config, rng);

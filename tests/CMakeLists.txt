@@ -16,7 +16,7 @@ function(singulate_test name)
 endfunction()
 
 singulate_test(test_common common/error_test.cc common/file_io_test.cc common/polygon_test.cc common/random_test.cc
-  common/yaml_fields_test.cc
+  common/yaml_fields_test.cc common/config_fields_test.cc
                LIBS singulate_core)
 singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS singulate_core)
 singulate_test(test_robot robot/table_reach_test.cc LIBS singulate_core)

@@ -239,48 +239,30 @@ constexpr int kRowsPerStream = 16;
 
 }  // namespace
 
-void KinectNoiseConfig::load(YamlFields& y) {
-  y.read("enabled", &enabled);
-  y.read("axial_base_m", &axial_base_m);
-  y.read("axial_quadratic_per_m", &axial_quadratic_per_m);
-  y.read("axial_offset_m", &axial_offset_m);
-  y.read("axial_angle_m_sqrt_m", &axial_angle_m_sqrt_m);
-  y.read("max_incidence_angle_rad", &max_incidence_angle_rad);
-  y.read("lateral_stddev_px", &lateral_stddev_px);
-  y.read("baseline_m", &baseline_m);
-  y.read("disparity_step_px", &disparity_step_px);
-  y.read("projector_shadow", &projector_shadow);
-  y.read("projector_side", &projector_side);
-  y.read("edge_jump_ratio", &edge_jump_ratio);
-  y.read("edge_dropout_probability", &edge_dropout_probability);
-  y.read("rgb_noise_stddev", &rgb_noise_stddev);
-  y.read("threads", &threads);
-}
-
 void KinectNoiseConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(axial_base_m, 0, 0.1, file, f("axial_base_m"), "m");
-  p->checkRange(axial_quadratic_per_m, 0, 0.1, file, f("axial_quadratic_per_m"), "1/m");
-  p->checkRange(axial_offset_m, 0, 4, file, f("axial_offset_m"), "m");
-  p->checkRange(axial_angle_m_sqrt_m, 0, 0.01, file, f("axial_angle_m_sqrt_m"));
-  p->check(max_incidence_angle_rad >= 0 && max_incidence_angle_rad < std::numbers::pi / 2, file,
-           f("max_incidence_angle_rad"), fmt::format("must be in [0, pi/2), got {}", max_incidence_angle_rad));
-  p->check(lateral_stddev_px >= 0 && lateral_stddev_px <= 20, file, f("lateral_stddev_px"),
-           fmt::format("must be in [0, 20] pixels, got {}", lateral_stddev_px));
+  ProblemScope s(p, file, path);
+  s.checkRange(axial_base_m, 0, 0.1, "axial_base_m", "m");
+  s.checkRange(axial_quadratic_per_m, 0, 0.1, "axial_quadratic_per_m", "1/m");
+  s.checkRange(axial_offset_m, 0, 4, "axial_offset_m", "m");
+  s.checkRange(axial_angle_m_sqrt_m, 0, 0.01, "axial_angle_m_sqrt_m");
+  s.check(max_incidence_angle_rad >= 0 && max_incidence_angle_rad < std::numbers::pi / 2, "max_incidence_angle_rad",
+          fmt::format("must be in [0, pi/2), got {}", max_incidence_angle_rad));
+  s.check(lateral_stddev_px >= 0 && lateral_stddev_px <= 20, "lateral_stddev_px",
+          fmt::format("must be in [0, 20] pixels, got {}", lateral_stddev_px));
   // The disparity quantisation divides by the step: a tiny step or a huge baseline gives
   // integer disparities beyond any range.
-  p->checkRange(baseline_m, 0.01, 0.5, file, f("baseline_m"), "m");
-  p->check(disparity_step_px == 0 || (disparity_step_px >= 0.01 && disparity_step_px <= 1), file,
-           f("disparity_step_px"), fmt::format("must be 0 (off) or in [0.01, 1] px, got {}", disparity_step_px));
-  p->check(projector_side == "right" || projector_side == "left", file, f("projector_side"),
-           fmt::format("must be 'right' or 'left', got '{}'", projector_side));
-  p->check(edge_jump_ratio > 0 && edge_jump_ratio <= 1, file, f("edge_jump_ratio"),
-           fmt::format("must be in (0, 1], got {}", edge_jump_ratio));
-  p->check(edge_dropout_probability >= 0 && edge_dropout_probability <= 1, file, f("edge_dropout_probability"),
-           fmt::format("must be in [0, 1], got {}", edge_dropout_probability));
-  p->check(rgb_noise_stddev >= 0 && rgb_noise_stddev <= 100, file, f("rgb_noise_stddev"),
-           fmt::format("must be in [0, 100] levels, got {}", rgb_noise_stddev));
-  p->check(threads >= 0 && threads <= 256, file, f("threads"), fmt::format("must be in [0, 256], got {}", threads));
+  s.checkRange(baseline_m, 0.01, 0.5, "baseline_m", "m");
+  s.check(disparity_step_px == 0 || (disparity_step_px >= 0.01 && disparity_step_px <= 1), "disparity_step_px",
+          fmt::format("must be 0 (off) or in [0.01, 1] px, got {}", disparity_step_px));
+  s.check(projector_side == "right" || projector_side == "left", "projector_side",
+          fmt::format("must be 'right' or 'left', got '{}'", projector_side));
+  s.check(edge_jump_ratio > 0 && edge_jump_ratio <= 1, "edge_jump_ratio",
+          fmt::format("must be in (0, 1], got {}", edge_jump_ratio));
+  s.check(edge_dropout_probability >= 0 && edge_dropout_probability <= 1, "edge_dropout_probability",
+          fmt::format("must be in [0, 1], got {}", edge_dropout_probability));
+  s.check(rgb_noise_stddev >= 0 && rgb_noise_stddev <= 100, "rgb_noise_stddev",
+          fmt::format("must be in [0, 100] levels, got {}", rgb_noise_stddev));
+  s.check(threads >= 0 && threads <= 256, "threads", fmt::format("must be in [0, 256], got {}", threads));
 }
 
 double kinectAxialStddev(const KinectNoiseConfig& c, double z_m, double theta_rad) {

@@ -30,10 +30,6 @@
 #include "frame/frame.h"
 #include "sim/render/kinect_renderer.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::sim {
 
 struct KinectNoiseConfig {
@@ -80,8 +76,25 @@ struct KinectNoiseConfig {
   /// Threads for the per-pixel work; 0 = one per core. The frame does not
   /// depend on it.
   int threads = 0;
-
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("enabled", enabled);
+    f("axial_base_m", axial_base_m);
+    f("axial_quadratic_per_m", axial_quadratic_per_m);
+    f("axial_offset_m", axial_offset_m);
+    f("axial_angle_m_sqrt_m", axial_angle_m_sqrt_m);
+    f("max_incidence_angle_rad", max_incidence_angle_rad);
+    f("lateral_stddev_px", lateral_stddev_px);
+    f("baseline_m", baseline_m);
+    f("disparity_step_px", disparity_step_px);
+    f("projector_shadow", projector_shadow);
+    f("projector_side", projector_side);
+    f("edge_jump_ratio", edge_jump_ratio);
+    f("edge_dropout_probability", edge_dropout_probability);
+    f("rgb_noise_stddev", rgb_noise_stddev);
+    f("threads", threads);
+  }
   /// Appends a problem for each invalid field (named `path`.field).
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 

@@ -89,29 +89,19 @@ std::array<float, R * C> toGl(const Eigen::Matrix<double, R, C>& m) {
 
 }  // namespace
 
-void KinectRendererConfig::load(YamlFields& y) {
-  y.read("light_direction_B", &light_direction_B);
-  y.read("ambient", &ambient);
-  y.read("diffuse", &diffuse);
-  y.read("background_rgb", &background_rgb);
-  y.read("near_clip_m", &near_clip_m);
-  y.read("far_clip_m", &far_clip_m);
-  y.read("cull_back_faces", &cull_back_faces);
-}
-
 void KinectRendererConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(light_direction_B.allFinite() && light_direction_B.norm() > 1e-9, file, f("light_direction_B"),
-           fmt::format("must be a non-zero finite vector, got [{}, {}, {}]", light_direction_B.x(),
-                       light_direction_B.y(), light_direction_B.z()));
-  p->check(ambient >= 0 && ambient <= 1, file, f("ambient"), fmt::format("must be in [0, 1], got {}", ambient));
-  p->check(diffuse >= 0 && diffuse <= 1, file, f("diffuse"), fmt::format("must be in [0, 1], got {}", diffuse));
-  p->check(background_rgb.allFinite() && background_rgb.minCoeff() >= 0 && background_rgb.maxCoeff() <= 1, file,
-           f("background_rgb"), "each component must be in [0, 1]");
-  p->check(near_clip_m > 0 && std::isfinite(near_clip_m), file, f("near_clip_m"),
-           fmt::format("must be positive, got {}", near_clip_m));
-  p->check(far_clip_m > near_clip_m && std::isfinite(far_clip_m), file, f("far_clip_m"),
-           fmt::format("must exceed near_clip_m ({}), got {}", near_clip_m, far_clip_m));
+  ProblemScope s(p, file, path);
+  s.check(light_direction_B.allFinite() && light_direction_B.norm() > 1e-9, "light_direction_B",
+          fmt::format("must be a non-zero finite vector, got [{}, {}, {}]", light_direction_B.x(),
+                      light_direction_B.y(), light_direction_B.z()));
+  s.check(ambient >= 0 && ambient <= 1, "ambient", fmt::format("must be in [0, 1], got {}", ambient));
+  s.check(diffuse >= 0 && diffuse <= 1, "diffuse", fmt::format("must be in [0, 1], got {}", diffuse));
+  s.check(background_rgb.allFinite() && background_rgb.minCoeff() >= 0 && background_rgb.maxCoeff() <= 1,
+          "background_rgb", "each component must be in [0, 1]");
+  s.check(near_clip_m > 0 && std::isfinite(near_clip_m), "near_clip_m",
+          fmt::format("must be positive, got {}", near_clip_m));
+  s.check(far_clip_m > near_clip_m && std::isfinite(far_clip_m), "far_clip_m",
+          fmt::format("must exceed near_clip_m ({}), got {}", near_clip_m, far_clip_m));
 }
 
 Eigen::Matrix4d kinectProjection(const CameraIntrinsics& k, double n, double f) {

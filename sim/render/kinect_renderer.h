@@ -29,10 +29,6 @@
 #include "frame/camera.h"
 #include "sim/geometry/mesh.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::sim {
 
 /// Shading and clipping of the renderer. Defaults suit a lab scene lit from above.
@@ -44,8 +40,17 @@ struct KinectRendererConfig {
   double near_clip_m = 0.05;   ///< nearest drawn depth; geometry nearer is clipped
   double far_clip_m = 20.0;    ///< farthest drawn depth
   bool cull_back_faces = true; ///< skip faces seen from behind (meshes are closed, CCW outside)
-
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("light_direction_B", light_direction_B);
+    f("ambient", ambient);
+    f("diffuse", diffuse);
+    f("background_rgb", background_rgb);
+    f("near_clip_m", near_clip_m);
+    f("far_clip_m", far_clip_m);
+    f("cull_back_faces", cull_back_faces);
+  }
   /// Appends a problem for each invalid field (named `path`.field).
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };

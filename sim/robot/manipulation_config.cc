@@ -2,45 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <numbers>
+
 #include "common/yaml_fields.h"
 
 namespace singulate::sim {
-
-void ManipulationConfig::load(YamlFields& y) {
-  y.read("cartesian_speed", &cartesian_speed);
-  y.read("push_speed", &push_speed);
-  y.read("joint_speed_fraction", &joint_speed_fraction);
-  y.read("waypoint_spacing_m", &waypoint_spacing_m);
-  y.read("settle_time_s", &settle_time_s);
-  y.read("kinematic_free_moves", &kinematic_free_moves);
-  y.read("kinematic_clearance_m", &kinematic_clearance_m);
-  y.read("kinematic_rest_speed", &kinematic_rest_speed);
-  y.read("kinematic_rest_angular_speed", &kinematic_rest_angular_speed);
-  y.read("kinematic_rest_time_s", &kinematic_rest_time_s);
-  y.read("gripper_effort_n", &gripper_effort_n);
-  y.read("gripper_speed", &gripper_speed);
-  y.read("empty_gap_m", &empty_gap_m);
-  y.read("lift_height_m", &lift_height_m);
-  y.read("approach_height_m", &approach_height_m);
-  y.read("push_descent_retries", &push_descent_retries);
-  y.read("staging_B", &staging_B);
-  y.read("grasp_descent_retries", &grasp_descent_retries);
-  y.read("grasp_opening_margin_m", &grasp_opening_margin_m);
-  y.read("grasp_retry_shift_m", &grasp_retry_shift_m);
-  y.read("grasp_retry_rise_m", &grasp_retry_rise_m);
-  y.read("transfer_height_m", &transfer_height_m);
-  y.read("transfer_speed", &transfer_speed);
-  y.read("push_retry_backoff_m", &push_retry_backoff_m);
-  y.read("set_down_lowest_tool_height_m", &set_down_lowest_tool_height_m);
-  y.read("set_down_max_rise_m", &set_down_max_rise_m);
-  y.read("release_ease_effort_n", &release_ease_effort_n);
-  y.read("release_ease_time_s", &release_ease_time_s);
-  y.read("release_opening_margin_m", &release_opening_margin_m);
-  y.read("arrangement_origin_B", &arrangement_origin_B);
-  y.read("arrangement_spacing_m", &arrangement_spacing_m);
-  y.read("arrangement_columns", &arrangement_columns);
-  y.read("arrangement_rows", &arrangement_rows);
-}
 
 void ManipulationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   // Each range bounds the work of a motion: speeds and the waypoint spacing set the physics
@@ -82,6 +48,16 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
            "must be within 2 m of the robot base on every axis");
   p->check(arrangement_origin_B.allFinite() && arrangement_origin_B.cwiseAbs().maxCoeff() <= 2, file,
            path + ".arrangement_origin_B", "must be within 2 m of the robot base on every axis");
+  // The defaults name every joint of the right arm, so a name they lack is a typo.
+  const std::map<std::string, double> arm_joints = ManipulationConfig{}.retract_joints;
+  std::string known;
+  for (const auto& [name, value] : arm_joints) known += (known.empty() ? "" : ", ") + name;
+  for (const auto& [name, q] : retract_joints) {
+    const std::string field = path + ".retract_joints." + name;
+    if (p->check(arm_joints.count(name) > 0, file, field, "is not a joint of the right arm (" + known + ")")) {
+      p->checkRange(q, -2 * std::numbers::pi, 2 * std::numbers::pi, file, field, "rad");
+    }
+  }
 }
 
 }  // namespace singulate::sim

@@ -9,10 +9,6 @@
 
 #include "common/error.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::sim {
 
 struct ManipulationConfig {
@@ -95,13 +91,51 @@ struct ManipulationConfig {
 
   /// Right-arm pose between actions: raised to the robot's right side, out of the
   /// camera's view and away from the table, so joint-space moves from it to a pose
-  /// above the pile stay high. (The scenario's tuck is only the starting pose.)
+  /// above the pile stay high. (The scenario's tuck is only the starting pose.) In YAML a
+  /// map of joint names to radians: the joints named replace their values, the others keep
+  /// these. Every name must be a joint of the right arm.
   std::map<std::string, double> retract_joints = {
       {"r_shoulder_pan_joint", -1.6}, {"r_shoulder_lift_joint", -0.2}, {"r_upper_arm_roll_joint", -1.5},
       {"r_elbow_flex_joint", -1.6},   {"r_forearm_roll_joint", 0.0},   {"r_wrist_flex_joint", -1.0},
       {"r_wrist_roll_joint", 0.0}};
-
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("cartesian_speed", cartesian_speed);
+    f("push_speed", push_speed);
+    f("joint_speed_fraction", joint_speed_fraction);
+    f("waypoint_spacing_m", waypoint_spacing_m);
+    f("settle_time_s", settle_time_s);
+    f("kinematic_free_moves", kinematic_free_moves);
+    f("kinematic_clearance_m", kinematic_clearance_m);
+    f("kinematic_rest_speed", kinematic_rest_speed);
+    f("kinematic_rest_angular_speed", kinematic_rest_angular_speed);
+    f("kinematic_rest_time_s", kinematic_rest_time_s);
+    f("gripper_effort_n", gripper_effort_n);
+    f("gripper_speed", gripper_speed);
+    f("empty_gap_m", empty_gap_m);
+    f("lift_height_m", lift_height_m);
+    f("approach_height_m", approach_height_m);
+    f("push_descent_retries", push_descent_retries);
+    f("staging_B", staging_B);
+    f("grasp_descent_retries", grasp_descent_retries);
+    f("grasp_opening_margin_m", grasp_opening_margin_m);
+    f("grasp_retry_shift_m", grasp_retry_shift_m);
+    f("grasp_retry_rise_m", grasp_retry_rise_m);
+    f("transfer_height_m", transfer_height_m);
+    f("transfer_speed", transfer_speed);
+    f("push_retry_backoff_m", push_retry_backoff_m);
+    f("set_down_lowest_tool_height_m", set_down_lowest_tool_height_m);
+    f("set_down_max_rise_m", set_down_max_rise_m);
+    f("release_ease_effort_n", release_ease_effort_n);
+    f("release_ease_time_s", release_ease_time_s);
+    f("release_opening_margin_m", release_opening_margin_m);
+    f("arrangement_origin_B", arrangement_origin_B);
+    f("arrangement_spacing_m", arrangement_spacing_m);
+    f("arrangement_columns", arrangement_columns);
+    f("arrangement_rows", arrangement_rows);
+    f("retract_joints", retract_joints);
+  }
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
 

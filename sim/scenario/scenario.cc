@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "common/config_fields.h"
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 #include "sim/objects/item_type.h"
@@ -203,26 +204,10 @@ ScenarioSpec parseScenario(const YAML::Node& root, const std::string& file, Prob
     w.finish();
   }
   loadRobot(y.child("robot"), &s.robot);
-  {
-    YamlFields c = y.child("camera");
-    s.camera.load(c);
-    c.finish();
-  }
-  {
-    YamlFields n = y.child("noise");
-    s.noise.load(n);
-    n.finish();
-  }
-  {
-    YamlFields ph = y.child("physics");
-    s.physics.load(ph);
-    ph.finish();
-  }
-  {
-    YamlFields m = y.child("manipulation");
-    s.manipulation.load(m);
-    m.finish();
-  }
+  readConfigSection(y, "camera", &s.camera);
+  readConfigSection(y, "noise", &s.noise);
+  readConfigSection(y, "physics", &s.physics);
+  readConfigSection(y, "manipulation", &s.manipulation);
   y.finish();
   validate(s, problems);
   return s;

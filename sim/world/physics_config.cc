@@ -6,21 +6,6 @@
 
 namespace singulate::sim {
 
-void PhysicsConfig::load(YamlFields& y) {
-  y.read("time_step", &time_step);
-  y.read("solver_iterations", &solver_iterations);
-  y.read("gravity", &gravity);
-  y.read("max_linear_speed", &max_linear_speed);
-  y.read("max_angular_speed", &max_angular_speed);
-  y.read("workspace_radius", &workspace_radius);
-  y.read("sleep_linear_speed", &sleep_linear_speed);
-  y.read("sleep_angular_speed", &sleep_angular_speed);
-  y.read("friction_anchors", &friction_anchors);
-  y.read("islands_by_contact", &islands_by_contact);
-  y.read("motor_kp", &motor_kp);
-  y.read("motor_kd", &motor_kd);
-}
-
 void PhysicsConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   auto f = [&](const char* name) { return path + "." + name; };
   // time_step bounds the steps per simulated second (at most 1000); the speeds and radius

@@ -5,10 +5,6 @@
 
 #include "common/error.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::sim {
 
 struct PhysicsConfig {
@@ -38,8 +34,22 @@ struct PhysicsConfig {
   bool islands_by_contact = true;
   double motor_kp = 1.0;            ///< position gain of the joint motors (Bullet's velocity-level units)
   double motor_kd = 1.0;            ///< velocity gain of the joint motors
-
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("time_step", time_step);
+    f("solver_iterations", solver_iterations);
+    f("gravity", gravity);
+    f("max_linear_speed", max_linear_speed);
+    f("max_angular_speed", max_angular_speed);
+    f("workspace_radius", workspace_radius);
+    f("sleep_linear_speed", sleep_linear_speed);
+    f("sleep_angular_speed", sleep_angular_speed);
+    f("friction_anchors", friction_anchors);
+    f("islands_by_contact", islands_by_contact);
+    f("motor_kp", motor_kp);
+    f("motor_kd", motor_kd);
+  }
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
 

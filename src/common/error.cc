@@ -46,6 +46,22 @@ bool Problems::checkRange(double value, double lo, double hi, const std::string&
   return ok;
 }
 
+std::string joinFieldPath(const std::string& path, const std::string& name) {
+  return path.empty() ? name : path + "." + name;
+}
+
+void ProblemScope::add(const std::string& name, std::string message) {
+  problems_->add(file_, field(name), std::move(message));
+}
+
+bool ProblemScope::check(bool ok, const std::string& name, std::string message) {
+  return problems_->check(ok, file_, field(name), std::move(message));
+}
+
+bool ProblemScope::checkRange(double value, double lo, double hi, const std::string& name, const std::string& unit) {
+  return problems_->checkRange(value, lo, hi, file_, field(name), unit);
+}
+
 void Problems::append(const Problems& other) {
   list_.insert(list_.end(), other.list_.begin(), other.list_.end());
 }

@@ -58,4 +58,28 @@ class Problems {
   std::vector<Problem> list_;
 };
 
+/// The dotted path of `name` below `path`: "path.name", or `name` when path is empty.
+std::string joinFieldPath(const std::string& path, const std::string& name);
+
+/// The problems of one config section: its fields are named `path`.field in `file`.
+///
+///   ProblemScope s(problems, file, "push_planner");
+///   s.checkRange(boundary_samples, 3, 360, "boundary_samples");  // "push_planner.boundary_samples"
+class ProblemScope {
+ public:
+  ProblemScope(Problems* problems, std::string file, std::string path)
+      : problems_(problems), file_(std::move(file)), path_(std::move(path)) {}
+
+  /// The dotted path of a field of this section (for a nested section's validate).
+  std::string field(const std::string& name) const { return joinFieldPath(path_, name); }
+  void add(const std::string& name, std::string message);
+  bool check(bool ok, const std::string& name, std::string message);
+  bool checkRange(double value, double lo, double hi, const std::string& name, const std::string& unit = "");
+
+ private:
+  Problems* problems_;
+  std::string file_;
+  std::string path_;
+};
+
 }  // namespace singulate

@@ -188,6 +188,26 @@ void YamlFields::read(const std::string& key, std::vector<std::string>* value) {
   *value = std::move(out);
 }
 
+void YamlFields::read(const std::string& key, std::map<std::string, double>* value) {
+  const YAML::Node n = raw(key);
+  if (!n || n.IsNull()) return;
+  if (!n.IsMap()) {
+    problems_->add(file_, fieldPath(key), "expected a map of names to numbers, got " + describe(n));
+    return;
+  }
+  std::map<std::string, double> out = *value;
+  for (const auto& kv : n) {
+    const std::string name = kv.first.as<std::string>();
+    double v = 0.0;
+    if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, v) || !std::isfinite(v)) {
+      problems_->add(file_, fieldPath(key) + "." + name, "expected a finite number, got " + describe(kv.second));
+      return;
+    }
+    out[name] = v;
+  }
+  *value = std::move(out);
+}
+
 void YamlFields::finish() {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& kv : node_) {

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,6 +49,8 @@ class YamlFields {
   void read(const std::string& key, std::string* value);
   void read(const std::string& key, std::vector<double>* value);
   void read(const std::string& key, std::vector<std::string>* value);
+  /// A map of names to numbers; the names given replace their values, the others keep theirs.
+  void read(const std::string& key, std::map<std::string, double>* value);
   template <int N>
   void read(const std::string& key, Eigen::Matrix<double, N, 1>* value) {
     std::vector<double> v;

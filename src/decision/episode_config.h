@@ -33,10 +33,6 @@
 #include "planning/grasp_planner.h"
 #include "planning/push_planner.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::decision {
 
 struct InteractionConfig {
@@ -118,8 +114,33 @@ struct InteractionConfig {
   /// YAML key perception: segmentation and push_evaluation (likelihood_model is ignored here).
   perception::PerceptionConfig perception;
 
-  /// Reads the fields present (unknown keys are reported by fields.finish()).
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h). The
+  /// perception map takes the segmentation and push_evaluation sections only.
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("strategy", strategy);
+    f("pushes_before_grasp", pushes_before_grasp);
+    f("ratio_threshold", ratio_threshold);
+    f("min_pushes_adaptive", min_pushes_adaptive);
+    f("max_pushes_per_target", max_pushes_per_target);
+    f("grasp_at_push_cap", grasp_at_push_cap);
+    f("max_failed_actions_at_spot", max_failed_actions_at_spot);
+    f("failed_spot_radius_m", failed_spot_radius_m);
+    f("max_give_ups_at_spot", max_give_ups_at_spot);
+    f("max_freeing_pushes", max_freeing_pushes);
+    f("edge_unit_min_inside_m", edge_unit_min_inside_m);
+    f("defer_boxed_in_units", defer_boxed_in_units);
+    f("min_room_ahead_m", min_room_ahead_m);
+    f("max_actions", max_actions);
+    f("perception_time_per_observation_s", perception_time_per_observation_s);
+    f("likelihood_model", likelihood_model);
+    f("push_planner", push);
+    f("grasp_planner", grasp);
+    f.group("perception", [this](auto& p) {
+      p("segmentation", perception.segmentation);
+      p("push_evaluation", perception.push_evaluation);
+    });
+  }
   /// Appends a problem for each invalid field, naming it.
   void validate(Problems* problems, const std::string& file) const;
 };
@@ -144,11 +165,11 @@ std::filesystem::path likelihoodModelPath(const InteractionConfig& config);
 /// naming the path and the `likelihood_model` field that chose it.
 perception::LikelihoodModel loadLikelihoodModel(const InteractionConfig& config);
 
-/// Every effective field, nested like the YAML, keys in declaration order (a canonical dump).
+/// Every effective field, nested like the YAML, keys in visitFields order (a canonical dump:
+/// configToJson, so a field is in it once it is in its config's visitFields).
 nlohmann::ordered_json toJson(const InteractionConfig& config);
 /// FNV-1a 64 of toJson(config).dump(), as 16 lowercase hex digits. Equal configs give
-/// equal hashes on every platform; a field added to a nested config later changes
-/// the hash only once it is added to toJson().
+/// equal hashes on every platform, and every field a config reads is in the hash.
 std::string configHash(const InteractionConfig& config);
 /// FNV-1a 64 of a byte string.
 std::uint64_t fnv1a64(const std::string& bytes);

@@ -9,8 +9,6 @@
 
 namespace singulate {
 
-class YamlFields;
-
 struct CameraIntrinsics {
   int width = 640;          ///< pixels
   int height = 480;         ///< pixels
@@ -23,7 +21,18 @@ struct CameraIntrinsics {
 
   /// Appends a problem for each invalid field (named `path`.field).
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("width", width);
+    f("height", height);
+    f("fx", fx);
+    f("fy", fy);
+    f("cx", cx);
+    f("cy", cy);
+    f("min_range", min_range);
+    f("max_range", max_range);
+  }
 };
 
 }  // namespace singulate

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/config_fields.h"
 #include "common/file_io.h"
 #include "common/yaml_fields.h"
 
@@ -123,7 +124,7 @@ Frame readFrame(const fs::path& dir) {
                    camera_path.string(), "X_BC", "needs a rotation (3x3 list) or a quaternion_wxyz");
   }
   YamlFields y(root, camera_path.string(), "", &problems);
-  frame.intrinsics.load(y);
+  readConfig(y, &frame.intrinsics);
   y.read("depth_scale", &frame.depth_scale);
   readPose(y.child("X_BC"), &frame.X_BC);
   y.finish();

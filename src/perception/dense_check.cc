@@ -12,26 +12,15 @@
 namespace singulate::perception {
 
 void DenseCheckConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(match_radius, 0.001, 0.03, file, f("match_radius"), "m");
-  p->checkRange(color_threshold, 0, 200, file, f("color_threshold"));
-}
-
-void DenseCheckConfig::load(YamlFields& y) {
-  y.read("match_radius", &match_radius);
-  y.read("color_threshold", &color_threshold);
+  ProblemScope s(p, file, path);
+  s.checkRange(match_radius, 0.001, 0.03, "match_radius", "m");
+  s.checkRange(color_threshold, 0, 200, "color_threshold");
 }
 
 void VisibilityConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(occlusion_margin_m, 0.001, 0.1, file, f("occlusion_margin_m"), "m");
-  p->checkRange(min_judged_fraction, 0.01, 1, file, f("min_judged_fraction"));
-}
-
-void VisibilityConfig::load(YamlFields& y) {
-  y.read("enabled", &enabled);
-  y.read("occlusion_margin_m", &occlusion_margin_m);
-  y.read("min_judged_fraction", &min_judged_fraction);
+  ProblemScope s(p, file, path);
+  s.checkRange(occlusion_margin_m, 0.001, 0.1, "occlusion_margin_m", "m");
+  s.checkRange(min_judged_fraction, 0.01, 1, "min_judged_fraction");
 }
 
 // A dense grid over the after unit's bounding box with cells of side 2 * radius, the

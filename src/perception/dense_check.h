@@ -14,10 +14,6 @@
 #include "frame/frame.h"
 #include "perception/segmentation.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 /// What the dense check's visibility-aware score (DenseChecker::visibleScore) leaves out.
@@ -27,7 +23,13 @@ struct VisibilityConfig {
   double min_judged_fraction = 0.5;  ///< the denominator is at least this fraction of the points
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("enabled", enabled);
+    f("occlusion_margin_m", occlusion_margin_m);
+    f("min_judged_fraction", min_judged_fraction);
+  }
 };
 
 struct DenseCheckConfig {
@@ -35,7 +37,12 @@ struct DenseCheckConfig {
   double color_threshold = 20.0;   ///< largest CIE76 delta-E for similar colour
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("match_radius", match_radius);
+    f("color_threshold", color_threshold);
+  }
 };
 
 /// Scores candidate motions of one before unit against one after unit. Builds a voxel

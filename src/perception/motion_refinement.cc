@@ -40,35 +40,23 @@ constexpr std::size_t kMinIcpPoints = 10;
 }  // namespace
 
 void MotionRefinementConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(max_tilt_deg >= 0 && max_tilt_deg <= 90, file, f("max_tilt_deg"),
-           fmt::format("must be in [0, 90], got {}", max_tilt_deg));
-  p->check(icp_iterations >= 0 && icp_iterations <= 200, file, f("icp_iterations"),
-           fmt::format("must be in [0, 200], got {}", icp_iterations));
-  p->check(max_correspondence_m > 0 && max_correspondence_m <= 0.1, file, f("max_correspondence_m"),
-           fmt::format("must be in (0, 0.1], got {}", max_correspondence_m));
-  p->check(voxel_m == 0 || (voxel_m >= 0.0005 && voxel_m <= 0.05), file, f("voxel_m"),
-           fmt::format("must be 0 or in [0.0005, 0.05], got {}", voxel_m));
-  p->check(refine_top >= 0 && refine_top <= 20, file, f("refine_top"),
-           fmt::format("must be in [0, 20], got {}", refine_top));
-  p->check(yaw_scan_deg >= 0 && yaw_scan_deg <= 45, file, f("yaw_scan_deg"),
-           fmt::format("must be in [0, 45], got {}", yaw_scan_deg));
+  ProblemScope s(p, file, path);
+  s.check(max_tilt_deg >= 0 && max_tilt_deg <= 90, "max_tilt_deg",
+          fmt::format("must be in [0, 90], got {}", max_tilt_deg));
+  s.check(icp_iterations >= 0 && icp_iterations <= 200, "icp_iterations",
+          fmt::format("must be in [0, 200], got {}", icp_iterations));
+  s.check(max_correspondence_m > 0 && max_correspondence_m <= 0.1, "max_correspondence_m",
+          fmt::format("must be in (0, 0.1], got {}", max_correspondence_m));
+  s.check(voxel_m == 0 || (voxel_m >= 0.0005 && voxel_m <= 0.05), "voxel_m",
+          fmt::format("must be 0 or in [0.0005, 0.05], got {}", voxel_m));
+  s.check(refine_top >= 0 && refine_top <= 20, "refine_top", fmt::format("must be in [0, 20], got {}", refine_top));
+  s.check(yaw_scan_deg >= 0 && yaw_scan_deg <= 45, "yaw_scan_deg",
+          fmt::format("must be in [0, 45], got {}", yaw_scan_deg));
   // At least 0.1 degrees a step bounds a scan to 901 motions.
-  p->check(yaw_scan_step_deg >= 0.1 && yaw_scan_step_deg <= 45, file, f("yaw_scan_step_deg"),
-           fmt::format("must be in [0.1, 45], got {}", yaw_scan_step_deg));
-  p->check(yaw_scan_min_gain >= 0 && yaw_scan_min_gain <= 2, file, f("yaw_scan_min_gain"),
-           fmt::format("must be in [0, 2], got {}", yaw_scan_min_gain));
-}
-
-void MotionRefinementConfig::load(YamlFields& y) {
-  y.read("max_tilt_deg", &max_tilt_deg);
-  y.read("icp_iterations", &icp_iterations);
-  y.read("max_correspondence_m", &max_correspondence_m);
-  y.read("voxel_m", &voxel_m);
-  y.read("refine_top", &refine_top);
-  y.read("yaw_scan_deg", &yaw_scan_deg);
-  y.read("yaw_scan_step_deg", &yaw_scan_step_deg);
-  y.read("yaw_scan_min_gain", &yaw_scan_min_gain);
+  s.check(yaw_scan_step_deg >= 0.1 && yaw_scan_step_deg <= 45, "yaw_scan_step_deg",
+          fmt::format("must be in [0.1, 45], got {}", yaw_scan_step_deg));
+  s.check(yaw_scan_min_gain >= 0 && yaw_scan_min_gain <= 2, "yaw_scan_min_gain",
+          fmt::format("must be in [0, 2], got {}", yaw_scan_min_gain));
 }
 
 double tiltDeg(const Eigen::Isometry3d& motion) {

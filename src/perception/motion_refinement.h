@@ -17,10 +17,6 @@
 #include "common/error.h"
 #include "perception/segmentation.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 struct MotionRefinementConfig {
@@ -43,7 +39,18 @@ struct MotionRefinementConfig {
   double yaw_scan_min_gain = 0.01;  ///< a turn is kept when its tight-radius score is this much better
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("max_tilt_deg", max_tilt_deg);
+    f("icp_iterations", icp_iterations);
+    f("max_correspondence_m", max_correspondence_m);
+    f("voxel_m", voxel_m);
+    f("refine_top", refine_top);
+    f("yaw_scan_deg", yaw_scan_deg);
+    f("yaw_scan_step_deg", yaw_scan_step_deg);
+    f("yaw_scan_min_gain", yaw_scan_min_gain);
+  }
 };
 
 /// Angle between motion.linear() * z and z, degrees.

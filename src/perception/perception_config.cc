@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/config_fields.h"
 #include "common/file_io.h"
 #include "common/yaml_fields.h"
 
@@ -18,12 +19,8 @@ PerceptionConfig parsePerceptionConfig(const std::string& text, const std::strin
   Problems problems;
   PerceptionConfig config;
   YamlFields y(root, source, "", &problems);
-  YamlFields seg = y.child("segmentation");
-  config.segmentation.load(seg);
-  seg.finish();
-  YamlFields push = y.child("push_evaluation");
-  config.push_evaluation.load(push);
-  push.finish();
+  readConfigSection(y, "segmentation", &config.segmentation);
+  readConfigSection(y, "push_evaluation", &config.push_evaluation);
   y.read("likelihood_model", &config.likelihood_model);
   y.finish();
   problems.throwIfAny();  // type problems first: validation of half-read values would only add noise

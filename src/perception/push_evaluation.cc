@@ -56,51 +56,21 @@ void scanYaw(const DenseChecker& checker, const Eigen::Vector3d& centroid_B, con
 }  // namespace
 
 void PushEvaluationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  matching.validate(p, file, f("matching"));
-  sparse.validate(p, file, f("sparse"));
-  ransac.validate(p, file, f("ransac"));
-  dense.validate(p, file, f("dense"));
-  shape.validate(p, file, f("shape"));
-  refinement.validate(p, file, f("refinement"));
-  split.validate(p, file, f("split"));
-  levels.validate(p, file, f("levels"));
-  visibility.validate(p, file, f("visibility"));
+  ProblemScope s(p, file, path);
+  matching.validate(p, file, s.field("matching"));
+  sparse.validate(p, file, s.field("sparse"));
+  ransac.validate(p, file, s.field("ransac"));
+  dense.validate(p, file, s.field("dense"));
+  shape.validate(p, file, s.field("shape"));
+  refinement.validate(p, file, s.field("refinement"));
+  split.validate(p, file, s.field("split"));
+  levels.validate(p, file, s.field("levels"));
+  visibility.validate(p, file, s.field("visibility"));
   // Checked only where both radii are valid on their own, so one bad value is one problem.
   const bool radii_valid = dense.match_radius > 0 && split.tight_radius > 0;
-  p->check(!radii_valid || split.tight_radius <= dense.match_radius, file, f("split.tight_radius"),
-           fmt::format("must not exceed dense.match_radius ({}), got {}", dense.match_radius, split.tight_radius));
-  p->check(min_sparse_pairs >= 3, file, f("min_sparse_pairs"), fmt::format("must be at least 3, got {}", min_sparse_pairs));
-}
-
-void PushEvaluationConfig::load(YamlFields& y) {
-  auto section = [&](const char* key, auto* config) {
-    YamlFields child = y.child(key);
-    config->load(child);
-    child.finish();
-  };
-  section("matching", &matching);
-  section("sparse", &sparse);
-  section("ransac", &ransac);
-  section("dense", &dense);
-  section("shape", &shape);
-  section("refinement", &refinement);
-  section("split", &split);
-  section("levels", &levels);
-  section("visibility", &visibility);
-  std::string method;
-  y.read("registration", &method);
-  if (method == "sparse_then_shape") {
-    registration = RegistrationMethod::kSparseThenShape;
-  } else if (method == "sparse") {
-    registration = RegistrationMethod::kSparse;
-  } else if (method == "shape") {
-    registration = RegistrationMethod::kShape;
-  } else if (!method.empty()) {
-    y.problems()->add(y.file(), y.fieldPath("registration"),
-                      fmt::format("expected 'sparse_then_shape', 'sparse' or 'shape', got '{}'", method));
-  }
-  y.read("min_sparse_pairs", &min_sparse_pairs);
+  s.check(!radii_valid || split.tight_radius <= dense.match_radius, "split.tight_radius",
+          fmt::format("must not exceed dense.match_radius ({}), got {}", dense.match_radius, split.tight_radius));
+  s.check(min_sparse_pairs >= 3, "min_sparse_pairs", fmt::format("must be at least 3, got {}", min_sparse_pairs));
 }
 
 void accumulate(const PushEvaluation& evaluation, LikelihoodAccumulator* accumulator) {
@@ -118,15 +88,6 @@ std::string toString(PushOutcome outcome) {
     case PushOutcome::kTopologyChange: return "topology_change";
     case PushOutcome::kEvaluated: return "evaluated";
     case PushOutcome::kNoTransform: return "no_transform";
-  }
-  return "?";
-}
-
-std::string toString(RegistrationMethod method) {
-  switch (method) {
-    case RegistrationMethod::kSparseThenShape: return "sparse_then_shape";
-    case RegistrationMethod::kSparse: return "sparse";
-    case RegistrationMethod::kShape: return "shape";
   }
   return "?";
 }

@@ -7,8 +7,10 @@
 // Base frame throughout.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -25,10 +27,6 @@
 #include "perception/surface_levels.h"
 #include "perception/unit_matching.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 /// Which candidate generator(s) evaluatePush uses.
@@ -37,6 +35,12 @@ enum class RegistrationMethod {
   kSparse,           ///< sparse corners only
   kShape,            ///< shape-based only (textureless items)
 };
+/// The YAML and JSON names of the registration methods (common/config_fields.h).
+constexpr std::array<std::pair<RegistrationMethod, const char*>, 3> enumNames(RegistrationMethod) {
+  return {{{RegistrationMethod::kSparseThenShape, "sparse_then_shape"},
+           {RegistrationMethod::kSparse, "sparse"},
+           {RegistrationMethod::kShape, "shape"}}};
+}
 
 struct PushEvaluationConfig {
   UnitMatchingConfig matching;
@@ -52,7 +56,21 @@ struct PushEvaluationConfig {
   int min_sparse_pairs = 8;   ///< fewer pairs than this counts as "textureless"
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("matching", matching);
+    f("sparse", sparse);
+    f("ransac", ransac);
+    f("dense", dense);
+    f("shape", shape);
+    f("registration", registration);
+    f("min_sparse_pairs", min_sparse_pairs);
+    f("split", split);
+    f("levels", levels);
+    f("visibility", visibility);
+    f("refinement", refinement);
+  }
 };
 
 enum class PushOutcome {
@@ -119,6 +137,5 @@ PushEvaluation evaluatePush(const Frame& before_frame, const SceneState& before_
 void accumulate(const PushEvaluation& evaluation, LikelihoodAccumulator* accumulator);
 
 std::string toString(PushOutcome outcome);
-std::string toString(RegistrationMethod method);
 
 }  // namespace singulate::perception

@@ -12,21 +12,12 @@ namespace singulate::perception {
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
 void RigidRansacConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(max_candidates, 1, 20, file, f("max_candidates"));
-  p->checkRange(iterations, 1, 10000, file, f("iterations"));
-  p->checkRange(inlier_threshold, 0.0001, 0.05, file, f("inlier_threshold"), "m");
-  p->checkRange(min_inliers, 3, 1000, file, f("min_inliers"));
-  p->checkRange(min_sample_spread, 0, 0.05, file, f("min_sample_spread"), "m");
-}
-
-void RigidRansacConfig::load(YamlFields& y) {
-  y.read("max_candidates", &max_candidates);
-  y.read("iterations", &iterations);
-  y.read("inlier_threshold", &inlier_threshold);
-  y.read("min_inliers", &min_inliers);
-  y.read("min_sample_spread", &min_sample_spread);
-  y.read("planar_hypotheses", &planar_hypotheses);
+  ProblemScope s(p, file, path);
+  s.checkRange(max_candidates, 1, 20, "max_candidates");
+  s.checkRange(iterations, 1, 10000, "iterations");
+  s.checkRange(inlier_threshold, 0.0001, 0.05, "inlier_threshold", "m");
+  s.checkRange(min_inliers, 3, 1000, "min_inliers");
+  s.checkRange(min_sample_spread, 0, 0.05, "min_sample_spread", "m");
 }
 
 Eigen::Isometry3d fitRigid(const Points& from, const Points& to) {

@@ -11,10 +11,6 @@
 #include "common/error.h"
 #include "common/random.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 /// Where a candidate motion came from.
@@ -43,7 +39,16 @@ struct RigidRansacConfig {
   bool planar_hypotheses = true;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("max_candidates", max_candidates);
+    f("iterations", iterations);
+    f("inlier_threshold", inlier_threshold);
+    f("min_inliers", min_inliers);
+    f("min_sample_spread", min_sample_spread);
+    f("planar_hypotheses", planar_hypotheses);
+  }
 };
 
 /// Least-squares rigid transform (Kabsch/Umeyama, no scaling) taking rows of `from` onto

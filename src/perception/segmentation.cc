@@ -20,14 +20,6 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-ClusteringMethod parseClustering(const std::string& s, Problems* p, const std::string& file,
-                                 const std::string& field, ClusteringMethod fallback) {
-  if (s == "organized") return ClusteringMethod::kOrganized;
-  if (s == "euclidean") return ClusteringMethod::kEuclidean;
-  p->add(file, field, fmt::format("expected 'organized' or 'euclidean', got '{}'", s));
-  return fallback;
-}
-
 // Fits a plane to points by least squares (normal = smallest principal axis), normal up.
 TablePlane fitPlaneLeastSquares(const CloudXYZRGB& cloud, const std::vector<int>& indices) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -234,51 +226,31 @@ SpatialUnit makeUnit(const CloudXYZRGB& cloud, std::vector<int> indices, const T
 }  // namespace
 
 void SegmentationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(workspace_min_B.cwiseAbs().maxCoeff() <= 5 && workspace_max_B.cwiseAbs().maxCoeff() <= 5, file,
-           f("workspace_min_B"), "workspace corners must be within 5 m of the robot base on every axis");
+  ProblemScope s(p, file, path);
+  s.check(workspace_min_B.cwiseAbs().maxCoeff() <= 5 && workspace_max_B.cwiseAbs().maxCoeff() <= 5, "workspace_min_B",
+          "workspace corners must be within 5 m of the robot base on every axis");
   for (int i = 0; i < 3; ++i) {
-    p->check(workspace_min_B[i] < workspace_max_B[i], file, f("workspace_max_B"),
-             fmt::format("must exceed workspace_min_B on every axis; axis {} has min {} and max {}", "xyz"[i],
-                         workspace_min_B[i], workspace_max_B[i]));
+    s.check(workspace_min_B[i] < workspace_max_B[i], "workspace_max_B",
+            fmt::format("must exceed workspace_min_B on every axis; axis {} has min {} and max {}", "xyz"[i],
+                        workspace_min_B[i], workspace_max_B[i]));
   }
-  p->checkRange(plane_distance_threshold, 0.0001, 0.1, file, f("plane_distance_threshold"), "m");
-  p->checkRange(plane_iterations, 1, 10000, file, f("plane_iterations"));
-  p->checkRange(plane_sample_points, 3, 100000, file, f("plane_sample_points"));
-  p->check(plane_max_tilt_deg > 0 && plane_max_tilt_deg < 90, file, f("plane_max_tilt_deg"),
-           fmt::format("must be in (0, 90), got {}", plane_max_tilt_deg));
-  p->check(plane_min_inlier_fraction > 0 && plane_min_inlier_fraction <= 1, file, f("plane_min_inlier_fraction"),
-           fmt::format("must be in (0, 1], got {}", plane_min_inlier_fraction));
-  p->checkRange(min_height_above_plane, 0, 0.1, file, f("min_height_above_plane"), "m");
-  p->checkRange(cluster_tolerance, 0.001, 0.05, file, f("cluster_tolerance"), "m");
-  p->checkRange(min_cluster_points, 1, 1000000, file, f("min_cluster_points"));
-  p->check(min_cluster_area_m2 >= 0 && min_cluster_area_m2 <= 0.1, file, f("min_cluster_area_m2"),
-           fmt::format("must be in [0, 0.1] square metres, got {}", min_cluster_area_m2));
-  p->check(min_cluster_width_m >= 0 && min_cluster_width_m <= 0.1, file, f("min_cluster_width_m"),
-           fmt::format("must be in [0, 0.1] m, got {}", min_cluster_width_m));
-  p->checkRange(workspace_edge_margin_m, 0, 0.1, file, f("workspace_edge_margin_m"), "m");
-  p->check(max_cluster_points >= min_cluster_points && max_cluster_points <= (1 << 24), file, f("max_cluster_points"),
-           fmt::format("must be in [min_cluster_points = {}, 2^24], got {}", min_cluster_points, max_cluster_points));
-}
-
-void SegmentationConfig::load(YamlFields& y) {
-  y.read("workspace_min_B", &workspace_min_B);
-  y.read("workspace_max_B", &workspace_max_B);
-  y.read("plane_distance_threshold", &plane_distance_threshold);
-  y.read("plane_iterations", &plane_iterations);
-  y.read("plane_sample_points", &plane_sample_points);
-  y.read("plane_max_tilt_deg", &plane_max_tilt_deg);
-  y.read("plane_min_inlier_fraction", &plane_min_inlier_fraction);
-  y.read("min_height_above_plane", &min_height_above_plane);
-  y.read("cluster_tolerance", &cluster_tolerance);
-  y.read("min_cluster_points", &min_cluster_points);
-  y.read("max_cluster_points", &max_cluster_points);
-  y.read("min_cluster_area_m2", &min_cluster_area_m2);
-  y.read("min_cluster_width_m", &min_cluster_width_m);
-  y.read("workspace_edge_margin_m", &workspace_edge_margin_m);
-  std::string method;
-  y.read("clustering", &method);
-  if (!method.empty()) clustering = parseClustering(method, y.problems(), y.file(), y.fieldPath("clustering"), clustering);
+  s.checkRange(plane_distance_threshold, 0.0001, 0.1, "plane_distance_threshold", "m");
+  s.checkRange(plane_iterations, 1, 10000, "plane_iterations");
+  s.checkRange(plane_sample_points, 3, 100000, "plane_sample_points");
+  s.check(plane_max_tilt_deg > 0 && plane_max_tilt_deg < 90, "plane_max_tilt_deg",
+          fmt::format("must be in (0, 90), got {}", plane_max_tilt_deg));
+  s.check(plane_min_inlier_fraction > 0 && plane_min_inlier_fraction <= 1, "plane_min_inlier_fraction",
+          fmt::format("must be in (0, 1], got {}", plane_min_inlier_fraction));
+  s.checkRange(min_height_above_plane, 0, 0.1, "min_height_above_plane", "m");
+  s.checkRange(cluster_tolerance, 0.001, 0.05, "cluster_tolerance", "m");
+  s.checkRange(min_cluster_points, 1, 1000000, "min_cluster_points");
+  s.check(min_cluster_area_m2 >= 0 && min_cluster_area_m2 <= 0.1, "min_cluster_area_m2",
+          fmt::format("must be in [0, 0.1] square metres, got {}", min_cluster_area_m2));
+  s.check(min_cluster_width_m >= 0 && min_cluster_width_m <= 0.1, "min_cluster_width_m",
+          fmt::format("must be in [0, 0.1] m, got {}", min_cluster_width_m));
+  s.checkRange(workspace_edge_margin_m, 0, 0.1, "workspace_edge_margin_m", "m");
+  s.check(max_cluster_points >= min_cluster_points && max_cluster_points <= (1 << 24), "max_cluster_points",
+          fmt::format("must be in [min_cluster_points = {}, 2^24], got {}", min_cluster_points, max_cluster_points));
 }
 
 const SpatialUnit* SceneState::find(int id) const {
@@ -286,10 +258,6 @@ const SpatialUnit* SceneState::find(int id) const {
     if (u.id == id) return &u;
   }
   return nullptr;
-}
-
-std::string toString(ClusteringMethod method) {
-  return method == ClusteringMethod::kOrganized ? "organized" : "euclidean";
 }
 
 std::string toString(SegmentationStatus status) {

@@ -4,18 +4,16 @@
 // set of units. Every point and polygon here is in the robot base frame B (z up).
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
 #include "common/random.h"
 #include "frame/frame.h"
-
-namespace singulate {
-class YamlFields;
-}
 
 namespace singulate::perception {
 
@@ -24,6 +22,10 @@ enum class ClusteringMethod {
   kOrganized,  ///< pcl::OrganizedConnectedComponentSegmentation on the pixel grid (default: faster, same units)
   kEuclidean,  ///< pcl::EuclideanClusterExtraction with a k-d tree
 };
+/// The YAML and JSON names of the clustering methods (common/config_fields.h).
+constexpr std::array<std::pair<ClusteringMethod, const char*>, 2> enumNames(ClusteringMethod) {
+  return {{{ClusteringMethod::kOrganized, "organized"}, {ClusteringMethod::kEuclidean, "euclidean"}}};
+}
 
 /// Parameters of segmentScene(). Lengths in metres, base frame.
 struct SegmentationConfig {
@@ -54,8 +56,25 @@ struct SegmentationConfig {
 
   /// Appends a problem for each invalid field, named `path`.field.
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  /// Reads the fields present in `fields` (unknown keys are reported by fields.finish()).
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("workspace_min_B", workspace_min_B);
+    f("workspace_max_B", workspace_max_B);
+    f("plane_distance_threshold", plane_distance_threshold);
+    f("plane_iterations", plane_iterations);
+    f("plane_sample_points", plane_sample_points);
+    f("plane_max_tilt_deg", plane_max_tilt_deg);
+    f("plane_min_inlier_fraction", plane_min_inlier_fraction);
+    f("min_height_above_plane", min_height_above_plane);
+    f("cluster_tolerance", cluster_tolerance);
+    f("min_cluster_points", min_cluster_points);
+    f("max_cluster_points", max_cluster_points);
+    f("min_cluster_area_m2", min_cluster_area_m2);
+    f("min_cluster_width_m", min_cluster_width_m);
+    f("workspace_edge_margin_m", workspace_edge_margin_m);
+    f("clustering", clustering);
+  }
 };
 
 /// Table plane n·p + d = 0 in the base frame, n of unit length pointing up.
@@ -129,7 +148,6 @@ SegmentationResult segmentScene(const Frame& frame, const SegmentationConfig& co
 /// Checks that a frame's images exist and agree with its intrinsics; throws InputError naming `source`.
 void checkFrame(const Frame& frame, const std::string& source);
 
-std::string toString(ClusteringMethod method);
 std::string toString(SegmentationStatus status);
 
 }  // namespace singulate::perception

@@ -39,19 +39,12 @@ Eigen::Matrix3d randomRotation(RandomGenerator& rng, double max_rad) {
 }  // namespace
 
 void ShapeRegistrationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(yaw_candidates, 0, 360, file, f("yaw_candidates"));
-  p->checkRange(num_perturbations, 0, 200, file, f("num_perturbations"));
-  p->check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, file, f("max_perturbation_deg"),
-           fmt::format("must be in [0, 90], got {}", max_perturbation_deg));
-  p->checkRange(max_candidates, 1, 20, file, f("max_candidates"));
-}
-
-void ShapeRegistrationConfig::load(YamlFields& y) {
-  y.read("yaw_candidates", &yaw_candidates);
-  y.read("num_perturbations", &num_perturbations);
-  y.read("max_perturbation_deg", &max_perturbation_deg);
-  y.read("max_candidates", &max_candidates);
+  ProblemScope s(p, file, path);
+  s.checkRange(yaw_candidates, 0, 360, "yaw_candidates");
+  s.checkRange(num_perturbations, 0, 200, "num_perturbations");
+  s.check(max_perturbation_deg >= 0 && max_perturbation_deg <= 90, "max_perturbation_deg",
+          fmt::format("must be in [0, 90], got {}", max_perturbation_deg));
+  s.checkRange(max_candidates, 1, 20, "max_candidates");
 }
 
 std::vector<RigidCandidate> shapeCandidates(const SpatialUnit& before, const SpatialUnit& after,

@@ -14,10 +14,6 @@
 #include "perception/rigid_ransac.h"
 #include "perception/segmentation.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 struct ShapeRegistrationConfig {
@@ -31,7 +27,14 @@ struct ShapeRegistrationConfig {
   int max_candidates = 5;              ///< best-scoring candidates returned
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("yaw_candidates", yaw_candidates);
+    f("num_perturbations", num_perturbations);
+    f("max_perturbation_deg", max_perturbation_deg);
+    f("max_candidates", max_candidates);
+  }
 };
 
 /// Candidates from shape alone, scored by `checker` (built on the same two units), best

@@ -43,36 +43,21 @@ cv::Point2f pixelCentroid(const std::vector<int>& pixels, int width) {
 }  // namespace
 
 void SparseCorrespondenceConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(max_corners, 1, 2000, file, f("max_corners"));
-  p->check(quality_level > 0 && quality_level < 1, file, f("quality_level"),
-           fmt::format("must be in (0, 1), got {}", quality_level));
-  p->checkRange(min_corner_distance_px, 0, 100, file, f("min_corner_distance_px"), "px");
-  p->checkRange(harris_block_size, 2, 31, file, f("harris_block_size"));
-  p->check(harris_k > 0 && harris_k < 0.25, file, f("harris_k"), fmt::format("must be in (0, 0.25), got {}", harris_k));
-  p->checkRange(mask_erosion_px, 0, 20, file, f("mask_erosion_px"), "px");
-  p->check(lk_window_px >= 3 && lk_window_px <= 51 && lk_window_px % 2 == 1, file, f("lk_window_px"),
-           fmt::format("must be odd and at least 3, got {}", lk_window_px));
-  p->check(lk_pyramid_levels >= 0 && lk_pyramid_levels <= 8, file, f("lk_pyramid_levels"),
-           fmt::format("must be in [0, 8], got {}", lk_pyramid_levels));
-  p->checkRange(lk_max_iterations, 1, 100, file, f("lk_max_iterations"));
-  p->checkRange(lk_epsilon, 0.0001, 1, file, f("lk_epsilon"));
-  p->checkRange(forward_backward_max_px, 0, 20, file, f("forward_backward_max_px"), "px");
-}
-
-void SparseCorrespondenceConfig::load(YamlFields& y) {
-  y.read("max_corners", &max_corners);
-  y.read("quality_level", &quality_level);
-  y.read("min_corner_distance_px", &min_corner_distance_px);
-  y.read("harris_block_size", &harris_block_size);
-  y.read("harris_k", &harris_k);
-  y.read("mask_erosion_px", &mask_erosion_px);
-  y.read("lk_window_px", &lk_window_px);
-  y.read("lk_pyramid_levels", &lk_pyramid_levels);
-  y.read("lk_max_iterations", &lk_max_iterations);
-  y.read("lk_epsilon", &lk_epsilon);
-  y.read("forward_backward_max_px", &forward_backward_max_px);
-  y.read("flow_from_centroid_shift", &flow_from_centroid_shift);
+  ProblemScope s(p, file, path);
+  s.checkRange(max_corners, 1, 2000, "max_corners");
+  s.check(quality_level > 0 && quality_level < 1, "quality_level",
+          fmt::format("must be in (0, 1), got {}", quality_level));
+  s.checkRange(min_corner_distance_px, 0, 100, "min_corner_distance_px", "px");
+  s.checkRange(harris_block_size, 2, 31, "harris_block_size");
+  s.check(harris_k > 0 && harris_k < 0.25, "harris_k", fmt::format("must be in (0, 0.25), got {}", harris_k));
+  s.checkRange(mask_erosion_px, 0, 20, "mask_erosion_px", "px");
+  s.check(lk_window_px >= 3 && lk_window_px <= 51 && lk_window_px % 2 == 1, "lk_window_px",
+          fmt::format("must be odd and at least 3, got {}", lk_window_px));
+  s.check(lk_pyramid_levels >= 0 && lk_pyramid_levels <= 8, "lk_pyramid_levels",
+          fmt::format("must be in [0, 8], got {}", lk_pyramid_levels));
+  s.checkRange(lk_max_iterations, 1, 100, "lk_max_iterations");
+  s.checkRange(lk_epsilon, 0.0001, 1, "lk_epsilon");
+  s.checkRange(forward_backward_max_px, 0, 20, "forward_backward_max_px", "px");
 }
 
 SparseCorrespondences findSparseCorrespondences(const Frame& before, const Frame& after,

@@ -10,10 +10,6 @@
 #include "common/error.h"
 #include "frame/frame.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 struct SparseCorrespondenceConfig {
@@ -34,7 +30,22 @@ struct SparseCorrespondenceConfig {
   bool flow_from_centroid_shift = true;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("max_corners", max_corners);
+    f("quality_level", quality_level);
+    f("min_corner_distance_px", min_corner_distance_px);
+    f("harris_block_size", harris_block_size);
+    f("harris_k", harris_k);
+    f("mask_erosion_px", mask_erosion_px);
+    f("lk_window_px", lk_window_px);
+    f("lk_pyramid_levels", lk_pyramid_levels);
+    f("lk_max_iterations", lk_max_iterations);
+    f("lk_epsilon", lk_epsilon);
+    f("forward_backward_max_px", forward_backward_max_px);
+    f("flow_from_centroid_shift", flow_from_centroid_shift);
+  }
 };
 
 /// Pairs kept, row i of each array describing pair i.

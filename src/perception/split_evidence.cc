@@ -36,16 +36,11 @@ double gainOf(const DenseChecker& checker, const Eigen::Isometry3d& motion, cons
 }  // namespace
 
 void SplitEvidenceConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(tight_radius > 0 && tight_radius <= 0.1, file, f("tight_radius"),
-           fmt::format("must be in (0, 0.1], got {}", tight_radius));
-  p->check(min_residual_points >= 3 && min_residual_points <= 1000000, file, f("min_residual_points"),
-           fmt::format("must be in [3, 1000000], got {}", min_residual_points));
-}
-
-void SplitEvidenceConfig::load(YamlFields& y) {
-  y.read("tight_radius", &tight_radius);
-  y.read("min_residual_points", &min_residual_points);
+  ProblemScope s(p, file, path);
+  s.check(tight_radius > 0 && tight_radius <= 0.1, "tight_radius",
+          fmt::format("must be in (0, 0.1], got {}", tight_radius));
+  s.check(min_residual_points >= 3 && min_residual_points <= 1000000, "min_residual_points",
+          fmt::format("must be in [3, 1000000], got {}", min_residual_points));
 }
 
 SplitEvidence splitEvidence(const SpatialUnit& before, const SpatialUnit& after, const DenseChecker& checker,

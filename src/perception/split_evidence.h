@@ -21,10 +21,6 @@
 #include "perception/rigid_ransac.h"
 #include "perception/segmentation.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 struct SplitEvidenceConfig {
@@ -32,7 +28,12 @@ struct SplitEvidenceConfig {
   int min_residual_points = 30;  ///< fewer unmatched points than this are not searched for a second motion
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("tight_radius", tight_radius);
+    f("min_residual_points", min_residual_points);
+  }
 };
 
 struct SplitEvidence {

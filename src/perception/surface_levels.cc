@@ -26,21 +26,14 @@ std::int64_t cellKey(int ix, int iy) { return (static_cast<std::int64_t>(ix) << 
 }  // namespace
 
 void SurfaceLevelsConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->check(cell_m >= 0.002 && cell_m <= 0.05, file, f("cell_m"), fmt::format("must be in [0.002, 0.05], got {}", cell_m));
-  p->check(join_step_m > 0 && join_step_m <= 0.05, file, f("join_step_m"),
-           fmt::format("must be in (0, 0.05], got {}", join_step_m));
-  p->check(min_region_area_m2 >= 0 && min_region_area_m2 <= 0.01, file, f("min_region_area_m2"),
-           fmt::format("must be in [0, 0.01], got {}", min_region_area_m2));
-  p->check(min_points_per_cell >= 1 && min_points_per_cell <= 100, file, f("min_points_per_cell"),
-           fmt::format("must be in [1, 100], got {}", min_points_per_cell));
-}
-
-void SurfaceLevelsConfig::load(YamlFields& y) {
-  y.read("cell_m", &cell_m);
-  y.read("join_step_m", &join_step_m);
-  y.read("min_region_area_m2", &min_region_area_m2);
-  y.read("min_points_per_cell", &min_points_per_cell);
+  ProblemScope s(p, file, path);
+  s.check(cell_m >= 0.002 && cell_m <= 0.05, "cell_m", fmt::format("must be in [0.002, 0.05], got {}", cell_m));
+  s.check(join_step_m > 0 && join_step_m <= 0.05, "join_step_m",
+          fmt::format("must be in (0, 0.05], got {}", join_step_m));
+  s.check(min_region_area_m2 >= 0 && min_region_area_m2 <= 0.01, "min_region_area_m2",
+          fmt::format("must be in [0, 0.01], got {}", min_region_area_m2));
+  s.check(min_points_per_cell >= 1 && min_points_per_cell <= 100, "min_points_per_cell",
+          fmt::format("must be in [1, 100], got {}", min_points_per_cell));
 }
 
 SurfaceLevels surfaceLevels(const SpatialUnit& unit, const TablePlane& table, const SurfaceLevelsConfig& config) {

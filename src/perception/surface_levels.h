@@ -33,7 +33,14 @@ struct SurfaceLevelsConfig {
 
   /// Appends a problem per invalid field; `file` and `path` name them.
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("cell_m", cell_m);
+    f("join_step_m", join_step_m);
+    f("min_region_area_m2", min_region_area_m2);
+    f("min_points_per_cell", min_points_per_cell);
+  }
 };
 
 struct SurfaceLevels {

@@ -179,42 +179,25 @@ double UnitMatchingConfig::nearDistance(double z_m, double fx_px) const {
 }
 
 void UnitMatchingConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(stationary_distance, 0.0001, 0.1, file, f("stationary_distance"), "m");
-  p->checkRange(stationary_quantisation_steps, 0, 10, file, f("stationary_quantisation_steps"));
-  p->checkRange(disparity_step_px, 0.001, 1, file, f("disparity_step_px"), "px");
-  p->checkRange(baseline_m, 0.01, 0.5, file, f("baseline_m"), "m");
-  p->checkRange(stationary_color_distance, 0, 200, file, f("stationary_color_distance"));
-  p->check(stationary_window_px >= 0 && stationary_window_px <= 10, file, f("stationary_window_px"),
-           fmt::format("must be in [0, 10], got {}", stationary_window_px));
-  p->check(stationary_min_fraction > 0 && stationary_min_fraction <= 1, file, f("stationary_min_fraction"),
-           fmt::format("must be in (0, 1], got {}", stationary_min_fraction));
-  p->checkRange(max_match_distance, 0.001, 1, file, f("max_match_distance"), "m");
-  p->check(merged_min_fraction > 0 && merged_min_fraction <= 1, file, f("merged_min_fraction"),
-           fmt::format("must be in (0, 1], got {}", merged_min_fraction));
-  p->check(pair_max_distance_m > 0 && pair_max_distance_m <= 0.5, file, f("pair_max_distance_m"),
-           fmt::format("must be in (0, 0.5] m, got {}", pair_max_distance_m));
-  p->check(pair_size_ratio >= 1 && pair_size_ratio <= 10, file, f("pair_size_ratio"),
-           fmt::format("must be in [1, 10], got {}", pair_size_ratio));
-  p->check(moved_size_ratio == 0 || (moved_size_ratio >= 1 && moved_size_ratio <= 10), file, f("moved_size_ratio"),
-           fmt::format("must be 0 (no check) or in [1, 10], got {}", moved_size_ratio));
-}
-
-void UnitMatchingConfig::load(YamlFields& y) {
-  y.read("stationary_distance", &stationary_distance);
-  y.read("stationary_quantisation_steps", &stationary_quantisation_steps);
-  y.read("disparity_step_px", &disparity_step_px);
-  y.read("baseline_m", &baseline_m);
-  y.read("stationary_color_distance", &stationary_color_distance);
-  y.read("stationary_window_px", &stationary_window_px);
-  y.read("stationary_min_fraction", &stationary_min_fraction);
-  y.read("max_match_distance", &max_match_distance);
-  y.read("merged_min_fraction", &merged_min_fraction);
-  y.read("pair_moved_units", &pair_moved_units);
-  y.read("pair_max_distance_m", &pair_max_distance_m);
-  y.read("pair_size_ratio", &pair_size_ratio);
-  y.read("moved_size_ratio", &moved_size_ratio);
-  y.read("follow_expected_shift", &follow_expected_shift);
+  ProblemScope s(p, file, path);
+  s.checkRange(stationary_distance, 0.0001, 0.1, "stationary_distance", "m");
+  s.checkRange(stationary_quantisation_steps, 0, 10, "stationary_quantisation_steps");
+  s.checkRange(disparity_step_px, 0.001, 1, "disparity_step_px", "px");
+  s.checkRange(baseline_m, 0.01, 0.5, "baseline_m", "m");
+  s.checkRange(stationary_color_distance, 0, 200, "stationary_color_distance");
+  s.check(stationary_window_px >= 0 && stationary_window_px <= 10, "stationary_window_px",
+          fmt::format("must be in [0, 10], got {}", stationary_window_px));
+  s.check(stationary_min_fraction > 0 && stationary_min_fraction <= 1, "stationary_min_fraction",
+          fmt::format("must be in (0, 1], got {}", stationary_min_fraction));
+  s.checkRange(max_match_distance, 0.001, 1, "max_match_distance", "m");
+  s.check(merged_min_fraction > 0 && merged_min_fraction <= 1, "merged_min_fraction",
+          fmt::format("must be in (0, 1], got {}", merged_min_fraction));
+  s.check(pair_max_distance_m > 0 && pair_max_distance_m <= 0.5, "pair_max_distance_m",
+          fmt::format("must be in (0, 0.5] m, got {}", pair_max_distance_m));
+  s.check(pair_size_ratio >= 1 && pair_size_ratio <= 10, "pair_size_ratio",
+          fmt::format("must be in [1, 10], got {}", pair_size_ratio));
+  s.check(moved_size_ratio == 0 || (moved_size_ratio >= 1 && moved_size_ratio <= 10), "moved_size_ratio",
+          fmt::format("must be 0 (no check) or in [1, 10], got {}", moved_size_ratio));
 }
 
 std::string toString(MatchOutcome outcome) {

@@ -11,10 +11,6 @@
 #include "frame/frame.h"
 #include "perception/segmentation.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::perception {
 
 // A point is unchanged when the other frame shows a point near it at (or next to) the
@@ -64,7 +60,24 @@ struct UnitMatchingConfig {
   double nearDistance(double z_m, double fx_px) const;
 
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("stationary_distance", stationary_distance);
+    f("stationary_quantisation_steps", stationary_quantisation_steps);
+    f("disparity_step_px", disparity_step_px);
+    f("baseline_m", baseline_m);
+    f("stationary_color_distance", stationary_color_distance);
+    f("stationary_window_px", stationary_window_px);
+    f("stationary_min_fraction", stationary_min_fraction);
+    f("max_match_distance", max_match_distance);
+    f("merged_min_fraction", merged_min_fraction);
+    f("pair_moved_units", pair_moved_units);
+    f("pair_max_distance_m", pair_max_distance_m);
+    f("pair_size_ratio", pair_size_ratio);
+    f("moved_size_ratio", moved_size_ratio);
+    f("follow_expected_shift", follow_expected_shift);
+  }
 };
 
 enum class MatchOutcome {

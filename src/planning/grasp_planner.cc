@@ -82,94 +82,65 @@ FingerPlacement placeFingers(const SceneState& scene, const SpatialUnit& target,
 
 }  // namespace
 
-void GraspPlannerConfig::load(YamlFields& y) {
-  y.read("pregrasp_height_m", &pregrasp_height_m);
-  y.read("grasp_depth_fraction", &grasp_depth_fraction);
-  y.read("min_grasp_height_m", &min_grasp_height_m);
-  y.read("max_grasp_height_m", &max_grasp_height_m);
-  y.read("method", &method);
-  y.read("max_reach_checks", &max_reach_checks);
-  YamlFields sp = y.child("seen_points");
-  sp.read("yaw_steps", &seen_points.yaw_steps);
-  sp.read("offset_step_m", &seen_points.offset_step_m);
-  sp.read("core_half_width_m", &seen_points.core_half_width_m);
-  sp.read("min_core_points", &seen_points.min_core_points);
-  sp.read("contact_depth_m", &seen_points.contact_depth_m);
-  sp.read("max_contact_offset_m", &seen_points.max_contact_offset_m);
-  sp.read("min_contact_width_m", &seen_points.min_contact_width_m);
-  sp.read("contact_cost_per_m", &seen_points.contact_cost_per_m);
-  sp.read("unseen_landing_cost", &seen_points.unseen_landing_cost);
-  sp.read("max_unseen_landing_fraction", &seen_points.max_unseen_landing_fraction);
-  sp.read("visibility_cell_rad", &seen_points.visibility_cell_rad);
-  sp.read("occlusion_margin_m", &seen_points.occlusion_margin_m);
-  sp.read("unseen_neighbour_radius_m", &seen_points.unseen_neighbour_radius_m);
-  sp.read("preferred_margin_m", &seen_points.preferred_margin_m);
-  sp.read("min_margin_m", &seen_points.min_margin_m);
-  sp.read("pad_clearance_m", &seen_points.pad_clearance_m);
-  sp.read("max_blocking_points", &seen_points.max_blocking_points);
-  sp.read("centroid_cost_per_m", &seen_points.centroid_cost_per_m);
-  sp.read("width_cost", &seen_points.width_cost);
-  sp.read("turn_cost", &seen_points.turn_cost);
-  sp.read("margin_cost_per_m", &seen_points.margin_cost_per_m);
-  sp.finish();
-}
-
 void GraspPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(pregrasp_height_m, 0.02, 0.3, file, f("pregrasp_height_m"), "m");
-  p->check(grasp_depth_fraction > 0 && grasp_depth_fraction <= 1, file, f("grasp_depth_fraction"),
-           fmt::format("must be in (0, 1], got {}", grasp_depth_fraction));
-  p->checkRange(min_grasp_height_m, 0, 0.1, file, f("min_grasp_height_m"), "m");
-  p->check(max_grasp_height_m >= min_grasp_height_m && max_grasp_height_m <= 0.3, file, f("max_grasp_height_m"),
-           fmt::format("must be in [min_grasp_height_m = {}, 0.3] m, got {}", min_grasp_height_m, max_grasp_height_m));
-  p->check(method == "seen_points" || method == "footprint" || method == "centroid", file, f("method"),
-           fmt::format("must be seen_points, footprint or centroid, got '{}'", method));
+  ProblemScope s(p, file, path);
+  s.checkRange(pregrasp_height_m, 0.02, 0.3, "pregrasp_height_m", "m");
+  s.check(grasp_depth_fraction > 0 && grasp_depth_fraction <= 1, "grasp_depth_fraction",
+          fmt::format("must be in (0, 1], got {}", grasp_depth_fraction));
+  s.checkRange(min_grasp_height_m, 0, 0.1, "min_grasp_height_m", "m");
+  s.check(max_grasp_height_m >= min_grasp_height_m && max_grasp_height_m <= 0.3, "max_grasp_height_m",
+          fmt::format("must be in [min_grasp_height_m = {}, 0.3] m, got {}", min_grasp_height_m, max_grasp_height_m));
+  s.check(method == "seen_points" || method == "footprint" || method == "centroid", "method",
+          fmt::format("must be seen_points, footprint or centroid, got '{}'", method));
   // Each reach check is a few inverse-kinematics solves: the range bounds their number per plan.
-  p->check(max_reach_checks >= 0 && max_reach_checks <= 500, file, f("max_reach_checks"),
-           fmt::format("must be in [0, 500], got {}", max_reach_checks));
-  const SeenPointsGraspParams& s = seen_points;
-  auto g = [&](const char* name) { return f("seen_points") + "." + name; };
+  s.check(max_reach_checks >= 0 && max_reach_checks <= 500, "max_reach_checks",
+          fmt::format("must be in [0, 500], got {}", max_reach_checks));
+  const SeenPointsGraspParams& sp = seen_points;
+  ProblemScope in_seen_points(p, file, s.field("seen_points"));
   // The search's ranges bound its work: at most 72 directions x 500 offsets per unit.
-  p->check(s.yaw_steps >= 1 && s.yaw_steps <= 72, file, g("yaw_steps"),
-           fmt::format("must be in [1, 72], got {}", s.yaw_steps));
-  p->check(s.offset_step_m >= 0.001 && s.offset_step_m <= 0.05, file, g("offset_step_m"),
-           fmt::format("must be in [0.001, 0.05] m, got {}", s.offset_step_m));
-  p->check(s.core_half_width_m > 0 && s.core_half_width_m <= 0.02, file, g("core_half_width_m"),
-           fmt::format("must be in (0, 0.02] m, got {}", s.core_half_width_m));
-  p->check(s.min_core_points >= 1 && s.min_core_points <= 1000, file, g("min_core_points"),
-           fmt::format("must be in [1, 1000], got {}", s.min_core_points));
-  p->check(s.contact_depth_m > 0 && s.contact_depth_m <= 0.02, file, g("contact_depth_m"),
-           fmt::format("must be in (0, 0.02] m, got {}", s.contact_depth_m));
-  p->check(s.max_contact_offset_m >= 0 && s.max_contact_offset_m <= 0.02, file, g("max_contact_offset_m"),
-           fmt::format("must be in [0, 0.02] m, got {}", s.max_contact_offset_m));
-  p->check(s.min_contact_width_m >= 0 && s.min_contact_width_m <= kPadWidthM, file, g("min_contact_width_m"),
-           fmt::format("must be in [0, {}] m (the pad's width), got {}", kPadWidthM, s.min_contact_width_m));
-  p->check(s.max_unseen_landing_fraction >= 0 && s.max_unseen_landing_fraction <= 1, file,
-           g("max_unseen_landing_fraction"),
-           fmt::format("must be in [0, 1], got {}", s.max_unseen_landing_fraction));
-  p->check(s.visibility_cell_rad >= 0.001 && s.visibility_cell_rad <= 0.05, file, g("visibility_cell_rad"),
-           fmt::format("must be in [0.001, 0.05] rad, got {}", s.visibility_cell_rad));
-  p->check(s.occlusion_margin_m >= 0 && s.occlusion_margin_m <= 0.1, file, g("occlusion_margin_m"),
-           fmt::format("must be in [0, 0.1] m, got {}", s.occlusion_margin_m));
-  p->check(s.unseen_neighbour_radius_m >= 0.002 && s.unseen_neighbour_radius_m <= 0.05, file,
-           g("unseen_neighbour_radius_m"),
-           fmt::format("must be in [0.002, 0.05] m, got {}", s.unseen_neighbour_radius_m));
-  p->check(s.min_margin_m > 0 && s.min_margin_m <= 0.03, file, g("min_margin_m"),
-           fmt::format("must be in (0, 0.03] m, got {}", s.min_margin_m));
-  p->check(s.preferred_margin_m >= s.min_margin_m && s.preferred_margin_m <= 0.04, file, g("preferred_margin_m"),
-           fmt::format("must be in [min_margin_m ({}), 0.04] m, got {}", s.min_margin_m, s.preferred_margin_m));
-  p->check(s.pad_clearance_m >= 0 && s.pad_clearance_m < s.min_margin_m, file, g("pad_clearance_m"),
-           fmt::format("must be in [0, min_margin_m ({})) m, so a pad never counts the unit it closes on, got {}",
-                       s.min_margin_m, s.pad_clearance_m));
-  p->check(s.max_blocking_points >= 0 && s.max_blocking_points <= 1000, file, g("max_blocking_points"),
-           fmt::format("must be in [0, 1000], got {}", s.max_blocking_points));
-  for (const auto& [name, v] : {std::pair<const char*, double>{"centroid_cost_per_m", s.centroid_cost_per_m},
-                                {"width_cost", s.width_cost},
-                                {"turn_cost", s.turn_cost},
-                                {"margin_cost_per_m", s.margin_cost_per_m},
-                                {"contact_cost_per_m", s.contact_cost_per_m},
-                                {"unseen_landing_cost", s.unseen_landing_cost}}) {
-    p->check(v >= 0 && v <= 1e4, file, g(name), fmt::format("must be in [0, 1e4], got {}", v));
+  in_seen_points.check(sp.yaw_steps >= 1 && sp.yaw_steps <= 72, "yaw_steps",
+                       fmt::format("must be in [1, 72], got {}", sp.yaw_steps));
+  in_seen_points.check(sp.offset_step_m >= 0.001 && sp.offset_step_m <= 0.05, "offset_step_m",
+                       fmt::format("must be in [0.001, 0.05] m, got {}", sp.offset_step_m));
+  in_seen_points.check(sp.core_half_width_m > 0 && sp.core_half_width_m <= 0.02, "core_half_width_m",
+                       fmt::format("must be in (0, 0.02] m, got {}", sp.core_half_width_m));
+  in_seen_points.check(sp.min_core_points >= 1 && sp.min_core_points <= 1000, "min_core_points",
+                       fmt::format("must be in [1, 1000], got {}", sp.min_core_points));
+  in_seen_points.check(sp.contact_depth_m > 0 && sp.contact_depth_m <= 0.02, "contact_depth_m",
+                       fmt::format("must be in (0, 0.02] m, got {}", sp.contact_depth_m));
+  in_seen_points.check(sp.max_contact_offset_m >= 0 && sp.max_contact_offset_m <= 0.02, "max_contact_offset_m",
+                       fmt::format("must be in [0, 0.02] m, got {}", sp.max_contact_offset_m));
+  in_seen_points.check(
+      sp.min_contact_width_m >= 0 && sp.min_contact_width_m <= kPadWidthM, "min_contact_width_m",
+      fmt::format("must be in [0, {}] m (the pad's width), got {}", kPadWidthM, sp.min_contact_width_m));
+  in_seen_points.check(sp.max_unseen_landing_fraction >= 0 && sp.max_unseen_landing_fraction <= 1,
+                       "max_unseen_landing_fraction",
+                       fmt::format("must be in [0, 1], got {}", sp.max_unseen_landing_fraction));
+  in_seen_points.check(sp.visibility_cell_rad >= 0.001 && sp.visibility_cell_rad <= 0.05, "visibility_cell_rad",
+                       fmt::format("must be in [0.001, 0.05] rad, got {}", sp.visibility_cell_rad));
+  in_seen_points.check(sp.occlusion_margin_m >= 0 && sp.occlusion_margin_m <= 0.1, "occlusion_margin_m",
+                       fmt::format("must be in [0, 0.1] m, got {}", sp.occlusion_margin_m));
+  in_seen_points.check(sp.unseen_neighbour_radius_m >= 0.002 && sp.unseen_neighbour_radius_m <= 0.05,
+                       "unseen_neighbour_radius_m",
+                       fmt::format("must be in [0.002, 0.05] m, got {}", sp.unseen_neighbour_radius_m));
+  in_seen_points.check(sp.min_margin_m > 0 && sp.min_margin_m <= 0.03, "min_margin_m",
+                       fmt::format("must be in (0, 0.03] m, got {}", sp.min_margin_m));
+  in_seen_points.check(
+      sp.preferred_margin_m >= sp.min_margin_m && sp.preferred_margin_m <= 0.04, "preferred_margin_m",
+      fmt::format("must be in [min_margin_m ({}), 0.04] m, got {}", sp.min_margin_m, sp.preferred_margin_m));
+  in_seen_points.check(
+      sp.pad_clearance_m >= 0 && sp.pad_clearance_m < sp.min_margin_m, "pad_clearance_m",
+      fmt::format("must be in [0, min_margin_m ({})) m, so a pad never counts the unit it closes on, got {}",
+                  sp.min_margin_m, sp.pad_clearance_m));
+  in_seen_points.check(sp.max_blocking_points >= 0 && sp.max_blocking_points <= 1000, "max_blocking_points",
+                       fmt::format("must be in [0, 1000], got {}", sp.max_blocking_points));
+  for (const auto& [name, v] : {std::pair<const char*, double>{"centroid_cost_per_m", sp.centroid_cost_per_m},
+                                {"width_cost", sp.width_cost},
+                                {"turn_cost", sp.turn_cost},
+                                {"margin_cost_per_m", sp.margin_cost_per_m},
+                                {"contact_cost_per_m", sp.contact_cost_per_m},
+                                {"unseen_landing_cost", sp.unseen_landing_cost}}) {
+    in_seen_points.check(v >= 0 && v <= 1e4, name, fmt::format("must be in [0, 1e4], got {}", v));
   }
 }
 

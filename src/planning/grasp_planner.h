@@ -26,10 +26,6 @@
 #include "planning/seen_points_grasp.h"
 #include "robot/robot_interface.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::planning {
 
 struct GraspPlannerConfig {
@@ -46,7 +42,17 @@ struct GraspPlannerConfig {
   /// centre can be out of reach while its near end is not. 0: reach is not checked.
   int max_reach_checks = 40;
 
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("pregrasp_height_m", pregrasp_height_m);
+    f("grasp_depth_fraction", grasp_depth_fraction);
+    f("min_grasp_height_m", min_grasp_height_m);
+    f("max_grasp_height_m", max_grasp_height_m);
+    f("method", method);
+    f("max_reach_checks", max_reach_checks);
+    f("seen_points", seen_points);
+  }
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
 

@@ -281,72 +281,44 @@ const SpatialUnit& checkPlanInputs(const SceneState& scene, int target_id, const
 
 }  // namespace
 
-void PushPlannerConfig::load(YamlFields& y) {
-  y.read("boundary_samples", &boundary_samples);
-  y.read("max_push_length_m", &max_push_length_m);
-  y.read("min_push_length_m", &min_push_length_m);
-  y.read("clearance_margin_m", &clearance_margin_m);
-  y.read("push_height_fraction", &push_height_fraction);
-  y.read("min_push_height_m", &min_push_height_m);
-  y.read("gripper_clearance_m", &gripper_clearance_m);
-  y.read("start_offset_m", &start_offset_m);
-  y.read("clearance_horizon_m", &clearance_horizon_m);
-  y.read("backward_weight", &backward_weight);
-  y.read("repeat_penalty_angle_deg", &repeat_penalty_angle_deg);
-  y.read("repeat_penalty_m", &repeat_penalty_m);
-  y.read("check_reach", &check_reach);
-  y.read("reach_margin_m", &reach_margin_m);
-  y.read("inward_reach_out_m", &inward_reach_out_m);
-  y.read("inward_push_length_m", &inward_push_length_m);
-  y.read("contact_band_m", &contact_band_m);
-  y.read("contact_depth_m", &contact_depth_m);
-  y.read("keep_in_reach", &keep_in_reach);
-  y.read("reach_keep_margin_m", &reach_keep_margin_m);
-  y.read("reach_keep_footprint_margin_m", &reach_keep_footprint_margin_m);
-  y.read("aim_offset_m", &aim_offset_m);
-  y.read("upper_part_min_step_m", &upper_part_min_step_m);
-  y.read("upper_part_clearance_m", &upper_part_clearance_m);
-}
-
 void PushPlannerConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
-  auto f = [&](const char* name) { return path.empty() ? std::string(name) : path + "." + name; };
-  p->checkRange(boundary_samples, 3, 360, file, f("boundary_samples"));
-  p->checkRange(min_push_length_m, 0.001, 0.1, file, f("min_push_length_m"), "m");
-  p->check(
-      clearance_margin_m >= -1 && clearance_margin_m <= 0.05, file, f("clearance_margin_m"),
+  ProblemScope s(p, file, path);
+  s.checkRange(boundary_samples, 3, 360, "boundary_samples");
+  s.checkRange(min_push_length_m, 0.001, 0.1, "min_push_length_m", "m");
+  s.check(
+      clearance_margin_m >= -1 && clearance_margin_m <= 0.05, "clearance_margin_m",
       fmt::format("must be in [-1, 0.05] m (negative: the length ignores the clearance), got {}", clearance_margin_m));
-  p->check(max_push_length_m >= min_push_length_m, file, f("max_push_length_m"),
-           fmt::format("must be at least min_push_length_m ({}), got {}", min_push_length_m, max_push_length_m));
-  p->check(push_height_fraction > 0 && push_height_fraction <= 1, file, f("push_height_fraction"),
-           fmt::format("must be in (0, 1], got {}", push_height_fraction));
-  p->checkRange(min_push_height_m, 0, 0.1, file, f("min_push_height_m"), "m");
-  p->checkRange(gripper_clearance_m, 0, 1, file, f("gripper_clearance_m"), "m");
-  p->checkRange(start_offset_m, 0.001, 0.2, file, f("start_offset_m"), "m");
-  p->checkRange(clearance_horizon_m, 0.001, 2, file, f("clearance_horizon_m"), "m");
-  p->checkRange(backward_weight, 0, 100, file, f("backward_weight"));
-  p->checkRange(reach_margin_m, 0, 0.2, file, f("reach_margin_m"), "m");
-  p->check(repeat_penalty_angle_deg >= 0 && repeat_penalty_angle_deg <= 180, file, f("repeat_penalty_angle_deg"),
-           fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
-  p->checkRange(repeat_penalty_m, 0, 10, file, f("repeat_penalty_m"), "m");
-  p->check(inward_reach_out_m >= 0 && inward_reach_out_m <= 0.2, file, f("inward_reach_out_m"),
-           fmt::format("must be in [0, 0.2] m, got {}", inward_reach_out_m));
-  p->check(inward_push_length_m > 0 && inward_push_length_m <= 0.2, file, f("inward_push_length_m"),
-           fmt::format("must be in (0, 0.2] m, got {}", inward_push_length_m));
-  p->check(contact_band_m >= 0 && contact_band_m <= 0.1, file, f("contact_band_m"),
-           fmt::format("must be in [0, 0.1] m (0: the unit's whole height), got {}", contact_band_m));
-  p->check(contact_depth_m > 0 && contact_depth_m <= 0.2, file, f("contact_depth_m"),
-           fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
-  p->check(reach_keep_margin_m >= 0 && reach_keep_margin_m <= 0.2, file, f("reach_keep_margin_m"),
-           fmt::format("must be in [0, 0.2] m, got {}", reach_keep_margin_m));
-  p->check(reach_keep_footprint_margin_m >= -1 && reach_keep_footprint_margin_m <= 0.2, file,
-           f("reach_keep_footprint_margin_m"),
-           fmt::format("must be in [-1, 0.2] m (negative: the footprint is not kept in reach), got {}",
-                       reach_keep_footprint_margin_m));
-  p->check(aim_offset_m >= 0 && aim_offset_m <= 0.05, file, f("aim_offset_m"),
-           fmt::format("must be in [0, 0.05] m (0: every push through the centroid), got {}", aim_offset_m));
-  p->check(upper_part_min_step_m >= 0 && upper_part_min_step_m <= 0.2, file, f("upper_part_min_step_m"),
-           fmt::format("must be in [0, 0.2] m (0: no pushes of the upper part), got {}", upper_part_min_step_m));
-  p->checkRange(upper_part_clearance_m, 0, 0.1, file, f("upper_part_clearance_m"), "m");
+  s.check(max_push_length_m >= min_push_length_m, "max_push_length_m",
+          fmt::format("must be at least min_push_length_m ({}), got {}", min_push_length_m, max_push_length_m));
+  s.check(push_height_fraction > 0 && push_height_fraction <= 1, "push_height_fraction",
+          fmt::format("must be in (0, 1], got {}", push_height_fraction));
+  s.checkRange(min_push_height_m, 0, 0.1, "min_push_height_m", "m");
+  s.checkRange(gripper_clearance_m, 0, 1, "gripper_clearance_m", "m");
+  s.checkRange(start_offset_m, 0.001, 0.2, "start_offset_m", "m");
+  s.checkRange(clearance_horizon_m, 0.001, 2, "clearance_horizon_m", "m");
+  s.checkRange(backward_weight, 0, 100, "backward_weight");
+  s.checkRange(reach_margin_m, 0, 0.2, "reach_margin_m", "m");
+  s.check(repeat_penalty_angle_deg >= 0 && repeat_penalty_angle_deg <= 180, "repeat_penalty_angle_deg",
+          fmt::format("must be in [0, 180], got {}", repeat_penalty_angle_deg));
+  s.checkRange(repeat_penalty_m, 0, 10, "repeat_penalty_m", "m");
+  s.check(inward_reach_out_m >= 0 && inward_reach_out_m <= 0.2, "inward_reach_out_m",
+          fmt::format("must be in [0, 0.2] m, got {}", inward_reach_out_m));
+  s.check(inward_push_length_m > 0 && inward_push_length_m <= 0.2, "inward_push_length_m",
+          fmt::format("must be in (0, 0.2] m, got {}", inward_push_length_m));
+  s.check(contact_band_m >= 0 && contact_band_m <= 0.1, "contact_band_m",
+          fmt::format("must be in [0, 0.1] m (0: the unit's whole height), got {}", contact_band_m));
+  s.check(contact_depth_m > 0 && contact_depth_m <= 0.2, "contact_depth_m",
+          fmt::format("must be in (0, 0.2] m, got {}", contact_depth_m));
+  s.check(reach_keep_margin_m >= 0 && reach_keep_margin_m <= 0.2, "reach_keep_margin_m",
+          fmt::format("must be in [0, 0.2] m, got {}", reach_keep_margin_m));
+  s.check(reach_keep_footprint_margin_m >= -1 && reach_keep_footprint_margin_m <= 0.2, "reach_keep_footprint_margin_m",
+          fmt::format("must be in [-1, 0.2] m (negative: the footprint is not kept in reach), got {}",
+                      reach_keep_footprint_margin_m));
+  s.check(aim_offset_m >= 0 && aim_offset_m <= 0.05, "aim_offset_m",
+          fmt::format("must be in [0, 0.05] m (0: every push through the centroid), got {}", aim_offset_m));
+  s.check(upper_part_min_step_m >= 0 && upper_part_min_step_m <= 0.2, "upper_part_min_step_m",
+          fmt::format("must be in [0, 0.2] m (0: no pushes of the upper part), got {}", upper_part_min_step_m));
+  s.checkRange(upper_part_clearance_m, 0, 0.1, "upper_part_clearance_m", "m");
 }
 
 PushPlanResult planPush(const SceneState& scene, int target_id, const PushPlannerConfig& config,

@@ -28,10 +28,6 @@
 #include "perception/segmentation.h"
 #include "robot/robot_interface.h"
 
-namespace singulate {
-class YamlFields;
-}
-
 namespace singulate::planning {
 
 struct PushPlannerConfig {
@@ -101,8 +97,34 @@ struct PushPlannerConfig {
   /// moves alone. 0: off, every push meets the near side.
   double upper_part_min_step_m = 0.012;
   double upper_part_clearance_m = 0.015;
-
-  void load(YamlFields& fields);
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("boundary_samples", boundary_samples);
+    f("max_push_length_m", max_push_length_m);
+    f("min_push_length_m", min_push_length_m);
+    f("clearance_margin_m", clearance_margin_m);
+    f("push_height_fraction", push_height_fraction);
+    f("min_push_height_m", min_push_height_m);
+    f("gripper_clearance_m", gripper_clearance_m);
+    f("start_offset_m", start_offset_m);
+    f("clearance_horizon_m", clearance_horizon_m);
+    f("backward_weight", backward_weight);
+    f("repeat_penalty_angle_deg", repeat_penalty_angle_deg);
+    f("repeat_penalty_m", repeat_penalty_m);
+    f("check_reach", check_reach);
+    f("reach_margin_m", reach_margin_m);
+    f("inward_reach_out_m", inward_reach_out_m);
+    f("inward_push_length_m", inward_push_length_m);
+    f("contact_band_m", contact_band_m);
+    f("contact_depth_m", contact_depth_m);
+    f("keep_in_reach", keep_in_reach);
+    f("reach_keep_margin_m", reach_keep_margin_m);
+    f("reach_keep_footprint_margin_m", reach_keep_footprint_margin_m);
+    f("aim_offset_m", aim_offset_m);
+    f("upper_part_min_step_m", upper_part_min_step_m);
+    f("upper_part_clearance_m", upper_part_clearance_m);
+  }
   void validate(Problems* problems, const std::string& file, const std::string& path) const;
 };
 

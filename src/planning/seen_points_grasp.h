@@ -63,6 +63,32 @@ struct SeenPointsGraspParams {
   /// An unseen landing point within about this of another unit's points higher than the
   /// fingertips counts as blocked: hidden beside a unit, it is most likely more of it.
   double unseen_neighbour_radius_m = 0.006;
+
+  /// Lists the fields for readConfig and configToJson (common/config_fields.h).
+  template <class Fields>
+  void visitFields(Fields& f) {
+    f("yaw_steps", yaw_steps);
+    f("offset_step_m", offset_step_m);
+    f("core_half_width_m", core_half_width_m);
+    f("min_core_points", min_core_points);
+    f("contact_depth_m", contact_depth_m);
+    f("max_contact_offset_m", max_contact_offset_m);
+    f("min_contact_width_m", min_contact_width_m);
+    f("contact_cost_per_m", contact_cost_per_m);
+    f("unseen_landing_cost", unseen_landing_cost);
+    f("max_unseen_landing_fraction", max_unseen_landing_fraction);
+    f("visibility_cell_rad", visibility_cell_rad);
+    f("occlusion_margin_m", occlusion_margin_m);
+    f("unseen_neighbour_radius_m", unseen_neighbour_radius_m);
+    f("preferred_margin_m", preferred_margin_m);
+    f("min_margin_m", min_margin_m);
+    f("pad_clearance_m", pad_clearance_m);
+    f("max_blocking_points", max_blocking_points);
+    f("centroid_cost_per_m", centroid_cost_per_m);
+    f("width_cost", width_cost);
+    f("turn_cost", turn_cost);
+    f("margin_cost_per_m", margin_cost_per_m);
+  }
 };
 
 /// One planned candidate, in the planner's terms.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "common/paths.h"
 
@@ -165,6 +166,30 @@ TEST(InteractionConfig, JsonDumpIsCanonical) {
   EXPECT_EQ(j["perception"]["segmentation"]["clustering"], "organized");
   EXPECT_EQ(j["perception"]["push_evaluation"]["registration"], "sparse_then_shape");
   EXPECT_EQ(toJson(InteractionConfig{}).dump(), j.dump());
+}
+
+TEST(InteractionConfig, TheDumpReadBackAsAConfigFileIsTheSameConfig) {
+  // Every key the dump writes is one the file reader accepts, and every field read is dumped
+  // (so hashed): the fields once left out of the hand-written dump change the hash too.
+  InteractionConfig changed;
+  changed.strategy = "fixed";
+  changed.push.clearance_margin_m = 0.004;
+  changed.push.reach_keep_footprint_margin_m = 0.01;
+  changed.grasp.max_reach_checks = 7;
+  changed.grasp.seen_points.turn_cost = 0.25;
+  changed.perception.segmentation.clustering = perception::ClusteringMethod::kEuclidean;
+  changed.perception.push_evaluation.registration = perception::RegistrationMethod::kShape;
+  const InteractionConfig back = parseInteractionConfig(toJson(changed).dump(), "dump.json");
+  EXPECT_EQ(toJson(back).dump(), toJson(changed).dump());
+  EXPECT_EQ(back.grasp.max_reach_checks, 7);
+  for (auto change : std::vector<std::function<void(InteractionConfig&)>>{
+           [](InteractionConfig& c) { c.push.clearance_margin_m = 0.004; },
+           [](InteractionConfig& c) { c.push.reach_keep_footprint_margin_m = 0.01; },
+           [](InteractionConfig& c) { c.grasp.max_reach_checks = 7; }}) {
+    InteractionConfig c;
+    change(c);
+    EXPECT_NE(configHash(c), configHash(InteractionConfig{}));
+  }
 }
 
 TEST(InteractionConfig, MissingFileThrowsNamingIt) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "perception/dense_check.h"
 #include "tests/perception/synthetic_scene.h"
@@ -50,7 +51,7 @@ TEST(MotionRefinementConfig, DefaultsValidateRangesBoundTheWorkAndYamlLoads) {
   Problems q;
   MotionRefinementConfig c;
   YamlFields y(node, "mem", "refinement", &q);
-  c.load(y);
+  readConfig(y, &c);
   y.finish();
   EXPECT_TRUE(q.empty());
   EXPECT_EQ(c.max_tilt_deg, 2.0);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "common/config_fields.h"
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 #include "perception/perception_json.h"
@@ -68,7 +69,7 @@ TEST(PushEvaluationConfig, DefaultsValidateAndYamlLoads) {
       parseYaml("registration: shape\nransac: {iterations: 50}\ndense: {match_radius: 0.01}\n", "mem");
   PushEvaluationConfig c;
   YamlFields y(node, "mem", "push_evaluation", &p);
-  c.load(y);
+  readConfig(y, &c);
   y.finish();
   EXPECT_TRUE(p.empty());
   EXPECT_EQ(c.registration, RegistrationMethod::kShape);
@@ -77,7 +78,7 @@ TEST(PushEvaluationConfig, DefaultsValidateAndYamlLoads) {
   const YAML::Node bad = parseYaml("registration: magic\nransac: {iteration: 50}\n", "mem");
   Problems q;
   YamlFields z(bad, "mem", "push_evaluation", &q);
-  c.load(z);
+  readConfig(z, &c);
   z.finish();
   ASSERT_EQ(q.list().size(), 2u);
   EXPECT_EQ(q.list()[0].field, "push_evaluation.ransac.iteration");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iterator>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "frame/frame_io.h"
 #include "tests/perception/synthetic_scene.h"
@@ -54,7 +55,7 @@ TEST(SegmentationConfig, LoadsYamlAndRejectsUnknownKeys) {
   Problems p;
   SegmentationConfig c;
   YamlFields y(node, "mem", "segmentation", &p);
-  c.load(y);
+  readConfig(y, &c);
   y.finish();
   EXPECT_DOUBLE_EQ(c.cluster_tolerance, 0.02);
   EXPECT_EQ(c.clustering, ClusteringMethod::kEuclidean);

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "planning/test_scenes.h"
 
@@ -223,7 +224,7 @@ TEST(GraspPlannerConfig, LoadsYaml) {
       parseYaml("pregrasp_height_m: 0.12\ngrasp_depth_fraction: 0.6\nmethod: centroid\nmax_reach_checks: 7\n", "mem");
   YamlFields fields(node, "planner.yaml", "grasp_planner", &p);
   GraspPlannerConfig c;
-  c.load(fields);
+  readConfig(fields, &c);
   fields.finish();
   EXPECT_TRUE(p.empty());
   EXPECT_EQ(c.pregrasp_height_m, 0.12);

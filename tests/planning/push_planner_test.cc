@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "planning/reach_up_to_x.h"
 #include "planning/test_scenes.h"
@@ -592,7 +593,7 @@ TEST(PushPlannerConfig, LoadsYamlAndReportsUnknownKeys) {
   const YAML::Node node = parseYaml("boundary_samples: 36\nmax_push_length_m: 0.03\nbackwards_weight: 1\n", "mem");
   YamlFields fields(node, "planner.yaml", "push_planner", &p);
   PushPlannerConfig c;
-  c.load(fields);
+  readConfig(fields, &c);
   fields.finish();
   EXPECT_EQ(c.boundary_samples, 36);
   EXPECT_EQ(c.max_push_length_m, 0.03);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "planning/grasp_planner.h"
 #include "planning/gripper_geometry.h"
@@ -230,7 +231,7 @@ TEST(SeenPointsGrasp, ConfigRangesAreNamedAndTheNestedMapLoads) {
   YamlFields fields(parseYaml("method: footprint\nseen_points: {yaw_steps: 24, turn_cost: 0.5}\n", "mem"), "planner.yaml",
                     "grasp_planner", &q);
   GraspPlannerConfig loaded;
-  loaded.load(fields);
+  readConfig(fields, &loaded);
   fields.finish();
   EXPECT_TRUE(q.empty());
   EXPECT_EQ(loaded.method, "footprint");
@@ -240,7 +241,7 @@ TEST(SeenPointsGrasp, ConfigRangesAreNamedAndTheNestedMapLoads) {
   Problems r;
   YamlFields bad(parseYaml("seen_points: {yaw_step: 24}\n", "mem"), "planner.yaml", "grasp_planner", &r);
   GraspPlannerConfig ignored;
-  ignored.load(bad);
+  readConfig(bad, &ignored);
   bad.finish();
   ASSERT_EQ(r.list().size(), 1u);
   EXPECT_EQ(r.list()[0].field, "grasp_planner.seen_points.yaw_step");

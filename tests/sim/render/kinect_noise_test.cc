@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "frame/frame_io.h"
 #include "sim/render/render_test_scene.h"
@@ -101,7 +102,7 @@ bogus: 3
   Problems p;
   YamlFields fields(node, "noise.yaml", "noise", &p);
   KinectNoiseConfig c;
-  c.load(fields);
+  readConfig(fields, &c);
   fields.finish();
   EXPECT_EQ(c.lateral_stddev_px, 0.5);
   EXPECT_EQ(c.projectorSign(), -1.0);

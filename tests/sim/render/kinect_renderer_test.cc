@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "common/config_fields.h"
 #include "common/yaml_fields.h"
 #include "frame/point_cloud.h"
 #include "sim/render/kinect_noise.h"
@@ -109,7 +110,7 @@ TEST(KinectRendererConfig, LoadsYamlAndRejectsUnknownKeys) {
   Problems p;
   YamlFields fields(node, "render.yaml", "renderer", &p);
   KinectRendererConfig c;
-  c.load(fields);
+  readConfig(fields, &c);
   fields.finish();
   EXPECT_EQ(c.ambient, 0.5);
   EXPECT_EQ(c.light_direction_B, Eigen::Vector3d(0, 0, 1));

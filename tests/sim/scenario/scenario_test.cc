@@ -80,6 +80,23 @@ TEST(Scenario, TheManipulationMapSetsHowThePr2Moves) {
   EXPECT_TRUE(mentions(bad, "manipulation.trasnfer_speed"));
 }
 
+TEST(Scenario, TheManipulationMapSetsRetractJointsByNameAndChecksThem) {
+  Problems p;
+  const ScenarioSpec s = parseScenario(
+      parseYaml(std::string(kMinimal) + "manipulation: {retract_joints: {r_elbow_flex_joint: -1.2}}\n", "test.yaml"),
+      "test.yaml", &p);
+  EXPECT_TRUE(p.empty());
+  EXPECT_DOUBLE_EQ(s.manipulation.retract_joints.at("r_elbow_flex_joint"), -1.2);
+  EXPECT_DOUBLE_EQ(s.manipulation.retract_joints.at("r_shoulder_pan_joint"), -1.6);  // the others keep theirs
+  EXPECT_EQ(s.manipulation.retract_joints.size(), 7u);
+  const auto bad = problemsOf(std::string(kMinimal) +
+                              "manipulation: {retract_joints: {r_elbo_flex_joint: 0, r_wrist_flex_joint: 9}}\n");
+  EXPECT_TRUE(mentions(bad, "manipulation.retract_joints.r_elbo_flex_joint"));
+  EXPECT_TRUE(mentions(bad, "manipulation.retract_joints.r_wrist_flex_joint"));
+  EXPECT_TRUE(mentions(problemsOf(std::string(kMinimal) + "manipulation: {retract_joints: [1, 2]}\n"),
+                       "manipulation.retract_joints"));
+}
+
 TEST(Scenario, UnknownKeysAndPileOffTheTableAreProblems) {
   const auto p = problemsOf("items: [{type: box_checker}]\npile: {centre: [3.0, 0.0]}\ntabel: {}\n");
   EXPECT_TRUE(mentions(p, "pile.centre"));
