@@ -19,6 +19,7 @@ option(SINGULATE_FUZZ "Build the libFuzzer harnesses (clang; the core and simula
 
 include(cmake/Warnings.cmake)
 include(cmake/Dependencies.cmake)
+include(cmake/Layering.cmake)
 
 if(SINGULATE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -76,5 +77,5 @@ if(NOT SINGULATE_FUZZ)
   include(CPack)
 endif()
 
-include(cmake/Layering.cmake)
-singulate_enforce_core_layering(singulate_core)
+# Each folder includes only the folders it depends on, without cycles; the core never the simulator.
+singulate_check_layering()

@@ -1,4 +1,4 @@
-// Episode benchmark (issue 6): the wall time of one adaptive episode on paper_b,
+// Episode benchmark: the wall time of one adaptive episode on paper_b,
 // split into physics (push/grasp/place motions), observe (arm retract + Kinect
 // render), perception (segmentation, push evaluation), planning and the runner's
 // bookkeeping; and simulated robot time per counted item against wall time per

@@ -1,9 +1,9 @@
 // Grasp trials against ground truth, as a Markdown table: per shipped item type and
-// neighbour layout, over seeded trials (sim/robot/grasp_trial.h), how often the core's
+// neighbour layout, over seeded trials (sim/pr2/grasp_trial.h), how often the core's
 // grasp planner and the simulated PR2 lift the item alone ("counted"), close on nothing
 // ("empty"), lift more than the item, or land a finger on a neighbour. Gaps to the
 // neighbours run from 1 to 2 cm with the seed, one-sided neighbours alternate sides
-// (graspTrialSpecForSeed, as in tests/sim/robot/grasp_trial_test.cc).
+// (graspTrialSpecForSeed, as in tests/sim/pr2/grasp_trial_test.cc).
 // Not a Google Benchmark: a plain run that prints the table, and the misses on request.
 //
 // With --piles, grasps in piles instead: per pile file and seed, each of --picks trials
@@ -29,7 +29,7 @@
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 #include "perception/perception_config.h"
-#include "sim/robot/grasp_trial.h"
+#include "sim/pr2/grasp_trial.h"
 
 namespace singulate::sim {
 namespace {

@@ -11,7 +11,7 @@
 #include "perception/segmentation.h"
 #include "planning/grasp_planner.h"
 #include "planning/push_planner.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 
 namespace singulate::sim {
 namespace {

@@ -1,4 +1,4 @@
-// Perception (issue 4) benchmarks on a synthetic 640x480 frame pair of a 12-box pile,
+// Perception benchmarks on a synthetic 640x480 frame pair of a 12-box pile,
 // one box pushed 3 cm and turned 8.6 degrees. Targets: one push evaluated (segment both
 // frames, match, sparse pairs, RANSAC, dense check) <= 50 ms median; one frame segmented
 // <= 20 ms median. Run with --benchmark_repetitions=10 --benchmark_report_aggregates_only.
@@ -135,7 +135,7 @@ void BM_EvaluatePushOnScenes(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluatePushOnScenes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The issue's target: segment both frames, then evaluate the push.
+// The timed whole (target <= 50 ms median): segment both frames, then evaluate the push.
 void BM_EvaluatePushFull(benchmark::State& state) {
   const Fixture& f = fixture();
   const PushEvaluationConfig config = evaluationConfig(state.range(0) != 0);

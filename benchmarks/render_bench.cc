@@ -1,4 +1,4 @@
-// Benchmarks of the OSMesa Kinect (issue 3): one frame of a 12-item pile with a
+// Benchmarks of the OSMesa Kinect: one frame of a 12-item pile with a
 // PR2-sized robot in view, against the floor of a bare OSMesa clear + depth
 // read-back; the noise model; and the organised cloud.
 #include <benchmark/benchmark.h>
@@ -242,7 +242,7 @@ void BM_KinectNoiseWithout(benchmark::State& state) {
 BENCHMARK(BM_KinectNoiseWithout)->DenseRange(0, 6)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minimum);
 
 void BM_KinectFrame(benchmark::State& state) {
-  // The issue's measure: one RGB + depth + labels frame, rendered and with Kinect noise.
+  // The headline measure: one RGB + depth + labels frame, rendered and with Kinect noise.
   Scene& s = scene();
   RandomGenerator rng(2);
   const KinectNoiseConfig c;

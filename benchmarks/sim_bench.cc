@@ -1,4 +1,4 @@
-// Physics benchmarks (issue 2): one 240 Hz step of a settled paper_a pile with the
+// Physics benchmarks: one 240 Hz step of a settled paper_a pile with the
 // PR2, and generating + settling a 12-item pile.
 #include <benchmark/benchmark.h>
 
@@ -73,7 +73,7 @@ Eigen::Isometry3d topDownInTorso(const Eigen::Vector3d& p_T, double closing_yaw_
 // it, along a line from a start configuration, as SimulatedPr2::moveLinear solves them.
 // Arg 0: a 20 cm line over the middle of the pile region.
 // Arg 1: a 36 cm move recorded in a paper_b episode, along which the shoulder lift sits on its
-// lower limit (-0.52 rad); a quarter of that episode's waypoints were at this limit.
+// lower limit (-0.52 rad), as it does for many of an episode's waypoints.
 void BM_IkWaypoint4mm(benchmark::State& state) {
   const ArmKinematics& arm = pr2Arm();
   Eigen::VectorXd q(arm.dof());

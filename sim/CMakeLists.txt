@@ -1,44 +1,22 @@
-# singulate_sim: the Bullet world, URDF robot, meshes, piles, the OSMesa Kinect and
-# the ground-truth oracle. It implements the robot interface the core consumes.
-
-# The default scenario is compiled in, so the binary runs with no files given.
-file(READ ${CMAKE_SOURCE_DIR}/scenarios/default.yaml SINGULATE_DEFAULT_SCENARIO)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/default.yaml)
-configure_file(scenario/default_scenario_text.h.in ${CMAKE_BINARY_DIR}/generated/sim/scenario/default_scenario_text.h @ONLY)
-
-add_library(singulate_sim
-  episode/arrangement_picture.cc
-  episode/episode_runner.cc
-  episode/episode_video.cc
-  episode/ground_truth_observer.cc
-  episode/step_picture.cc
-  geometry/mesh.cc
-  objects/item_type.cc
-  robot/robot_model.cc
-  robot/arm_kinematics.cc
-  robot/manipulation_config.cc
-  robot/robot_multibody.cc
-  robot/simulated_pr2.cc
-  robot/grasp_trial.cc
-  scenario/scenario.cc
-  world/contact_islands.cc
-  world/item_placement.cc
-  world/physics_config.cc
-  world/oracle.cc
-  world/scene.cc
-  world/scene_camera.cc
-  world/world.cc
-)
-target_include_directories(singulate_sim PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-# OpenCV's videoio (episode videos) is for the simulator's outputs only; the core does not link it.
+# The simulator: one library per folder (cmake/Layering.cmake checks what each may
+# include). It implements the robot interface the core consumes; its headers are included
+# relative to the source root ("sim/world/world.h"), the core's relative to src/.
 if(NOT TARGET opencv_videoio)
   message(FATAL_ERROR "OpenCV's videoio module is missing (Debian: libopencv-dev brings libopencv-videoio-dev)")
 endif()
-target_link_libraries(singulate_sim PUBLIC singulate_core PkgConfig::BULLET PkgConfig::OSMESA PkgConfig::URDFDOM
-                                          assimp::assimp orocos-kdl opencv_videoio)
-target_compile_definitions(singulate_sim PRIVATE SINGULATE_SOURCE_DATA_DIR="${SINGULATE_SOURCE_DATA_DIR}")
-set_property(SOURCE episode/episode_runner.cc APPEND PROPERTY COMPILE_DEFINITIONS SINGULATE_VERSION="${PROJECT_VERSION}")
-singulate_warnings(singulate_sim)
-# The renderer (issue 3) lives in sim/render and adds its sources here.
-include(${CMAKE_CURRENT_SOURCE_DIR}/render/sources.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/training/sources.cmake OPTIONAL)
+add_subdirectory(geometry)
+add_subdirectory(objects)
+add_subdirectory(render)
+add_subdirectory(robot)
+add_subdirectory(scenario)
+add_subdirectory(world)
+add_subdirectory(pr2)
+add_subdirectory(episode)
+add_subdirectory(training)
+foreach(target IN ITEMS singulate_sim_geometry singulate_sim_objects singulate_sim_render singulate_sim_robot singulate_sim_scenario singulate_sim_world singulate_sim_pr2 singulate_sim_episode singulate_sim_training)
+  target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR})
+endforeach()
+
+# singulate_sim: the whole simulator (and the core), for the tools and tests.
+add_library(singulate_sim INTERFACE)
+target_link_libraries(singulate_sim INTERFACE singulate_core singulate_sim_geometry singulate_sim_objects singulate_sim_render singulate_sim_robot singulate_sim_scenario singulate_sim_world singulate_sim_pr2 singulate_sim_episode singulate_sim_training)

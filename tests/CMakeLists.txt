@@ -16,18 +16,19 @@ function(singulate_test name)
 endfunction()
 
 singulate_test(test_common common/error_test.cc common/file_io_test.cc common/polygon_test.cc common/random_test.cc
-  common/yaml_fields_test.cc common/config_fields_test.cc
+  common/yaml_fields_test.cc common/config_fields_test.cc common/gaussian_sampling_test.cc common/hash_test.cc
+  common/parallel_rows_test.cc
                LIBS singulate_core)
 singulate_test(test_frame frame/frame_io_test.cc frame/point_cloud_test.cc LIBS singulate_core)
 singulate_test(test_robot robot/table_reach_test.cc LIBS singulate_core)
 
 # Each component keeps its own list so parallel work does not collide.
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/episode/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/training/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/render/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/perception/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/planning/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/decision/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/metrics/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/episode/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/training/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/render/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/planning/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/decision/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/metrics/tests.cmake)

@@ -12,13 +12,14 @@
 
 #include "common/error.h"
 #include "common/file_io.h"
+#include "common/hash.h"
 #include "common/paths.h"
 #include "common/random.h"
 #include "decision/strategy.h"
 #include "frame/frame_io.h"
 #include "perception/likelihood_model.h"
 #include "sim/episode/arrangement_picture.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 #include "sim/world/oracle.h"
 #include "sim/world/scene.h"
 
@@ -33,10 +34,6 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   if (!out) throw InputError(path.string(), "--out", "cannot write the file");
-}
-
-std::string fileHash(const std::filesystem::path& path) {
-  return fmt::format("{:016x}", decision::fnv1a64(readInputFile(path, "file")));
 }
 
 // The EpisodeResult of an episode cut short, counted like PileInteraction::run().
@@ -182,7 +179,7 @@ EpisodeRun runEpisode(const ScenarioSpec& spec, std::uint64_t seed, const decisi
   s["seed"] = seed;
   s["strategy"] = config.strategy;
   s["config_hash"] = decision::configHash(config);
-  s["likelihood_model_hash"] = fileHash(decision::likelihoodModelPath(config));
+  s["likelihood_model_hash"] = fileHashHex(decision::likelihoodModelPath(config));
   s["status"] = decision::toString(run.result.status);
   s["status_reason"] = run.result.reason;
   s["simulation_error"] = !run.simulation_error.empty();

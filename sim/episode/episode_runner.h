@@ -1,5 +1,5 @@
 #pragma once
-// One episode of the arrangement task (issue 6): scenario + seed + strategy +
+// One episode of the arrangement task: scenario + seed + strategy +
 // config. Builds the pile, runs the core's pile-interaction loop on the simulated
 // PR2, labels every grasp from ground truth (paper Table I) and computes the Table
 // II row. Optionally writes an output folder:

@@ -51,7 +51,6 @@ OsMesaContext::OsMesaContext() : impl_(std::make_unique<Impl>()) {
   }
   makeCurrent();
   version_ = glString(GL_VERSION);
-  renderer_ = glString(GL_RENDERER);
 }
 
 OsMesaContext::~OsMesaContext() {

@@ -34,15 +34,13 @@ class OsMesaContext {
   /// Whether this context is current on the calling thread.
   bool isCurrent() const;
 
-  /// GL_VERSION and GL_RENDERER strings, e.g. "4.5 (Core Profile) Mesa 22.3.6", "llvmpipe (...)".
+  /// GL_VERSION string, e.g. "4.5 (Core Profile) Mesa 22.3.6".
   const std::string& version() const { return version_; }
-  const std::string& rendererName() const { return renderer_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string version_;
-  std::string renderer_;
 };
 
 }  // namespace singulate::sim

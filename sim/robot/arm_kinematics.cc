@@ -56,14 +56,14 @@ namespace {
 // A converging hold-limits solve takes at most ~35 iterations (≤ 10 for 99.9 % of an episode's
 // solves); the clamping one converges linearly against a limit and can take hundreds.
 constexpr int kMaxIterations = 100;
-constexpr int kClampMaxIterations = 500;  // as NR_JL's was
-constexpr double kTwistTolerance = 1e-6;      // per twist component, m and rad (as before, NR_JL's)
+constexpr int kClampMaxIterations = 500;      // as NR_JL's
+constexpr double kTwistTolerance = 1e-6;      // per twist component, m and rad (as NR_JL's)
 constexpr double kSingularValueFloor = 1e-5;  // as KDL's ChainIkSolverVel_pinv
-// An unreachable pose used to run every solve to its iteration limit: 2400 iterations over four
-// seeds, 28 ms per rejected pose, most of the push planner's reach checks. A solve whose error
-// has not fallen by 1 % in this many iterations has stalled. Replaying an episode's 41,000 calls,
-// this window solved every pose that running to the limits solved (40 changed fewer solutions,
-// 4 against 10, at 1.5x the time; BENCHMARKS.md, "IK: a solve stops once its error stalls").
+// A solve whose error has not fallen by 1 % in this many iterations has stalled and stops.
+// Without that, an unreachable pose runs every solve, from every start, to its iteration limit,
+// and most of the push planner's reach checks are such rejections. This window still solves every
+// pose that running to the limits solves; a longer one changes slightly fewer solutions but costs
+// more time.
 constexpr int kStallIterations = 20;
 constexpr double kStallGain = 0.99;
 
@@ -78,8 +78,8 @@ Eigen::Matrix<double, 6, 1> toEigen(const KDL::Twist& t) {
 // - Limits::kClamp is KDL's ChainIkSolverPos_NR_JL, operation for operation: the full
 //   pseudo-inverse step, then clamping. Against a limit the part of the step it clamped away is
 //   never made up, and it converges linearly: 0.4-3 ms per 4 mm waypoint instead of ~30 µs, for
-//   a quarter of a paper_b episode's waypoints (the shoulder lift on its lower limit near the
-//   robot's side of the pile).
+//   many of an episode's waypoints (the shoulder lift sits on its lower limit near the robot's
+//   side of the pile).
 // - Limits::kHold holds a joint on a limit that the step pushes further out, and solves the step
 //   again for the others, so the redundant arm still closes the whole pose error. A continuous
 //   joint that leaves its ±2 pi range wraps back into (-pi, pi] instead of sticking at the end:
@@ -236,9 +236,8 @@ IkResult ArmKinematics::inverse(const Eigen::Isometry3d& X_base_tip, const Eigen
   seeds.push_back(lower_ + 0.75 * (upper_ - lower_));
   double best_error = std::numeric_limits<double>::infinity();
   // From each seed, holding limits first; where that fails, clamping from the same seed. Holding
-  // a joint on its limit can trap a solve from a far seed that clamping escapes (53 against 19
-  // misses on a 3500-pose grid from a zero seed). Replaying the 41,000 calls of an adaptive
-  // paper_b episode, the early stops lose no pose that running to the limits solved.
+  // a joint on its limit can trap a solve from a far seed that clamping escapes. The early stops
+  // lose no pose that running to the limits solves.
   for (const Eigen::VectorXd& seed : seeds) {
     for (const Impl::Limits limits : {Impl::Limits::kHold, Impl::Limits::kClamp}) {
       KDL::JntArray q_out(static_cast<unsigned>(dof()));

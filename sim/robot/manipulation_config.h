@@ -14,8 +14,8 @@ namespace singulate::sim {
 struct ManipulationConfig {
   double cartesian_speed = 0.08;         ///< m/s along straight-line motions (descents, pushes)
   /// m/s while pushing. Still quasi-static: at 8 cm/s an item sliding on the table (friction
-  /// >= 0.5) stops within 1 mm of where the fingers stop. At 4 cm/s adaptive paper_b actions
-  /// took 15 % more wall time, with no better pushes (BENCHMARKS.md, "Push speed").
+  /// >= 0.5) stops within 1 mm of where the fingers stop. Pushing slower costs wall time and
+  /// gives no better pushes.
   double push_speed = 0.08;
   double joint_speed_fraction = 0.5;     ///< of each joint's URDF velocity limit for joint-space moves
   double waypoint_spacing_m = 0.004;     ///< Cartesian path resolution (IK per waypoint; 1 cm lost the path near the reach)
@@ -26,18 +26,17 @@ struct ManipulationConfig {
   /// would move nothing but the arm (a guarded move has nothing to touch). Pushes, anything
   /// near or holding an item, and any step while an item moves are simulated. Robot time is
   /// unchanged; wall time is not. The clearance is several steps' travel of the hand.
-  /// "At rest" must be strict: with 1 cm/s, 0.1 rad/s and 0.2 s, items frozen while still
-  /// settling changed the next push (paper_b seed 9: the cube pushed 41 mm and 28 deg instead
-  /// of 25 mm and 8 deg) and adaptive paper_b episodes took 12.4 pushes per counted item
-  /// instead of 9.1 (see BENCHMARKS.md, "Kinematic free moves").
+  /// "At rest" must be strict: looser thresholds (say 1 cm/s, 0.1 rad/s and 0.2 s) freeze items
+  /// that are still settling, which changes where the next push moves them and makes the
+  /// strategies need more pushes per counted item.
   bool kinematic_free_moves = true;
   double kinematic_clearance_m = 0.02;
   double kinematic_rest_speed = 0.001;         ///< m/s: an item slower than this is at rest...
   double kinematic_rest_angular_speed = 0.01;  ///< rad/s: ...and slower than this...
   double kinematic_rest_time_s = 1.0;          ///< ...and below the sleeping speeds this long
   /// Closing force limit of each finger while grasping, N. At 20 N the 1.1-1.2 cm flat
-  /// toiletry items were squeezed into the table (0-8 of 20 seeds held); at 8 N all
-  /// 12 test seeds held. 8 N x 2 fingers x friction 0.64 still holds 1 kg.
+  /// toiletry items are squeezed into the table and slip out; at 8 N they hold.
+  /// 8 N x 2 fingers x friction 0.64 still holds 1 kg.
   double gripper_effort_n = 8.0;
   double gripper_speed = 0.05;           ///< m/s per finger
   double empty_gap_m = 0.004;            ///< fingertip gap below which the hand is empty (items are >= 1 cm)
@@ -45,15 +44,15 @@ struct ManipulationConfig {
   double approach_height_m = 0.10;       ///< move above a push start or a slot before descending
   /// Transfers between the retract pose and the table go through this staging point
   /// (x, y) at transfer_height_m above the table, and travel over the table in straight
-  /// lines at that height: joint-space moves straight from the retract pose dipped the
-  /// hand to 4 cm above the table on paper_b and pressed a toy into it.
+  /// lines at that height: a joint-space move straight from the retract pose can dip the
+  /// hand to a few centimetres above the table and press an item into it.
   Eigen::Vector2d staging_B{0.40, -0.45};
   double transfer_height_m = 0.20;       ///< above the table top (items are at most ~10 cm tall)
   double transfer_speed = 0.25;          ///< m/s along transfers at transfer height
   /// A push whose descent touches something rises and retries this many times, each
   /// start further back along the push by push_retry_backoff_m. The footprint seen by
-  /// the camera can be smaller than the item (occluded or overhanging parts): on paper_b
-  /// 12 of 25 descents 2 cm behind the seen boundary touched the target itself.
+  /// the camera can be smaller than the item (occluded or overhanging parts), so a descent
+  /// a couple of centimetres behind the seen boundary often touches the target itself.
   int push_descent_retries = 2;
   double push_retry_backoff_m = 0.015;
   /// A grasp descent that lands a finger on top of something rises grasp_retry_rise_m,
@@ -73,17 +72,17 @@ struct ManipulationConfig {
   /// in the hand).
   double set_down_max_rise_m = 0.03;
   /// Releasing opens the fingers this much wider than the held item, not fully: fully
-  /// open (9 cm) at full effort, a finger struck the item in the next slot 8 cm away and
-  /// threw it off the table (6 of 11 placed items lost on paper_b seed 101, adaptive).
+  /// open (9 cm) at full effort, a finger can strike the item in the next slot 8 cm away and
+  /// throw it off the table.
   double release_opening_margin_m = 0.02;
   /// Before opening, the fingers' force limit drops to this for release_ease_time_s, so the
   /// set-down item settles on the table between loose fingers.
   double release_ease_effort_n = 2.0;
   double release_ease_time_s = 0.3;
   /// 12 slots, as many as the largest shipped pile has items, all reachable top-down;
-  /// the last row 10 cm inside the table's edge (a fourth row 2 cm from it dropped items
-  /// that overhung it). A fifth column at x = 0.72 m is at the edge of the reach: the arm
-  /// retracting from it swept the first row off the table.
+  /// the last row 10 cm inside the table's edge (a row 2 cm from it drops items that
+  /// overhang it). A fifth column at x = 0.72 m would be at the edge of the reach: the arm
+  /// retracting from it sweeps the first row off the table.
   Eigen::Vector2d arrangement_origin_B{0.40, -0.44};  ///< first slot (x, y), metres
   double arrangement_spacing_m = 0.08;
   int arrangement_columns = 4;  ///< along +x

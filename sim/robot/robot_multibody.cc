@@ -10,12 +10,13 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "common/error.h"
+#include "sim/geometry/bullet_eigen.h"
 #include "sim/geometry/mesh.h"
-#include "sim/world/bullet_eigen.h"
 
 namespace singulate::sim {
 
@@ -280,11 +281,6 @@ void RobotMultibody::setJointTargets(const std::map<std::string, double>& q) {
 double RobotMultibody::jointPosition(const std::string& joint) const {
   if (auto it = locked_.find(joint); it != locked_.end()) return it->second;
   return multibody_->getJointPos(movableIndex(joint));
-}
-
-double RobotMultibody::jointVelocity(const std::string& joint) const {
-  if (locked_.count(joint)) return 0.0;
-  return multibody_->getJointVel(movableIndex(joint));
 }
 
 void RobotMultibody::setJointEffortLimit(const std::string& joint, double effort) {

@@ -55,7 +55,6 @@ class RobotMultibody {
   void setJointTargets(const std::map<std::string, double>& q);
   /// Current position of a movable joint (or a locked joint's fixed value), rad or m.
   double jointPosition(const std::string& joint) const;
-  double jointVelocity(const std::string& joint) const;
   /// Limits the force or torque of one joint's motor (N or N m), e.g. a gripper's closing force.
   void setJointEffortLimit(const std::string& joint, double effort);
 

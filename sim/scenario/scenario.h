@@ -18,7 +18,7 @@
 #include "frame/camera.h"
 #include "sim/render/kinect_noise.h"
 #include "sim/robot/manipulation_config.h"
-#include "sim/world/physics_config.h"
+#include "sim/scenario/physics_config.h"
 
 namespace singulate::sim {
 
@@ -74,9 +74,8 @@ struct RobotPoseSpec {
   double head_tilt = 1.0;   ///< rad, positive looks down
   /// Build every joint but the right arm's and its fingers rigid at its scenario position:
   /// the torso, head and left arm never move in an episode, and their 10 motor-held joints
-  /// were 40 % of the cost of a physics step (paper_b adaptive: 179 -> 110 ms of physics per
-  /// action; BENCHMARKS.md, "Islands by contact"). Before islands were joined by contact,
-  /// the rigid base's large box kept the whole pile in the arm's island, awake.
+  /// would be about 40 % of the cost of a physics step. Without islands_by_contact, the rigid
+  /// base's large box keeps the whole pile in the arm's island, awake.
   bool lock_unused_joints = true;
   /// Further joint positions by name; a scenario's `joints` override these. The
   /// defaults are the PR2's usual tuck, which keeps both arms out of the camera's view.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/hash.h"
 #include "common/random.h"
 #include "decision/episode_config.h"
 
@@ -110,7 +111,7 @@ std::vector<RegistrationOutcome> runRegistrationTrials(const ScenarioSpec& base,
                                                        const perception::LikelihoodModel& model, ItemLibrary& library,
                                                        const RegistrationMotionRange& range) {
   std::vector<RegistrationOutcome> out;
-  const std::uint64_t type_seed = deriveSeed(run_seed, decision::fnv1a64(item_type));
+  const std::uint64_t type_seed = deriveSeed(run_seed, fnv1a64(item_type));
   for (int k = 0; k < trials; ++k) {
     const RegistrationTrialSpec spec = drawRegistrationTrialSpec(
         item_type, with_neighbour, noise, deriveSeed(type_seed, static_cast<std::uint64_t>(k)), range);

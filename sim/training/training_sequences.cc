@@ -9,11 +9,11 @@
 #include <set>
 
 #include "common/random.h"
-#include "sim/scenario/scenario.h"
 #include "perception/push_evaluation.h"
 #include "perception/segmentation.h"
 #include "planning/push_planner.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
+#include "sim/scenario/scenario.h"
 #include "sim/world/oracle.h"
 #include "sim/world/scene.h"
 

@@ -3,10 +3,10 @@
 //
 // Bullet joins two bodies into one island (solved together, asleep only together) as soon as their
 // broadphase boxes overlap, and the dynamic tree pads every box by 5 cm. The PR2's motor-held arm
-// never sleeps, so every item within ~10 cm of an arm link stayed awake with it, and items 5 cm
-// apart in a pile woke together: a settled paper_b pile beside the arm never fell asleep
-// (BENCHMARKS.md, "Islands by contact"). Here bodies share an island only while a contact
-// manifold between them holds a point, which is what the solver couples anyway.
+// never sleeps, so every item within ~10 cm of an arm link would stay awake with it, items 5 cm
+// apart in a pile would wake together, and a settled pile beside the arm would never fall asleep.
+// Here bodies share an island only while a contact manifold between them holds a point, which is
+// what the solver couples anyway.
 
 #include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>

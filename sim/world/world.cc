@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 
 #include "common/error.h"
-#include "sim/world/bullet_eigen.h"
+#include "sim/geometry/bullet_eigen.h"
 #include "sim/world/contact_islands.h"
 
 namespace singulate::sim {
@@ -27,18 +27,17 @@ constexpr double kItemLinearDamping = 0.05;   // fraction of velocity lost per s
 constexpr double kItemAngularDamping = 0.2;
 
 // How far an item's broadphase box reaches beyond its hull and collision margin. Bullet caches a
-// hull's box with the margin of the moment, and ours were cached with its 4 cm default: every
-// item's box was 8 cm too wide, items near the arm joined its always-awake island, and a physics
-// step cost ~35 % more (BENCHMARKS.md, "Item boxes and IK"). Padded by the contact-breaking
-// threshold alone (2-3 mm), the single_item golden's grasp slipped out of the fingers in transfer;
-// 5 mm and 1 cm keep it, with the same cost per step as the threshold.
+// hull's box with the margin of the moment, by default 4 cm: left so, every item's box is 8 cm
+// too wide, items near the arm join its always-awake island, and a physics step costs about a
+// third more. Padded by the contact-breaking threshold alone (2-3 mm), a grasped item can slip out
+// of the fingers in transfer; 5 mm to 1 cm keeps it, at the same cost per step as the threshold.
 constexpr double kAabbPadding = 0.005;
 
 // An item's collision shape whose contact-breaking threshold is fixed when it is built. Bullet
 // scales that threshold (how far apart two shapes may be and still make or keep a contact) with
-// the bounding sphere of the shape's cached box, so tightening the box halved it and grasped items
-// slipped (4 item types fell below 18 of 20 lifts). The threshold is what the grasp tuning rests
-// on and the box is only for the broadphase: each item keeps the threshold of its old 4 cm box.
+// the bounding sphere of the shape's cached box, so tightening the box would halve it and grasped
+// items would slip. The threshold is what the grasp tuning rests on and the box is only for the
+// broadphase: each item keeps the threshold of its untightened 4 cm box.
 template <class Shape>
 class ItemShape final : public Shape {
  public:
@@ -431,9 +430,9 @@ void World::checkForBlowUp() const {
     }
     // Inside the table's footprint (shrunk by the item's size) and in its top: it is going
     // through. Only in the top: an item pushed off the near edge can slide on under the table,
-    // between it and the robot's base, and is lost, not a blow-up (paper_b index 4, fixed and
-    // adaptive, after 30 actions). One going through cannot cross the top in one step
-    // (max_linear_speed 5 m/s: 2 cm a step at 240 Hz, the top and item at least 5 cm).
+    // between it and the robot's base, and is lost, not a blow-up. One going through cannot
+    // cross the top in one step (max_linear_speed 5 m/s: 2 cm a step at 240 Hz, the top and
+    // item at least 5 cm).
     const Eigen::Vector2d d = (p.head<2>() - table_.centre).cwiseAbs();
     const Eigen::Vector2d inner = 0.5 * table_.size - Eigen::Vector2d::Constant(item.type->bounding_radius);
     if ((d.array() < inner.array()).all() && p.z() < table_.height - 0.002 &&

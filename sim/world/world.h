@@ -14,8 +14,8 @@
 #include "sim/objects/item_type.h"
 #include "sim/robot/robot_model.h"
 #include "sim/robot/robot_multibody.h"
+#include "sim/scenario/physics_config.h"
 #include "sim/scenario/scenario.h"
-#include "sim/world/physics_config.h"
 
 class btMultiBodyDynamicsWorld;
 

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <system_error>
 
 #include "common/error.h"
@@ -38,6 +39,13 @@ std::string readInputFile(const std::filesystem::path& path, const std::string& 
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path.string(), "", fmt::format("error while reading {}", what));
   return text;
+}
+
+std::string readFileOrEmpty(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
 }
 
 void writeOutputFile(const std::filesystem::path& path, const std::string& text) {

@@ -23,6 +23,10 @@ void requireInputFile(const std::filesystem::path& path, const std::string& what
 std::string readInputFile(const std::filesystem::path& path, const std::string& what,
                           std::uintmax_t max_bytes = kMaxInputFileBytes);
 
+/// The bytes of a file the program itself writes or the system provides (a log, a summary
+/// another process may not have finished, /proc): "" when it is missing or unreadable.
+std::string readFileOrEmpty(const std::filesystem::path& path);
+
 /// Writes `text` to `path` (created or truncated). Throws InputError(path, "", ...) when
 /// it cannot.
 void writeOutputFile(const std::filesystem::path& path, const std::string& text);

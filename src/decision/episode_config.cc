@@ -8,6 +8,7 @@
 
 #include "common/config_fields.h"
 #include "common/file_io.h"
+#include "common/hash.h"
 #include "common/paths.h"
 #include "common/yaml_fields.h"
 
@@ -178,17 +179,6 @@ perception::LikelihoodModel loadLikelihoodModel(const InteractionConfig& config)
 
 nlohmann::ordered_json toJson(const InteractionConfig& c) { return configToJson(c); }
 
-std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-std::string configHash(const InteractionConfig& config) {
-  return fmt::format("{:016x}", fnv1a64(toJson(config).dump()));
-}
+std::string configHash(const InteractionConfig& config) { return hashHex(toJson(config).dump()); }
 
 }  // namespace singulate::decision

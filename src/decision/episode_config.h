@@ -63,13 +63,13 @@ struct InteractionConfig {
   /// the action (an unreachable push or grasp, a blocked descent), or it ran and changed
   /// nothing the camera sees (a push or an empty grasp after which no unit moved). Without
   /// it an out-of-reach unit, the smallest, is selected again and again until the action
-  /// cap, and a box wedged against a neighbour took 9 identical empty grasps in a row
+  /// cap, and a box wedged against a neighbour gets the same empty grasp again and again
   /// (not in the paper, whose PR2 had a human watching it).
   int max_failed_actions_at_spot = 3;
   double failed_spot_radius_m = 0.03;
   /// All strategies: the episode ends as incomplete once every unit left sits at a spot
-  /// given up on this many times (the robot cannot act on any of them; before this rule
-  /// an unreachable last unit took every action up to the cap: 314 of 400 on paper_b).
+  /// given up on this many times (the robot cannot act on any of them; without this rule
+  /// an unreachable last unit takes every action up to the cap).
   int max_give_ups_at_spot = 2;
   /// Testing strategies (fixed, adaptive): a grasp the strategy is confident of, whose
   /// planner finds no plan with both pads clear of what the camera saw (GraspPlan::
@@ -77,7 +77,7 @@ struct InteractionConfig {
   /// replaced by a push, planned as any test push, which moves the unit away from its
   /// neighbours: at most this many times per target, and while it has had fewer than
   /// max_pushes_per_target pushes; then it is grasped as planned. 0: never. Blocked grasps
-  /// were most of the empty ones. Grasp-only grasps regardless: it never pushes to test.
+  /// are most of the empty ones. Grasp-only grasps regardless: it never pushes to test.
   int max_freeing_pushes = 2;
   /// All strategies, grasp-only too: a unit cut by the workspace's edge (SpatialUnit::
   /// cut_by_workspace) whose centroid lies at least this far inside the box is pushed back
@@ -168,10 +168,8 @@ perception::LikelihoodModel loadLikelihoodModel(const InteractionConfig& config)
 /// Every effective field, nested like the YAML, keys in visitFields order (a canonical dump:
 /// configToJson, so a field is in it once it is in its config's visitFields).
 nlohmann::ordered_json toJson(const InteractionConfig& config);
-/// FNV-1a 64 of toJson(config).dump(), as 16 lowercase hex digits. Equal configs give
+/// hashHex (common/hash.h) of toJson(config).dump(): 16 lowercase hex digits. Equal configs give
 /// equal hashes on every platform, and every field a config reads is in the hash.
 std::string configHash(const InteractionConfig& config);
-/// FNV-1a 64 of a byte string.
-std::uint64_t fnv1a64(const std::string& bytes);
 
 }  // namespace singulate::decision

@@ -57,7 +57,6 @@ class AdaptiveStrategy final : public Strategy {
   bool confidentOfSingulation(const TargetState& target) const override;
   bool decidesOnEvidence() const override { return true; }
   double ratioThreshold() const { return ratio_threshold_; }
-  int minPushes() const { return min_pushes_; }
 
  private:
   double ratio_threshold_;

@@ -1,6 +1,6 @@
 #pragma once
-// Results of a Monte Carlo batch (issue 7): the manifest and results.jsonl of a
-// batch folder, as described in notes/results_format.md ("singulate-batch-1").
+// Results of a Monte Carlo batch: the manifest and results.jsonl of a
+// batch folder, format "singulate-batch-1" (for users: README.md, "Batches and sweeps").
 //
 // A batch folder OUT holds OUT/manifest.json (the batch definition, shard and
 // build, written once), OUT/results.jsonl (one JSON line per finished episode,

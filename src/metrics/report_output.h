@@ -1,5 +1,5 @@
 #pragma once
-// Text forms of a batch report (issue 7): the Markdown report (Table II per
+// Text forms of a batch report: the Markdown report (Table II per
 // scenario, side by side with the paper's figures, then paired differences, then
 // grasps on single-item units by item type) and the CSV files that
 // tools/plot_report.py draws from.

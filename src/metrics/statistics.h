@@ -1,5 +1,5 @@
 #pragma once
-// Interval estimates for batch reports (issue 7): Student t intervals for means
+// Interval estimates for batch reports: Student t intervals for means
 // and paired differences, Wilson score intervals for pooled rates, and a ratio-of-
 // sums estimate with a linearised (delta-method) t interval.
 //

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "metrics/json_members.h"
 
 namespace singulate::metrics {
 
@@ -30,7 +31,6 @@ Table2Row computeTable2Row(const EpisodeGroundTruth& t, double perception_time_p
   // Item and action counts.
   r.actual = t.actual_items;
   r.counted = t.counted;
-  r.count_accuracy = safeRatio(t.counted, t.actual_items);
   r.grasp_attempts = static_cast<int>(t.grasps.size());
   r.pushes = t.pushes;
   // Outcome histogram.
@@ -57,16 +57,40 @@ Table2Row computeTable2Row(const EpisodeGroundTruth& t, double perception_time_p
     }
   }
   r.lost = t.items_lost;
-  // Singulation rates and efficiency.
-  r.single_per_attempt = safeRatio(r.single, r.grasp_attempts);
-  r.single_plus_lucky_per_attempt = safeRatio(r.single + r.lucky, r.grasp_attempts);
-  r.grasps_per_counted = safeRatio(r.grasp_attempts, r.counted);
-  r.pushes_per_counted = safeRatio(r.pushes, r.counted);
   r.robot_clock_s = t.robot_clock_s;
   r.observations = t.observations;
   r.perception_time_per_observation_s = perception_time_per_observation_s;
   r.robot_time_s = t.robot_clock_s + t.observations * perception_time_per_observation_s;
-  r.minutes_per_counted = safeRatio(r.robot_time_s / 60.0, r.counted);
+  fillTable2Ratios(&r);
+  return r;
+}
+
+void fillTable2Ratios(Table2Row* r) {
+  r->count_accuracy = safeRatio(r->counted, r->actual);
+  r->single_per_attempt = safeRatio(r->single, r->grasp_attempts);
+  r->single_plus_lucky_per_attempt = safeRatio(r->single + r->lucky, r->grasp_attempts);
+  r->grasps_per_counted = safeRatio(r->grasp_attempts, r->counted);
+  r->pushes_per_counted = safeRatio(r->pushes, r->counted);
+  r->minutes_per_counted = safeRatio(r->robot_time_s / 60.0, r->counted);
+}
+
+Table2Row table2FromSummary(const nlohmann::json& summary, const std::string& file, const std::string& where) {
+  const nlohmann::json& t = member(summary, "table2", file, where + ": summary.table2");
+  const auto count = [&](const char* key) { return intMember(t, key, file, where + ": summary.table2." + key); };
+  Table2Row r;
+  r.actual = count("actual");
+  r.counted = count("counted");
+  r.grasp_attempts = count("grasp_attempts");
+  r.pushes = count("pushes");
+  r.single = count("single");
+  r.lucky = count("lucky");
+  r.cluttered = count("cluttered");
+  r.multiple = count("multiple");
+  r.empty_single = count("empty_single");
+  r.empty_multiple = count("empty_multiple");
+  r.lost = count("lost");
+  r.robot_time_s = numberMember(t, "robot_time_s", file, where + ": summary.table2.robot_time_s");
+  fillTable2Ratios(&r);
   return r;
 }
 

@@ -63,11 +63,18 @@ Table2Row computeTable2Row(const EpisodeGroundTruth& truth, double perception_ti
 
 /// x / y, or 0 when y is 0 (see the file comment).
 double safeRatio(double x, double y);
+/// Sets the row's ratio columns (count accuracy, the per-attempt rates, the per-counted
+/// efficiencies) from its counts and robot_time_s, by safeRatio. The one place they are computed.
+void fillTable2Ratios(Table2Row* row);
+/// The Table II row of a done episode, from its summary's "table2" (counts and robot_time_s;
+/// the ratios by fillTable2Ratios). Throws InputError naming `file` and `where` (e.g. "line 3")
+/// when a field is missing or mistyped.
+Table2Row table2FromSummary(const nlohmann::json& summary, const std::string& file, const std::string& where);
 
 /// Keys in the order of the struct (the paper's order), numbers unrounded.
 nlohmann::ordered_json toJson(const Table2Row& row);
 
-/// Column names of toCsvLine, matching shared/reference/paper-table2.csv after its
+/// Column names of toCsvLine, matching assets/reference/paper_table2.csv after its
 /// "strategy,pile" columns: actual,counted,count_accuracy,...,minutes_per_counted.
 std::string table2CsvHeader();
 /// One CSV line (no newline) of the paper's columns; ratios with 2 decimals, as printed in the paper.

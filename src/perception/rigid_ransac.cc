@@ -36,8 +36,6 @@ Eigen::Isometry3d fitPlanar(const Points& from, const Points& to) {
   return X;
 }
 
-double translationNorm(const Eigen::Isometry3d& motion) { return motion.translation().norm(); }
-
 double rotationAngleDeg(const Eigen::Isometry3d& motion) {
   return Eigen::AngleAxisd(motion.linear()).angle() * 180.0 / M_PI;
 }

@@ -69,8 +69,7 @@ std::vector<RigidCandidate> cascadedRansac(const Eigen::Matrix<double, Eigen::Dy
                                            const Eigen::Matrix<double, Eigen::Dynamic, 3>& p_after_B,
                                            const RigidRansacConfig& config, RandomGenerator& rng);
 
-/// Translation magnitude (m) and rotation angle (degrees) of a motion.
-double translationNorm(const Eigen::Isometry3d& motion);
+/// Rotation angle (degrees) of a motion.
 double rotationAngleDeg(const Eigen::Isometry3d& motion);
 
 std::string toString(CandidateSource source);

@@ -253,13 +253,6 @@ void SegmentationConfig::validate(Problems* p, const std::string& file, const st
           fmt::format("must be in [min_cluster_points = {}, 2^24], got {}", min_cluster_points, max_cluster_points));
 }
 
-const SpatialUnit* SceneState::find(int id) const {
-  for (const SpatialUnit& u : units) {
-    if (u.id == id) return &u;
-  }
-  return nullptr;
-}
-
 std::string toString(SegmentationStatus status) {
   return status == SegmentationStatus::kOk ? "ok" : "no_table_plane";
 }

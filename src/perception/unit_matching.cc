@@ -209,15 +209,6 @@ std::string toString(MatchOutcome outcome) {
   return "?";
 }
 
-const SpatialUnit& requireUnit(const SceneState& scene, int target_id) {
-  if (const SpatialUnit* unit = scene.find(target_id)) return *unit;
-  std::vector<int> ids;
-  for (const SpatialUnit& u : scene.units) ids.push_back(u.id);
-  throw InputError("<cli>", "--target",
-                   ids.empty() ? fmt::format("no unit with id {}: the before scene has no units", target_id)
-                               : fmt::format("no unit with id {}; the before scene has units {}", target_id, ids));
-}
-
 UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_scene, const Frame& after_frame,
                            const SceneState& after_scene, int target_id, const UnitMatchingConfig& config,
                            const Eigen::Vector2d& expected_shift_B) {

@@ -17,8 +17,8 @@ namespace singulate::perception {
 // same pixel, of a similar colour. "Near" grows with range like the Kinect's depth error:
 // two captures of a still surface differ by up to a disparity quantisation step or two
 // plus noise, and a step is z^2 * disparity_step_px / (fx * baseline_m), 3.8 mm at 1.1 m
-// for the Kinect (Khoshelham & Elberink 2012). A fixed 5 mm left still units of a pile at
-// 1.0-1.2 m only 0.87-0.93 unchanged between two noisy captures (measured on paper_b).
+// for the Kinect (Khoshelham & Elberink 2012). A fixed 5 mm is too tight at pile range: it
+// leaves still units of a pile at 1.0-1.2 m only about 90 % unchanged between two noisy captures.
 // Points whose window has no depth at all in the other frame (shadow, edge dropout) say
 // nothing and are left out of the fraction.
 struct UnitMatchingConfig {
@@ -106,8 +106,5 @@ UnitMatchResult matchUnits(const Frame& before_frame, const SceneState& before_s
                            const Eigen::Vector2d& expected_shift_B = Eigen::Vector2d::Zero());
 
 std::string toString(MatchOutcome outcome);
-
-/// Throws InputError naming the valid ids when `target_id` is not a unit of `scene`.
-const SpatialUnit& requireUnit(const SceneState& scene, int target_id);
 
 }  // namespace singulate::perception

@@ -243,12 +243,11 @@ GraspPlan planGrasp(const SceneState& scene, int target_id, const GraspPlannerCo
                                   config.max_grasp_height_m);
 
   // Closing direction: across the footprint's narrowest extent, unless a finger would come
-  // down on a neighbour there. In a pile that happened on every empty grasp of paper_a
-  // seed 101 (27 of 30 grasps, the same blocked plan repeated up to 13 times): a pad
-  // lands on the neighbour's top and the hand closes there, in 23 of them above the
-  // target's top. So turn the closing axis in steps away from the narrow one and take the
-  // first direction whose pads are clear and whose extent the gripper spans; none clear:
-  // the least blocked.
+  // down on a neighbour there. In a pile that is the usual cause of an empty grasp: a pad
+  // lands on the neighbour's top and the hand closes there, often above the target's top,
+  // and the same blocked plan comes back grasp after grasp. So turn the closing axis in
+  // steps away from the narrow one and take the first direction whose pads are clear and
+  // whose extent the gripper spans; none clear: the least blocked.
   const NarrowAxis axis = narrowAxis(target->footprint_B);
   const double base_yaw = std::atan2(axis.direction.y(), axis.direction.x());
   const double fingertip_z = above - kFingerReachM;

@@ -15,9 +15,9 @@
 //
 // Given a robot, the planner also asks it whether the arm can execute the push and
 // whether it could still act on the target where the push leaves it (grasp it, and
-// push it back), and takes the best-scoring candidate that passes: pushes that left
-// items beyond the arm's reach stranded them (most fixed and adaptive episodes ended
-// with units the robot could not act on).
+// push it back), and takes the best-scoring candidate that passes: a push that leaves
+// items beyond the arm's reach strands them, and the episode ends with units the robot
+// cannot act on.
 //
 // Frames: base frame B, metres; the table plane comes from the scene.
 

@@ -155,9 +155,6 @@ TEST(InteractionConfig, HashIsStableAndSeesEveryLevel) {
   e.push.aim_offset_m = 0.015;
   EXPECT_NE(configHash(a), configHash(e));
   EXPECT_EQ(toJson(e)["push_planner"]["aim_offset_m"], 0.015);
-  // FNV-1a 64 reference values.
-  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
-  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
 }
 
 TEST(InteractionConfig, JsonDumpIsCanonical) {

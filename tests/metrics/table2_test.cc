@@ -130,8 +130,8 @@ TEST(Table2, JsonKeysInThePapersOrder) {
 }
 
 TEST(Table2, CsvMatchesThePaperColumns) {
-  // The columns of shared/reference/paper-table2.csv after "strategy,pile" (copied here:
-  // tests never read the shared folder).
+  // The columns of assets/reference/paper_table2.csv after "strategy,pile" (copied here; keep
+  // the two in step).
   EXPECT_EQ(
       table2CsvHeader(),
       "actual,counted,count_accuracy,grasp_attempts,pushes,single,lucky,cluttered,multiple,empty_single,"

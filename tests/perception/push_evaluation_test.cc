@@ -98,7 +98,7 @@ TEST(PushEvaluation, SingleTexturedBoxIsEvidenceForOneItem) {
   EXPECT_GE(e.candidates.size(), 1u);
   double m = 0, deg = 0;
   error(e.best_motion_B, box, pushed, &m, &deg);
-  // Observed 0.25 mm and 0.24 deg; tolerance 2 mm and 1 deg as the issue asks.
+  // Observed 0.25 mm and 0.24 deg; required tolerance 2 mm and 1 deg.
   EXPECT_LT(m, 0.002);
   EXPECT_LT(deg, 1.0);
   EXPECT_GE(e.best_score, 0.9);

@@ -64,7 +64,7 @@ TEST(RigidRansac, RecoversKnownMotionWithOutliers) {
   RandomGenerator ransac_rng(3);
   const std::vector<RigidCandidate> cands = cascadedRansac(a, b, RigidRansacConfig{}, ransac_rng);
   ASSERT_FALSE(cands.empty());
-  // The issue asks for 2 mm and 1 deg.
+  // Required: 2 mm and 1 deg.
   // Compared where the object is: the translation of a motion about the base origin mixes in its rotation.
   EXPECT_LT((cands[0].motion_B * c - truth * c).norm(), 0.002);
   EXPECT_LT(angleBetweenDeg(cands[0].motion_B, truth), 1.0);

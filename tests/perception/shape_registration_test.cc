@@ -58,8 +58,8 @@ TEST(ShapeRegistration, RecoversTheMotionOfAnUntexturedBox) {
 }
 
 // A square box has no in-plane principal axes: its principal-axis alignment is arbitrary in
-// yaw (paper_b's toy_cross, 4-fold symmetric, scored under 0.9 in 66 % of its shape-registered
-// pushes as a single item). The yaw candidates find the turn, modulo the square's 90 degrees.
+// yaw (so a 4-fold symmetric item such as the toy_cross, registered by shape alone, often scores
+// low as a single item). The yaw candidates find the turn, modulo the square's 90 degrees.
 TEST(ShapeRegistration, RecoversTheTurnOfASquareBoxWithoutPrincipalAxes) {
   testing::SyntheticBox box = boxOnTable(0.70, 0.0, 0.1, {0.07, 0.07, 0.04}, 1);
   box.textured = false;

@@ -63,7 +63,7 @@ TEST_P(SparseShift, RecoversAKnownImageShift) {
   const SparseCorrespondences s =
       findSparseCorrespondences(before, after, centralSquare(100), {}, SparseCorrespondenceConfig{});
   ASSERT_GE(s.size(), 50);
-  // Every pair within 0.5 px of the true shift, as the issue asks (observed worst 0.05 px).
+  // Every pair within 0.5 px of the true shift, as required (observed worst 0.05 px).
   double worst = 0;
   for (int i = 0; i < s.size(); ++i) {
     const Eigen::Vector2d flow = s.uv_after.row(i) - s.uv_before.row(i);

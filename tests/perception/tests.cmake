@@ -1,4 +1,4 @@
-# Perception (issue 4) tests: one file per source file in src/perception.
+# Perception tests: one file per source file in src/perception.
 singulate_test(test_perception
   perception/synthetic_scene.cc
   perception/color_test.cc
@@ -10,6 +10,7 @@ singulate_test(test_perception
   perception/overlay_test.cc
   perception/push_evaluation_test.cc
   perception/rigid_ransac_test.cc
+  perception/scene_state_test.cc
   perception/roc_test.cc
   perception/segmentation_test.cc
   perception/shape_registration_test.cc

@@ -27,6 +27,8 @@
 #include <thread>
 
 #include "common/error.h"
+#include "common/file_io.h"
+#include "common/hash.h"
 #include "common/random.h"
 #include "decision/episode_config.h"
 #include "metrics/batch_results.h"
@@ -40,15 +42,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
 /// Versions of the libraries this binary was compiled against (from their headers).
 ordered_json dependencyVersions() {
@@ -168,7 +161,7 @@ pid_t spawnWorker(const BatchDefinition& def, const Job& job) {
 
 /// CPU time (user + system) a running process has used, seconds; -1 if unknown.
 double cpuSeconds(pid_t pid) {
-  std::istringstream in(readText(fmt::format("/proc/{}/stat", pid)));
+  std::istringstream in(readFileOrEmpty(fmt::format("/proc/{}/stat", pid)));
   std::string text = in.str();
   const std::size_t paren = text.rfind(')');
   if (paren == std::string::npos) return -1.0;
@@ -185,7 +178,7 @@ double cpuSeconds(pid_t pid) {
 
 /// The last "error: ..." style line main() prints before a non-zero exit.
 std::string failureFromLog(const fs::path& log) {
-  std::istringstream in(readText(log));
+  std::istringstream in(readFileOrEmpty(log));
   std::string line, found;
   while (std::getline(in, line)) {
     for (const char* prefix : {"error: ", "simulation error: ", "internal error: "}) {
@@ -227,7 +220,7 @@ metrics::EpisodeResultLine finishedLine(const Worker& w, int status, double time
     fail(reason.empty() ? fmt::format("exit code {} (see {})", WEXITSTATUS(status), log.string())
                         : fmt::format("exit code {}: {}", WEXITSTATUS(status), reason));
   } else {
-    const std::string text = readText(w.job.dir / "summary.json");
+    const std::string text = readFileOrEmpty(w.job.dir / "summary.json");
     r.summary = ordered_json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (text.empty() || r.summary.is_discarded() || !r.summary.is_object()) {
       fail("worker exited 0 without a valid summary.json");
@@ -381,7 +374,7 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
     }
     scenarios.push_back({{"name", spec.name},
                          {"file", sim::portableScenarioFile(spec)},
-                         {"hash", hex64(decision::fnv1a64(readText(file)))},
+                         {"hash", hashHex(readFileOrEmpty(file))},
                          {"seed", spec.seed}});
   }
 
@@ -395,7 +388,7 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
     config_hashes[s] = decision::configHash(config);
     const fs::path model = decision::likelihoodModelPath(config);
     if (!fs::exists(model)) throw InputError(model.string(), "likelihood_model", "file does not exist");
-    model_hashes[s] = hex64(decision::fnv1a64(readText(model)));
+    model_hashes[s] = hashHex(readFileOrEmpty(model));
   }
 
   ordered_json m;
@@ -411,7 +404,7 @@ ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard
                 {"seed_rule", "deriveSeed(scenario seed, episode index)"}};
   m["shard"] = {{"index", shard_index}, {"count", shard_count}};
   m["build"] = {{"software_version", sim::softwareVersion()},
-                {"git_commit", ""},
+                {"git_commit", SINGULATE_GIT_COMMIT},
                 {"executable_hash", executableHash()},  // --resume refuses to mix builds
                 {"dependencies", dependencyVersions()}};
   return m;

@@ -1,7 +1,7 @@
 #pragma once
-// Monte Carlo batches (issue 7): every (scenario, strategy, episode index) of a
+// Monte Carlo batches: every (scenario, strategy, episode index) of a
 // batch definition, run in worker processes, recorded in a batch folder as
-// described in notes/results_format.md and src/metrics/batch_results.h.
+// described in src/metrics/batch_results.h (and README.md, "Batches and sweeps").
 //
 // Design: the parent process never runs an episode. It forks one worker per
 // episode that execs this same binary (/proc/self/exe) as

@@ -1,6 +1,6 @@
-// `singulate batch` (issue 7): Monte Carlo batches of episodes in parallel worker
+// `singulate batch`: Monte Carlo batches of episodes in parallel worker
 // processes, resumable, shardable; see tools/singulate/batch_runner.h for the design
-// and notes/results_format.md for the folder it writes.
+// and src/metrics/batch_results.h for the folder it writes.
 #include <fmt/format.h>
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 // `singulate segment` prints a frame's spatial units; `singulate evaluate-push` evaluates
-// one push from a before and an after frame (perception, issue 4).
+// one push from a before and an after frame (paper Sec. V).
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>

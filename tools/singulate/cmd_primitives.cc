@@ -12,7 +12,7 @@
 #include "perception/segmentation.h"
 #include "planning/grasp_planner.h"
 #include "planning/push_planner.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 #include "sim/world/oracle.h"
 #include "tools/singulate/commands.h"
 #include "tools/singulate/scenario_loading.h"

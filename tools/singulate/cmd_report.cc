@@ -1,4 +1,4 @@
-// `singulate report DIR...`: Table II of a batch (issue 7). Merges the result
+// `singulate report DIR...`: Table II of a batch. Merges the result
 // folders of one batch (its shards), aggregates their results lines per (scenario,
 // strategy) with 95 % intervals, puts the paper's Table II beside them, adds paired
 // differences between strategies and the grasps on single-item units per item type

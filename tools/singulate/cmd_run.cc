@@ -1,4 +1,4 @@
-// `singulate run`: one episode of the arrangement task (issue 6) on a seeded pile:
+// `singulate run`: one episode of the arrangement task on a seeded pile:
 // the pile-interaction loop with a strategy, every grasp labelled from ground truth,
 // and the paper's Table II row printed at the end (and written with --out).
 #include <fmt/format.h>
@@ -86,7 +86,7 @@ int runEpisodeCommand(const RunOptions& o) {
   options.video = video;
   const sim::EpisodeRun run = sim::runEpisode(spec, seed, config, options);
 
-  // The Table II row, as in shared/reference/paper-table2.csv.
+  // The Table II row, as in assets/reference/paper_table2.csv.
   fmt::print("scenario {} seed {} strategy {}: {} ({})\n", spec.name, seed, config.strategy,
              decision::toString(run.result.status), run.result.reason);
   fmt::print("strategy,pile,{}\n", metrics::table2CsvHeader());

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/file_io.h"
 #include "metrics/batch_results.h"
 #include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
@@ -85,16 +86,9 @@ void checkExistingShards(const fs::path& out, const ordered_json& manifest, int 
   }
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Refuses to replace a script with other content (perhaps edited by hand) without --force.
 void checkReplaceable(const fs::path& file, const std::string& text, bool force) {
-  if (fs::exists(file) && readText(file) != text && !force)
+  if (fs::exists(file) && readFileOrEmpty(file) != text && !force)
     throw InputError(file.string(), "",
                      "exists with other content (another submission's options, or edited by hand); "
                      "--force replaces it");

@@ -1,4 +1,4 @@
-// `singulate sweep` (issue 7, the paper's future work in Sec. VII): one batch per
+// `singulate sweep` (the paper's future work in Sec. VII): one batch per
 // combination of parameter values, each a normal resumable batch folder
 // OUT/<name>=<value>[,<name>=<value>...]/, then one table (sweep.md, sweep.csv) of
 // the Table II figures per value and one figure (sweep.png, tools/plot_sweep.py).

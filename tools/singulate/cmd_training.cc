@@ -1,4 +1,4 @@
-// Likelihood-model training (issue 7, paper Sec. V-D, V-E):
+// Likelihood-model training (paper Sec. V-D, V-E):
 //   `singulate train-sequences`  generates labelled push sequences on single- and
 //                                multi-item piles (sim/training/training_sequences.h)
 //   `singulate fit-likelihood`   fits the histogram model from a training set
@@ -22,6 +22,7 @@
 #include <sstream>
 
 #include "common/file_io.h"
+#include "common/hash.h"
 #include "common/paths.h"
 #include "decision/episode_config.h"
 #include "frame/frame_io.h"
@@ -57,10 +58,10 @@ struct SequencesOptions {
 struct FitOptions {
   std::vector<std::string> dirs;
   std::string out;
-  // 10. More bins fit held-out training seeds better (24: +0.2 nats per push, a higher AUC), but
-  // the test piles' scores sit lower than the training piles' (single items in clutter: median
-  // 0.94 against 0.98), and 24 bins put them among the training multiples: adaptive paper_b took
-  // 18.8 pushes per counted item against 12.3 (BENCHMARKS.md, "The model's bins").
+  // 10. More bins fit held-out training pushes better, but single items in clutter score lower
+  // than the training piles' single items (median dense score about 0.94 against 0.98), and finer
+  // bins put those scores among the training multiples, so the adaptive loop pushes single items
+  // far longer before it counts them.
   int bins = 10;
   // The paper's dense score. The single-motion score separates held-out training pushes better
   // after one or two pushes, but single items in a cluttered pile leave more unexplained than
@@ -207,10 +208,6 @@ std::vector<sim::ScenarioSpec> paperScenarios(std::vector<std::string>* files) {
   return specs;
 }
 
-std::string modelHash(const fs::path& path) {
-  return fmt::format("{:016x}", decision::fnv1a64(readInputFile(path, "file")));
-}
-
 int runTrainSequences(const SequencesOptions& o) {
   // Inputs first, then the output folder, then the work.
   if (o.sequences < 1 || o.sequences > 100000) {
@@ -313,11 +310,11 @@ int runTrainSequences(const SequencesOptions& o) {
   m["start_index"] = o.start_index;
   m["software_version"] = sim::softwareVersion();
   // The build itself: the version string does not change with uncommitted edits, the binary does.
-  m["executable_hash"] = modelHash(fs::read_symlink("/proc/self/exe"));
+  m["executable_hash"] = fileHashHex(fs::read_symlink("/proc/self/exe"));
   m["scenario"] = base.name;
   m["config_hash"] = decision::configHash(config);
   m["likelihood_model"] = config.likelihood_model;
-  m["likelihood_model_hash"] = modelHash(model_path);
+  m["likelihood_model_hash"] = fileHashHex(model_path);
   m["item_types"] = training.item_types;
   m["items_excluded_from"] = excluded_files;
   m["training"] = {{"min_items", training.min_items},         {"max_items", training.max_items},

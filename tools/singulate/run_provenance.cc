@@ -7,13 +7,12 @@
 
 #include "common/error.h"
 #include "common/file_io.h"
+#include "common/hash.h"
 #include "common/paths.h"
 #include "decision/episode_config.h"
 #include "sim/scenario/scenario.h"
 
 namespace singulate::cli {
-
-std::string hashHex(const std::string& bytes) { return fmt::format("{:016x}", decision::fnv1a64(bytes)); }
 
 std::string executableHash() {
   static const std::string hash = [] {

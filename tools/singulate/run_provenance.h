@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/hash.h"
+
 namespace singulate::cli {
 
 struct RunProvenance {
@@ -41,8 +43,5 @@ std::string canonicalDataDir();
 /// Identity of this executable: the hash of its bytes. A rebuild that changes the code
 /// changes it.
 std::string executableHash();
-
-/// 16 hex digits of fnv1a64(bytes).
-std::string hashHex(const std::string& bytes);
 
 }  // namespace singulate::cli

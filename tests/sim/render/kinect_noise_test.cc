@@ -163,7 +163,7 @@ TEST(KinectNoise, DisabledGivesIdealMillimetresAndDrawsNothing) {
 
 TEST(KinectNoise, FlatWallSpreadMatchesModelAt1And2m) {
   // Full default model on a frontal wall; measured spread within 25% of the
-  // published sigma_z (issue 3). Observed: within about 5%.
+  // published sigma_z. Observed: within about 5%.
   const CameraIntrinsics k;
   const KinectNoiseConfig c;
   for (double z : {1.0, 2.0}) {

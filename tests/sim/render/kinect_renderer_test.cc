@@ -185,7 +185,7 @@ TEST(KinectRenderer, PixelCoverageFollowsPixelCentres) {
 }
 
 TEST(KinectRenderer, TableDepthMatchesGeometryWithin1mm) {
-  // Observed residual is float rounding (< 0.01 mm); the tolerance is 1 mm.
+  // Observed residual is float rounding (< 0.01 mm); the required tolerance is 1 mm.
   const CameraIntrinsics k;
   for (const Eigen::Isometry3d& X_BC : {lookingDown(), lookingOblique()}) {
     KinectRenderer r(k);

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/paths.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 
 namespace singulate::sim {
 namespace {
@@ -84,7 +84,7 @@ TEST(ArmKinematics, ContinuousJointsTakeTheTurnNearestTheSeed) {
 
 TEST(ArmKinematics, WaypointsAlongTheShoulderLiftLimitConvergeInAFewIterations) {
   // A 36 cm move recorded in a paper_b episode (torso frame), along which the shoulder lift sits
-  // on its lower limit. Clamping the Newton step there (KDL's NR_JL) converged linearly: 0.4-3 ms
+  // on its lower limit. Clamping the Newton step there (KDL's NR_JL) converges linearly: 0.4-3 ms
   // a waypoint instead of ~30 µs. Holding the joint and solving for the others takes a few steps.
   const ArmKinematics arm = pr2RightArm();
   Eigen::Isometry3d X_start = Eigen::Isometry3d::Identity();

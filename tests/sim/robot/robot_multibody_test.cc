@@ -44,8 +44,8 @@ TEST(RobotMultibody, LinkPosesMatchTheUrdfForwardKinematics) {
   }
 }
 
-// An item that fell off the table's near edge onto the base (paper_b, adaptive, episode 9 of a
-// comparison batch: 43 guarded descents stopped by it). A guarded arm move watches the arm only.
+// An item that fell off the table's near edge onto the base touches the robot, but must not stop
+// the arm's guarded descents: a guarded arm move watches the arm only.
 TEST(RobotMultibody, AnItemLyingOnTheBaseTouchesTheRobotButNotTheArm) {
   World world(PhysicsConfig{}, TableSpec{});
   world.addRobot(pr2(), "pr2.urdf", {});

@@ -1,7 +1,7 @@
 // Push-evaluation registration against ground truth: every shipped item type, alone and
 // beside a still box, teleported by seeded random planar motions (1-5 cm, within 20 deg),
 // rendered by the head Kinect and evaluated with the core's defaults and the shipped model.
-// The accuracy bar: ideal frames, at least 95 % of trials within 3 mm and 3 deg;
+// The accuracy bar: ideal frames, at least 95 % of trials within 3 mm and 3 deg;
 // Kinect noise, at least 90 % within 5 mm and 5 deg (pooled over types and settings; a line
 // per type and setting says where the misses are). Flat-sided items meet it; round and small
 // ones do not yet, and are held to what they reach (roundOrSmall below). Trials in which the segmentation finds no unit
@@ -214,7 +214,7 @@ std::vector<RegistrationOutcome> runEveryType(bool noise, double max_translation
 // Round and small items: an upright can, jar or bottle turned about its own axis shows the
 // turn only through its texture (the untextured green_cylinder not at all), and a 3 degree
 // turn of a 1.6 cm jar moves its surface by under 1 mm. These types are held to the
-// accuracy they reach now, which is below the bar; the others to the bar itself.
+// accuracy they reach, which is below the bar; the others to the bar itself.
 bool roundOrSmall(const std::string& type) {
   return type.rfind("can_", 0) == 0 || type.rfind("toiletry_", 0) == 0 || type == "green_cylinder" ||
          type == "toy_ring";
@@ -241,7 +241,7 @@ TEST(RegistrationAccuracy, IdealFramesRegisterWithin3MmAnd3Deg) {
   const GroupAccuracy g = accuracyByGroup(all, 0.003, 3.0);
   RecordProperty("flat_sided_within_3mm_3deg", std::to_string(g.flat_sided));
   RecordProperty("round_or_small_within_3mm_3deg", std::to_string(g.round_or_small));
-  EXPECT_GE(g.flat_sided, 0.95);      // the bar; measured 0.98
+  EXPECT_GE(g.flat_sided, 0.95);      // the bar; measured 0.98
   EXPECT_GE(g.round_or_small, 0.60);  // below it; measured 0.63
 }
 
@@ -250,7 +250,7 @@ TEST(RegistrationAccuracy, KinectFramesRegisterWithin5MmAnd5Deg) {
   const GroupAccuracy g = accuracyByGroup(all, 0.005, 5.0);
   RecordProperty("flat_sided_within_5mm_5deg", std::to_string(g.flat_sided));
   RecordProperty("round_or_small_within_5mm_5deg", std::to_string(g.round_or_small));
-  EXPECT_GE(g.flat_sided, 0.90);      // the bar; measured 0.96
+  EXPECT_GE(g.flat_sided, 0.90);      // the bar; measured 0.96
   EXPECT_GE(g.round_or_small, 0.72);  // below it; measured 0.739, the small flat items seen by the area rule included
 }
 

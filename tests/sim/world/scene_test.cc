@@ -152,8 +152,8 @@ TEST(Scene, AnUnreachablePileCentreFailsNamingTheReach) {
 }
 
 // Items kept awake (sleeping off) on settled paper_b piles for 15 s: with friction anchors static
-// friction holds them; without, items leaning on others slide. Over seeds 1-10 the largest creep
-// was 0-5.1 mm with anchors and 3.1-119 mm without (BENCHMARKS.md, "Islands by contact").
+// friction holds them; without, items leaning on others slide. On these two piles the largest
+// creep stays under a millimetre with anchors and exceeds 4 mm without.
 TEST(Scene, AnAwakePileHoldsStillWithFrictionAnchors) {
   auto creep_m = [](bool anchors) {
     ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));
@@ -175,8 +175,8 @@ TEST(Scene, AnAwakePileHoldsStillWithFrictionAnchors) {
   EXPECT_GT(creep_m(false), 0.004);  // the test can tell
 }
 
-// paper_b seed 5 settles 4-5 cm from the tucked right arm. Bullet joined the items to the arm's
-// always-awake island while their broadphase boxes (padded 5 cm) overlapped, so none ever slept.
+// paper_b seed 5 settles 4-5 cm from the tucked right arm. Bullet joins the items to the arm's
+// always-awake island while their broadphase boxes (padded 5 cm) overlap, so none would ever sleep.
 TEST(Scene, ASettledPileBesideTheArmFallsAsleep) {
   auto asleep = [](bool islands_by_contact, bool lock_unused_joints) {
     ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_b.yaml"));

@@ -60,7 +60,7 @@ TEST(WorldItemShape, TheBoxIsTightAndTheContactThresholdIsTheLooseBoxs) {
     shape->getAabb(btTransform::getIdentity(), lo, hi);
     for (int axis = 0; axis < 3; ++axis) {
       // The mesh's box, plus the 1 mm margin twice and the 5 mm padding, each side; the box
-      // cached with the 4 cm margin was 41 mm a side wider than the mesh.
+      // cached with Bullet's 4 cm default margin would be 41 mm a side wider than the mesh.
       EXPECT_GE(hi[axis] - lo[axis], type.extents[axis]);
       EXPECT_LE(hi[axis] - lo[axis], type.extents[axis] + 2 * 0.007 + 1e-9) << "axis " << axis;
     }

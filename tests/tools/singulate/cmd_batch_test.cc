@@ -1,15 +1,16 @@
-// `singulate batch` end to end (issue 7): resume after kill -9, --jobs independence,
+// `singulate batch` end to end: resume after kill -9, --jobs independence,
 // a torn last line, failing episodes, refused resumes and bad flags. Runs the real
 // binary on scenarios/single_item.yaml with a small action cap (a few seconds per
 // episode).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +118,14 @@ TEST_F(Batch, EveryEpisodeRunsOnItsOwnPileAndOneJobGivesTheSameResultsAsTwo) {
   EXPECT_EQ(manifest["batch"]["episodes"], 3);
   EXPECT_EQ(manifest["shard"]["count"], 1);
   EXPECT_FALSE(manifest["build"]["dependencies"]["bullet"].get<std::string>().empty());
+  // The commit the build was configured at: the checkout's HEAD (none outside a git checkout).
+  std::string head;
+  if (FILE* git = popen("git -C " SINGULATE_SOURCE_DATA_DIR " rev-parse HEAD 2>/dev/null", "r")) {
+    char line[64] = {};
+    if (fgets(line, sizeof line, git)) head = std::string(line).substr(0, 40);
+    pclose(git);
+  }
+  EXPECT_EQ(manifest["build"]["git_commit"], head);
 
   // --jobs 1: the same summaries, byte for byte.
   const fs::path out = root_ / "one_job";

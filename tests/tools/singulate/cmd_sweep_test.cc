@@ -1,4 +1,4 @@
-// `singulate sweep` end to end (issue 7): one batch folder per value, the table per
+// `singulate sweep` end to end: one batch folder per value, the table per
 // value, refused resumes and bad parameters. Two cheap single_item episodes.
 #include <gtest/gtest.h>
 #include <unistd.h>

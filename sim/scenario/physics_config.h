@@ -8,32 +8,30 @@
 namespace singulate::sim {
 
 struct PhysicsConfig {
-  double time_step = 1.0 / 240.0;   ///< seconds per physics step
-  int solver_iterations = 10;       ///< sequential-impulse iterations per step
-  double gravity = 9.81;            ///< m/s^2, pointing down the base frame's -z
-  double max_linear_speed = 5.0;    ///< m/s; faster bodies count as a blow-up
-  double max_angular_speed = 200.0; ///< rad/s; faster bodies count as a blow-up
-  double workspace_radius = 5.0;    ///< metres from the robot base beyond which a body has blown up
+  double time_step = 1.0 / 240.0;    ///< seconds per physics step
+  int solver_iterations = 10;        ///< sequential-impulse iterations per step
+  double gravity = 9.81;             ///< m/s^2, pointing down the base frame's -z
+  double max_linear_speed = 5.0;     ///< m/s; faster bodies count as a blow-up
+  double max_angular_speed = 200.0;  ///< rad/s; faster bodies count as a blow-up
+  double workspace_radius = 5.0;     ///< metres from the robot base beyond which a body has blown up
   /// An item slower than both sleep speeds for 2 s falls asleep (is not simulated until touched).
-  /// Bullet's 0.8 m/s lets an item still sliding at half a metre a second freeze. Before friction
-  /// anchors and islands by contact, resting piles never slept below ~0.1 m/s and 1 rad/s (the
-  /// solver's jitter reached ~0.05 m/s); now they do at 0.02 m/s and 0.2 rad/s, but paper_b
-  /// episodes had more topology changes (BENCHMARKS.md, "Islands by contact").
+  /// Bullet's 0.8 m/s lets an item still sliding at half a metre a second freeze. With friction
+  /// anchors and islands by contact, resting piles also sleep at 0.02 m/s and 0.2 rad/s, but
+  /// episodes then see more topology changes; without them the solver's jitter (~0.05 m/s) keeps
+  /// resting piles awake below ~0.1 m/s and 1 rad/s.
   double sleep_linear_speed = 0.1;   ///< m/s
   double sleep_angular_speed = 1.0;  ///< rad/s
   /// Friction anchors on every item (Bullet's CF_HAS_FRICTION_ANCHOR): a contact within the
   /// friction cone keeps its point and pulls back to it, so static friction holds. Without
-  /// them items leaning on others creep while awake: on paper_b piles kept awake for 15 s,
-  /// 3-119 mm without and 0-5 mm with, and the camera saw units the push never touched change
-  /// (BENCHMARKS.md, "Friction anchors" and "Islands by contact").
+  /// them items leaning on others creep while awake, by up to centimetres over seconds, and the
+  /// camera sees units the push never touched change.
   bool friction_anchors = true;
   /// Bodies share a simulation island (solved together, asleep only together) only while they
   /// touch. Bullet joins them while their broadphase boxes, padded 5 cm, overlap: the always-awake
-  /// arm then kept every item near it awake, and a push woke the whole pile (BENCHMARKS.md,
-  /// "Islands by contact").
+  /// arm then keeps every item near it awake, and a push wakes the whole pile.
   bool islands_by_contact = true;
-  double motor_kp = 1.0;            ///< position gain of the joint motors (Bullet's velocity-level units)
-  double motor_kd = 1.0;            ///< velocity gain of the joint motors
+  double motor_kp = 1.0;  ///< position gain of the joint motors (Bullet's velocity-level units)
+  double motor_kd = 1.0;  ///< velocity gain of the joint motors
   /// Lists the fields for readConfig and configToJson (common/config_fields.h).
   template <class Fields>
   void visitFields(Fields& f) {

@@ -1,4 +1,4 @@
-#include "sim/robot/grasp_trial.h"
+#include "sim/pr2/grasp_trial.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "common/random.h"
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 #include "sim/world/item_placement.h"
 #include "sim/world/oracle.h"
 #include "sim/world/scene.h"
@@ -25,7 +25,6 @@ constexpr double kTouchingGapM = 0.001;
 constexpr std::uint64_t kSceneStream = 1;
 constexpr std::uint64_t kNoiseStream = 2;
 constexpr std::uint64_t kSegmentationStream = 3;
-
 
 std::string neighbourTypeOf(const GraspTrialSpec& spec) {
   return spec.neighbour_type.empty() ? defaultNeighbourType(spec.item_type) : spec.neighbour_type;
@@ -49,7 +48,6 @@ std::vector<Eigen::Vector3d> neighbourBearings(const GraspTrialSpec& spec, const
   }
   return {};
 }
-
 
 // Plans a grasp of trial->target_unit_id on `scene`, executes it and records what the
 // grasp lifted and where its descents stopped.
@@ -145,8 +143,9 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
     X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
     X.translation() = world.item(trial.item_id).X_BM.translation();
     // The lowest rotated vertex 1 mm above the table top.
-    X.translation().z() = world.tableTop() + maxAlong(meshVertices(type), Eigen::Isometry3d(X.linear()),
-                                                      -Eigen::Vector3d::UnitZ()) + 0.001;
+    X.translation().z() = world.tableTop() +
+                          maxAlong(meshVertices(type), Eigen::Isometry3d(X.linear()), -Eigen::Vector3d::UnitZ()) +
+                          0.001;
     world.setItemPose(trial.item_id, X);
     world.step(static_cast<int>(std::ceil(1.0 / world.physics().time_step)));
   }
@@ -158,9 +157,9 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
   for (const Eigen::Vector3d& d_B : neighbourBearings(spec, n_B)) {
     const ItemType& type = library.get(neighbourTypeOf(spec));
     const bool touching = spec.layout == GraspTrialLayout::kTouchingPair && trial.neighbour_ids.empty();
-    trial.neighbour_ids.push_back(world.addItem(
-        type, besidePose(type, maxAlong(item_M, X_BM, d_B), X_BM.translation(), d_B,
-                         touching ? kTouchingGapM : spec.neighbour_gap_m, world.tableTop())));
+    trial.neighbour_ids.push_back(
+        world.addItem(type, besidePose(type, maxAlong(item_M, X_BM, d_B), X_BM.translation(), d_B,
+                                       touching ? kTouchingGapM : spec.neighbour_gap_m, world.tableTop())));
   }
   if (!trial.neighbour_ids.empty()) world.step(static_cast<int>(std::ceil(0.5 / world.physics().time_step)));
 
@@ -181,7 +180,8 @@ GraspTrial runGraspTrial(const ScenarioSpec& base, const GraspTrialSpec& spec,
   const auto [unit_id, pixels] = unitHoldingMostOf(frame, seg.scene, trial.item_id);
   if (pixels < oracle.min_pixels_per_item) {
     trial.status = GraspTrialStatus::kItemNotSeen;
-    trial.reason = fmt::format("the item covers {} pixels of a unit (fewer than {})", pixels, oracle.min_pixels_per_item);
+    trial.reason =
+        fmt::format("the item covers {} pixels of a unit (fewer than {})", pixels, oracle.min_pixels_per_item);
     return trial;
   }
   trial.target_unit_id = unit_id;

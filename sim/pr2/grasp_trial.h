@@ -31,10 +31,10 @@ namespace singulate::sim {
 
 /// Where the neighbours of a grasp trial's item lie.
 enum class GraspTrialLayout {
-  kAlone,        ///< no neighbour
-  kAcrossNarrow, ///< one neighbour on the +n side: where a grasp across the narrow axis puts a finger
-  kAlongLong,    ///< one neighbour at the end of the item's long axis (n turned +90 deg)
-  kBothNarrow,   ///< two neighbours, on the +n and the -n sides
+  kAlone,         ///< no neighbour
+  kAcrossNarrow,  ///< one neighbour on the +n side: where a grasp across the narrow axis puts a finger
+  kAlongLong,     ///< one neighbour at the end of the item's long axis (n turned +90 deg)
+  kBothNarrow,    ///< two neighbours, on the +n and the -n sides
   /// A box touching the item on the +n side (1 mm apart: one spatial unit of two items) and
   /// another at the end of the item's long axis, neighbour_gap_m beyond: the first
   /// neighbour is in the target unit, the second is the neighbour a finger must not land on.
@@ -51,11 +51,11 @@ struct GraspTrialSpec {
   /// Lay the item on its side before anything else: its mesh z axis (a can's or bottle's
   /// axis) horizontal, then settled for a second (it may roll).
   bool on_side = false;
-  bool noise = true;               ///< Kinect noise on (the base scenario's model) or ideal frames
+  bool noise = true;  ///< Kinect noise on (the base scenario's model) or ideal frames
   /// After a grasp that counted, place the item in the first arrangement slot and measure
   /// where it comes to rest (GraspTrial::place_*).
   bool place = false;
-  std::uint64_t seed = 1;          ///< the settled pose, the noise and the segmentation
+  std::uint64_t seed = 1;  ///< the settled pose, the noise and the segmentation
 
   /// Appends a problem per invalid field (file "<grasp trial>").
   void validate(Problems* problems) const;
@@ -72,12 +72,12 @@ struct GraspTrial {
   GraspTrialStatus status = GraspTrialStatus::kOk;
   std::string reason;  ///< a sentence saying why the status, or what the grasp did
 
-  int item_id = 0;                   ///< the item's world id (0: a pile trial on a multi-item unit)
+  int item_id = 0;  ///< the item's world id (0: a pile trial on a multi-item unit)
   /// Elevation of the item's mesh z axis above the table plane when the camera looked, degrees
   /// (0: a can's axis lies flat, on its side; 90: upright). 0 for pile trials.
   double item_axis_elevation_deg = 0.0;
-  std::vector<int> neighbour_ids;    ///< the neighbours' world ids, but those in the target unit
-  int target_unit_id = 0;            ///< the unit planned for
+  std::vector<int> neighbour_ids;      ///< the neighbours' world ids, but those in the target unit
+  int target_unit_id = 0;              ///< the unit planned for
   std::vector<int> target_unit_items;  ///< items the target unit shows (ground truth, oracle rule)
   GraspPlan plan;
   GraspReport report;

@@ -1,4 +1,4 @@
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -61,9 +61,9 @@ SimulatedPr2::SimulatedPr2(Scene& scene, const ManipulationConfig& config, std::
     if (it != config_.retract_joints.end()) q_retract_[i] = it->second;
   }
   // The episode starts with the arm in the retract pose, beside the table. Getting
-  // there from the scenario's tuck once the pile is built swept the folded forearm
-  // through the near edge of the pile (paper_b seed 103), so the arm is put there
-  // directly, as if it had moved before the items were placed.
+  // there from the scenario's tuck once the pile is built can sweep the folded forearm
+  // through the near edge of the pile, so the arm is put there directly, as if it had
+  // moved before the items were placed.
   scene_.world().robot()->resetJoints(armJointMap(q_retract_));
   q_cmd_ = q_retract_;
   scene_.world().step(static_cast<int>(std::ceil(config_.settle_time_s / scene_.world().physics().time_step)));
@@ -87,8 +87,7 @@ std::vector<Eigen::Vector2d> SimulatedPr2::arrangementSlots() const {
   std::vector<Eigen::Vector2d> slots;
   for (int r = 0; r < config_.arrangement_rows; ++r)
     for (int c = 0; c < config_.arrangement_columns; ++c)
-      slots.push_back(config_.arrangement_origin_B +
-                      config_.arrangement_spacing_m * Eigen::Vector2d(c, -r));
+      slots.push_back(config_.arrangement_origin_B + config_.arrangement_spacing_m * Eigen::Vector2d(c, -r));
   return slots;
 }
 
@@ -184,13 +183,15 @@ bool SimulatedPr2::interpolateTo(const Eigen::VectorXd& q_target, int steps, Gua
     if (!logged && spdlog::should_log(spdlog::level::debug)) {
       if (const std::string c = scene_.world().robotContactDescription(0.0, arm_links_); !c.empty()) {
         const Eigen::Vector3d p = toolPose().translation();
-        spdlog::debug("while {}: {} (tool at {:.3f} {:.3f} {:.3f}, step {}/{})", phase_, c, p.x(), p.y(), p.z(), s, steps);
+        spdlog::debug("while {}: {} (tool at {:.3f} {:.3f} {:.3f}, step {}/{})", phase_, c, p.x(), p.y(), p.z(), s,
+                      steps);
         logged = true;
       }
     }
     if (guard == Guard::kSetDown) {
       if (!scene_.world().heldItemSetDown(finger_links_, kSetDownMinNormalZ,
-                                           kSetDownSupportSpeedFraction * config_.cartesian_speed)) continue;
+                                          kSetDownSupportSpeedFraction * config_.cartesian_speed))
+        continue;
       last_contact_ = "the held item rests on something";
       commandArm(measuredArmJoints());
       run(config_.settle_time_s);
@@ -275,11 +276,12 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
   X_B_goal.linear() = topDownRotation(yaw);
   X_B_goal.translation() = p_B + Eigen::Vector3d(0, 0, height);
   // Transfer height: the configured one, or lower where the top-down pose over a far goal
-  // is out of reach up there (about 1 in 5 pushes on paper_b at 20 cm).
+  // is out of reach up there (common for far goals at 20 cm).
   double transfer_z = std::max(scene_.world().tableTop() + config_.transfer_height_m, X_B_goal.translation().z());
   IkResult over;  // the arm's solution above the goal, kept for the joint-space fallback below
   for (double fraction : kTransferHeightFractions) {
-    const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
+    const double z =
+        std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
     Eigen::Isometry3d X_B_over = X_B_goal;
     X_B_over.translation().z() = z;
     over = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
@@ -296,7 +298,8 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
     // height; lower where the arm cannot rise that high from here (far over the pile).
     std::string why;
     for (double fraction : kTransferHeightFractions) {
-      const double z = std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
+      const double z =
+          std::max(scene_.world().tableTop() + fraction * config_.transfer_height_m, X_B_goal.translation().z());
       if (z > transfer_z + 1e-9) continue;
       why = riseTo(z);
       if (why.empty()) {
@@ -320,7 +323,7 @@ std::string SimulatedPr2::moveAbove(const Eigen::Vector3d& p_B, double yaw, doub
     // The straight line leaves the arm's reach (an IK branch change near the goal): both
     // ends are high above the pile, so a joint-space move between them stays clear.
     // IK is seed-dependent: from the staging pose it can miss a goal that the solution found
-    // from the retract pose reaches (~300 failed pushes in one paper_b episode).
+    // from the retract pose reaches.
     IkResult ik = arm_->inverse(X_BT().inverse() * X_B_over, q_cmd_);
     if (!ik.ok && over.ok) ik = over;
     if (!ik.ok) return "transfer: " + why;
@@ -388,7 +391,8 @@ ActionReport SimulatedPr2::retract() {
 
 ActionReport SimulatedPr2::moveArmJoints(const Eigen::VectorXd& q_arm) {
   if (q_arm.size() != arm_->dof()) {
-    throw std::invalid_argument(fmt::format("moveArmJoints: {} joint values for a {}-joint arm", q_arm.size(), arm_->dof()));
+    throw std::invalid_argument(
+        fmt::format("moveArmJoints: {} joint values for a {}-joint arm", q_arm.size(), arm_->dof()));
   }
   const double start = clock_s_;
   phase_ = "moving the arm in joint space";
@@ -525,8 +529,8 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
   GraspReport report;
   grasp_landings_.clear();
   phase_ = "opening the gripper for a grasp";
-  // Open only as wide as the unit needs: fully open, the fingers landed on the
-  // neighbours of a small unit in a pile (most empty grasps on paper_b).
+  // Open only as wide as the unit needs: fully open, the fingers land on the
+  // neighbours of a small unit in a pile, the commonest cause of an empty grasp.
   const double opening = graspOpening(plan);
   setGripper(opening, kFingerEffortMax);
   phase_ = "moving above the grasp";
@@ -537,9 +541,9 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
     X.translation() = plan.grasp_B;
     phase_ = "descending to grasp";
     // Guarded only against pressing down: open fingers brushing the target's sides are
-    // normal on the way down (stopping at any contact closed on nothing in 5-8 of 20
-    // seeds), but a fingertip landing on top of an item drove thin items into the table
-    // (2 of 4 paper_b episodes blew up). Landed on something, the hand closes where it is.
+    // normal on the way down (stopping at any contact would often close on nothing), but
+    // a fingertip landing on top of an item drives thin items into the table until the
+    // physics blows up. Landed on something, the hand closes where it is.
     // A finger that lands on top of the item means the grasp is centred a little off it
     // (the camera sees only the near sides): rise and shift towards that finger, so it
     // comes down beyond the item's edge.
@@ -552,8 +556,8 @@ GraspReport SimulatedPr2::grasp(const GraspPlan& plan) {
       const bool left = last_contact_.find("_l_finger") != std::string::npos;
       const bool right = last_contact_.find("_r_finger") != std::string::npos;
       if (left == right) break;  // the palm, or both: shifting will not help
-      // The last descent closes where it stopped: rising and shifting after it closed 3 cm
-      // higher, over nothing (all 27 empty grasps of paper_a seed 101).
+      // The last descent closes where it stopped: rising and shifting after it would close
+      // 3 cm higher, over nothing.
       if (attempt + 1 == config_.grasp_descent_retries) break;
       Eigen::Isometry3d X_up = X_BT() * arm_->forward(q_cmd_);
       X_up.translation().z() += config_.grasp_retry_rise_m;
@@ -689,22 +693,22 @@ PlaceReport SimulatedPr2::place() {
     // line low over the table (it would sweep the pile and the arrangement area).
     const bool high = riseAsHighAsReachable();
     Eigen::Isometry3d X = X_BT() * arm_->forward(q_cmd_);
-    X.translation().head<2>() =
-        Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
+    X.translation().head<2>() = Eigen::Vector2d(table.centre.x() - 0.5 * table.size.x() - 0.12, config_.staging_B.y());
     // Far out over the pile the arm may not rise to the transfer height where it is, but it
-    // can on the way in. Level at 12 cm, the held item was dragged through the pile and a
-    // finger pressed an item into the table (paper_b adaptive index 5; BENCHMARKS.md).
+    // can on the way in. Level at 12 cm, the held item can be dragged through the pile and a
+    // finger can press an item into the table.
     Eigen::Isometry3d X_rising = X;
     X_rising.translation().z() = std::max(X.translation().z(), scene_.world().tableTop() + config_.transfer_height_m);
-    const bool away = high && (moveLinear(X_rising, config_.transfer_speed).empty() ||
-                               moveLinear(X, config_.transfer_speed).empty());
+    const bool away =
+        high && (moveLinear(X_rising, config_.transfer_speed).empty() || moveLinear(X, config_.transfer_speed).empty());
     if (!away) retract();
     const bool delivered = fingertipGap() > config_.empty_gap_m;
     setGripper(maxGripperOpening(), kFingerEffortMax);
     retract();
     setGripper(0.0, kFingerEffortMax);
     PlaceReport r;
-    static_cast<ActionReport&>(r) = failed("place: " + why + "; the item was released beside the table", clock_s_ - start);
+    static_cast<ActionReport&>(r) =
+        failed("place: " + why + "; the item was released beside the table", clock_s_ - start);
     r.delivered = delivered;
     return r;
   }

@@ -1,8 +1,8 @@
-// Grasp trials against ground truth (sim/robot/grasp_trial): the core's grasp planner on
+// Grasp trials against ground truth (sim/pr2/grasp_trial): the core's grasp planner on
 // rendered, segmented frames and the simulated PR2's grasp lift every shipped item type,
 // in its rest poses, alone and 1-2 cm from a neighbour, and never land a finger on a
 // neighbour's top in a pile.
-#include "sim/robot/grasp_trial.h"
+#include "sim/pr2/grasp_trial.h"
 
 #include <gtest/gtest.h>
 
@@ -145,9 +145,9 @@ TEST(GraspTrial, ConcaveItemsAreGraspedWithTheClosingLineOnTheirMaterial) {
   int n = 0, counted = 0;
   for (const std::string type : {"green_l", "toy_l", "toy_t", "toy_cross"}) {
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      const GraspTrial t = runGraspTrial(singleItemBase(), specFor(type, GraspTrialLayout::kAlone, seed),
-                                         perception::SegmentationConfig{}, planning::GraspPlannerConfig{},
-                                         ItemLibrary::shipped());
+      const GraspTrial t =
+          runGraspTrial(singleItemBase(), specFor(type, GraspTrialLayout::kAlone, seed),
+                        perception::SegmentationConfig{}, planning::GraspPlannerConfig{}, ItemLibrary::shipped());
       ASSERT_EQ(t.status, GraspTrialStatus::kOk) << type << " seed " << seed << ": " << t.reason;
       ++n;
       EXPECT_FALSE(t.plan_centre_off_material) << type << " seed " << seed;
@@ -164,15 +164,16 @@ TEST(GraspTrial, AUnitOfTwoTouchingItemsMayBeLiftedAsTwoButNoFingerLandsOnTheNei
   int pairs = 0, lifted_any = 0, landed = 0;
   for (const std::string type : {"box_checker", "cube_dots", "can_checker", "toy_l", "toiletry_bottle"}) {
     for (int seed = 1; seed <= 6; ++seed) {
-      const GraspTrial t = runGraspTrial(singleItemBase(), specFor(type, GraspTrialLayout::kTouchingPair, seed),
-                                         perception::SegmentationConfig{}, planning::GraspPlannerConfig{},
-                                         ItemLibrary::shipped());
+      const GraspTrial t =
+          runGraspTrial(singleItemBase(), specFor(type, GraspTrialLayout::kTouchingPair, seed),
+                        perception::SegmentationConfig{}, planning::GraspPlannerConfig{}, ItemLibrary::shipped());
       ASSERT_EQ(t.status, GraspTrialStatus::kOk) << type << " seed " << seed << ": " << t.reason;
       if (t.target_unit_items.size() != 2 || !t.plan.why_not_clear.empty()) continue;
       ++pairs;
       lifted_any += !t.lifted_item_ids.empty();
       landed += t.landed_on_neighbour;
-      if (t.landed_on_neighbour) std::printf("landed on the neighbour: %s seed %d: %s\n", type.c_str(), seed, t.reason.c_str());
+      if (t.landed_on_neighbour)
+        std::printf("landed on the neighbour: %s seed %d: %s\n", type.c_str(), seed, t.reason.c_str());
     }
   }
   EXPECT_GE(pairs, 8) << "the test's premise: clear plans on units of both touching items";

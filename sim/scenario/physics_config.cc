@@ -1,4 +1,4 @@
-#include "sim/world/physics_config.h"
+#include "sim/scenario/physics_config.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "sim/robot/simulated_pr2.h"
+#include "sim/pr2/simulated_pr2.h"
 
 #include <gtest/gtest.h>
 
@@ -46,7 +46,8 @@ TEST(SimulatedPr2, PushMovesAnIsolatedBoxInThePlannedDirection) {
     const bool ok = angle_error < 20.0 * M_PI / 180 && moved.head<2>().norm() > 0.5 * plan.length_m &&
                     moved.head<2>().norm() < 1.5 * plan.length_m;
     good += ok;
-    if (!ok) std::printf("seed %d: moved %.4f m at %.1f deg off\n", seed, moved.head<2>().norm(), angle_error * 180 / M_PI);
+    if (!ok)
+      std::printf("seed %d: moved %.4f m at %.1f deg off\n", seed, moved.head<2>().norm(), angle_error * 180 / M_PI);
   }
   EXPECT_GE(good, 18);  // 90% of seeds
 }
@@ -195,7 +196,8 @@ TEST(SimulatedPr2, GraspWhoseLastDescentLandsOnANeighbourClosesWhereItStopped) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() << c, world.tableTop() + 0.5 * world.itemType(cube).extents.z() + 0.001;
   world.setItemPose(cube, X);
-  X.translation() << c.x(), c.y() + 0.0225 + 0.005 + 0.02, world.tableTop() + 0.5 * world.itemType(box).extents.z() + 0.001;
+  X.translation() << c.x(), c.y() + 0.0225 + 0.005 + 0.02,
+      world.tableTop() + 0.5 * world.itemType(box).extents.z() + 0.001;
   world.setItemPose(box, X);
   world.step(static_cast<int>(std::ceil(1.0 / world.physics().time_step)));
 
@@ -261,8 +263,11 @@ TEST(SimulatedPr2, KinematicFreeMovesEndWhereSimulatedOnesDo) {
     EXPECT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
     EXPECT_EQ(robot.place().status, ActionStatus::kDone);
     robot.retract();
-    return Outcome{scene->world().item(1).X_BM.translation(), robot.toolPose().translation(), robot.clockSeconds(),
-                   robot.kinematicSteps(), robot.simulatedSteps(),
+    return Outcome{scene->world().item(1).X_BM.translation(),
+                   robot.toolPose().translation(),
+                   robot.clockSeconds(),
+                   robot.kinematicSteps(),
+                   robot.simulatedSteps(),
                    itemsInArea(scene->world(), robot.arrangementSlots())};
   };
   const Outcome simulated = run(false), kinematic = run(true);
@@ -341,9 +346,9 @@ TEST(SimulatedPr2, TheGripperMovesKinematicallyWhereTheArmWould) {
 TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
   // Two items placed one after the other into neighbouring slots, 8 cm apart: the second place
   // must not disturb the first item. With the fingers opened fully in one physics step the
-  // neighbour was struck and thrown off the table (6 of 11 placed items lost on one paper_b
-  // episode). The first item is placed by the robot too, so it lies in its slot as places leave
-  // items (a 10 x 6 cm box with its long side across the row, not along it toward the fingers).
+  // neighbour is struck and thrown off the table. The first item is placed by the robot too,
+  // so it lies in its slot as places leave items (a 10 x 6 cm box with its long side across the
+  // row, not along it toward the fingers).
   for (std::uint64_t seed : {1, 2, 3}) {
     ScenarioSpec spec = singleItem("box_blocks");
     spec.items = {ItemCount{"box_blocks", 2}};
@@ -365,8 +370,8 @@ TEST(SimulatedPr2, PlacingBesideAnArrangedItemLeavesItInItsSlot) {
     ASSERT_EQ(report.status, ActionStatus::kDone) << report.reason;
     scene->world().step(240);
     const Eigen::Vector3d p_after = scene->world().item(1).X_BM.translation();
-    EXPECT_LT((p_after - p_before).head<2>().norm(), 0.01) << "seed " << seed << ": the neighbour moved from "
-                                                           << p_before.transpose() << " to " << p_after.transpose();
+    EXPECT_LT((p_after - p_before).head<2>().norm(), 0.01)
+        << "seed " << seed << ": the neighbour moved from " << p_before.transpose() << " to " << p_after.transpose();
     EXPECT_EQ(itemsInArea(scene->world(), slots).size(), 2u) << "seed " << seed;
   }
 }
@@ -484,10 +489,10 @@ TEST(SimulatedPr2, PlaceWithNoReachableSlotNeverReleasesOverTheTable) {
 }
 
 // Far out over the table the arm cannot rise to the transfer height where it grasped. Taking the
-// item off beside the table must not drag it level through what lies between: in paper_b adaptive
-// index 5 a finger then pressed an item into the table (a blow-up). A 14 cm tower of boxes stands
-// on the way to the near edge, above the held can's bottom (11.5 cm at the height reached here).
-// Level, the can knocked it over (items moved 5-26 cm).
+// item off beside the table must not drag it level through what lies between: a finger can then
+// press an item into the table (a blow-up). A 14 cm tower of boxes stands on the way to the near
+// edge, above the held can's bottom (11.5 cm at the height reached here). Level, the can knocks
+// it over (its items move by centimetres).
 TEST(SimulatedPr2, AnItemTakenOffFromFarOutRisesOverWhatLiesOnTheWay) {
   auto scene = Scene::build(singleItem("can_checker"), 2, ItemLibrary::shipped());
   World& world = scene->world();
@@ -501,9 +506,9 @@ TEST(SimulatedPr2, AnItemTakenOffFromFarOutRisesOverWhatLiesOnTheWay) {
   const Eigen::Vector2d edge(0.75 - 0.4 - 0.12, ManipulationConfig{}.staging_B.y());
   const Eigen::Vector2d p_tower = Eigen::Vector2d(0.75, -0.04) + 0.35 * (edge - Eigen::Vector2d(0.75, -0.04));
   const std::vector<int> tower = {world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.771)),
-                                   world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.812)),
-                                   world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.853)),
-                                   world.addItem(library.get("box_flat"), at(p_tower.x(), p_tower.y(), 0.884))};
+                                  world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.812)),
+                                  world.addItem(library.get("box_blocks"), at(p_tower.x(), p_tower.y(), 0.853)),
+                                  world.addItem(library.get("box_flat"), at(p_tower.x(), p_tower.y(), 0.884))};
   world.step(480);
   std::vector<Eigen::Vector3d> p_tower_items;
   for (int id : tower) p_tower_items.push_back(world.item(id).X_BM.translation());
@@ -511,7 +516,7 @@ TEST(SimulatedPr2, AnItemTakenOffFromFarOutRisesOverWhatLiesOnTheWay) {
 
   ManipulationConfig config;
   config.arrangement_origin_B = Eigen::Vector2d(1.6, -1.2);  // no slot in reach: take it off
-  config.transfer_height_m = 0.30;  // out of reach here; 0.225 too, 0.15 not
+  config.transfer_height_m = 0.30;                           // out of reach here; 0.225 too, 0.15 not
   SimulatedPr2 robot(*scene, config, 1);
   ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding);
   const ActionReport report = robot.place();

@@ -139,7 +139,7 @@ class SimulatedPr2 : public RobotInterface {
   long kinematic_steps_ = 0;
   std::map<std::string, long> simulated_steps_by_phase_;
   bool arm_at_command_ = false;  ///< the arm is on q_cmd_, at rest: put there, or the last step was kinematic
-  std::string last_contact_;  ///< what the last guarded move touched, for its failure reason
+  std::string last_contact_;     ///< what the last guarded move touched, for its failure reason
   std::vector<std::string> grasp_landings_;  ///< see lastGraspLandings()
   /// The links the arm moves (shoulder to fingertips): guarded moves watch only these, so an
   /// item resting against the base or the torso does not stop every move.
@@ -155,7 +155,7 @@ class SimulatedPr2 : public RobotInterface {
   /// Tool height above the table where the gripper last closed on something.
   double held_tool_height_m_ = 0.02;
   Eigen::Vector3d held_centroid_T_ = Eigen::Vector3d::Zero();  ///< the held unit's seen centroid in the tool frame
-  mutable std::optional<TableReach> table_reach_;  ///< see tableReach()
+  mutable std::optional<TableReach> table_reach_;              ///< see tableReach()
 };
 
 }  // namespace singulate::sim
