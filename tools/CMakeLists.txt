@@ -1,7 +1,9 @@
 # One binary, one file per subcommand group (tools/singulate/cmd_*.cc); tools/slurm/
 # writes the sbatch scripts of `singulate slurm submit`.
 add_executable(singulate
+  singulate/batch_manifest.cc
   singulate/batch_options.cc
+  singulate/batch_progress.cc
   singulate/batch_runner.cc
   singulate/cmd_batch.cc
   singulate/cmd_perception.cc
@@ -18,6 +20,7 @@ add_executable(singulate
   singulate/python_figures.cc
   singulate/run_provenance.cc
   singulate/video_options.cc
+  singulate/worker_pool.cc
   slurm/sbatch_scripts.cc)
 target_include_directories(singulate PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(singulate PRIVATE singulate_sim singulate_core CLI11::CLI11)
@@ -41,7 +44,7 @@ if(GIT_FOUND)
     endif()
   endforeach()
 endif()
-set_property(SOURCE singulate/batch_runner.cc APPEND PROPERTY COMPILE_DEFINITIONS
+set_property(SOURCE singulate/batch_manifest.cc APPEND PROPERTY COMPILE_DEFINITIONS
              SINGULATE_GIT_COMMIT="${SINGULATE_GIT_COMMIT}")
 singulate_warnings(singulate)
 

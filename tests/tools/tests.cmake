@@ -1,17 +1,21 @@
 # End-to-end tests of the `singulate` command line: exit codes and messages.
 singulate_test(test_cli ${CMAKE_CURRENT_LIST_DIR}/cli_test.cc LIBS singulate_core)
 add_dependencies(test_cli singulate)
-# `singulate batch` and `sweep` end to end (issue 7): resume after kill -9, --jobs, failures, bad flags.
+# `singulate batch` and `sweep` end to end: resume after kill -9, --jobs, failures, bad flags.
 singulate_test(test_batch ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_batch_test.cc ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_sweep_test.cc
   LIBS singulate_core)
 add_dependencies(test_batch singulate)
-# `singulate report` end to end and tools/plot_report.py (issue 7).
+# The batch runner's parts, unit by unit: progress lines and worker bookkeeping.
+singulate_test(test_batch_parts ${CMAKE_CURRENT_LIST_DIR}/singulate/batch_progress_test.cc
+  ${CMAKE_CURRENT_LIST_DIR}/singulate/worker_pool_test.cc ${CMAKE_SOURCE_DIR}/tools/singulate/batch_progress.cc
+  ${CMAKE_SOURCE_DIR}/tools/singulate/worker_pool.cc LIBS singulate_core)
+# `singulate report` end to end and tools/plot_report.py.
 singulate_test(test_report_cli ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_report_test.cc ${CMAKE_CURRENT_LIST_DIR}/plot_report_test.cc LIBS singulate_core)
 add_dependencies(test_report_cli singulate)
 # `singulate run --video` and `singulate replay` end to end.
 singulate_test(test_replay ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_replay_test.cc LIBS singulate_core opencv_videoio)
 add_dependencies(test_replay singulate)
-# `singulate train-sequences`, `fit-likelihood` and `roc` (issue 7).
+# `singulate train-sequences`, `fit-likelihood` and `roc`.
 singulate_test(test_cli_training ${CMAKE_CURRENT_LIST_DIR}/singulate/cmd_training_test.cc LIBS singulate_core)
 add_dependencies(test_cli_training singulate)
 # Hostile input end to end: exit 2 naming file, field and range; retry, resume and --force lose nothing.

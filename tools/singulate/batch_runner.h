@@ -68,11 +68,6 @@ int defaultJobs();
 /// Parses "K/N" (0 <= K < N). Throws InputError naming `flag`.
 void parseShard(const std::string& text, const std::string& flag, int* index, int* count);
 
-/// The manifest this definition and this build give (format, batch, shard, build).
-/// Validates the definition (InputError naming the flag: --scenarios, --strategies,
-/// --episodes, --set, --config, --time-limit).
-nlohmann::ordered_json makeManifest(const BatchDefinition& def, int shard_index, int shard_count);
-
 /// Runs (or resumes) the batch. Throws InputError for a bad definition, a non-empty
 /// `out` without resume, or a resume whose manifest differs (message names the field).
 BatchOutcome runBatch(const BatchDefinition& def, const BatchRunOptions& options);

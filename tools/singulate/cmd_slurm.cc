@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "common/file_io.h"
 #include "metrics/batch_results.h"
+#include "tools/singulate/batch_manifest.h"
 #include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
 #include "tools/singulate/commands.h"

@@ -24,6 +24,7 @@
 #include "common/paths.h"
 #include "metrics/batch_results.h"
 #include "metrics/report.h"
+#include "tools/singulate/batch_manifest.h"
 #include "tools/singulate/batch_options.h"
 #include "tools/singulate/batch_runner.h"
 #include "tools/singulate/commands.h"
