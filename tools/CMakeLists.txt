@@ -6,6 +6,7 @@ add_executable(singulate
   singulate/batch_progress.cc
   singulate/batch_runner.cc
   singulate/cmd_batch.cc
+  singulate/cmd_config.cc
   singulate/cmd_perception.cc
   singulate/cmd_primitives.cc
   singulate/cmd_render.cc

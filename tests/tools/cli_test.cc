@@ -35,6 +35,20 @@ TEST(Cli, SceneJsonIsDeterministic) {
   EXPECT_NE(a.output.find("\"items\""), std::string::npos);
 }
 
+TEST(Cli, ConfigPrintsEveryEffectiveSettingWithTheOverridesApplied) {
+  const Result r =
+      run("config --set ratio_threshold=8 --set grasp_planner.max_reach_checks=5 --scenario " SINGULATE_SOURCE_DATA_DIR
+          "/scenarios/paper_b.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* expected : {"\"ratio_threshold\": 8.0", "\"max_reach_checks\": 5", "\"interaction_config_hash\"",
+                               "\"name\": \"paper_b\"", "\"retract_joints\"", "\"axial_base_m\"", "\"time_step\""}) {
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  }
+  const Result bad = run("config --set ratio_threshold=-1");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("ratio_threshold"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, ScenarioCheckAcceptsShippedScenarios) {
   const Result r = run("scenario check " SINGULATE_SOURCE_DATA_DIR "/scenarios/paper_a.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;

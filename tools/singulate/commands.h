@@ -44,5 +44,6 @@ void addSweepCommand(CLI::App& app, Run* run);       // sweep                   
 void addTrainingCommands(CLI::App& app, Run* run);   // train-sequences, fit-likelihood, roc (cmd_training.cc)
 void addReportCommand(CLI::App& app, Run* run);      // report                  (cmd_report.cc)
 void addSlurmCommands(CLI::App& app, Run* run);      // slurm submit            (cmd_slurm.cc)
+void addConfigCommand(CLI::App& app, Run* run);      // config                  (cmd_config.cc)
 
 }  // namespace singulate::cli

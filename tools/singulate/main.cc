@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   singulate::cli::addTrainingCommands(app, &run);
   singulate::cli::addReportCommand(app, &run);
   singulate::cli::addSlurmCommands(app, &run);
+  singulate::cli::addConfigCommand(app, &run);
 
   try {
     app.parse(argc, argv);
