@@ -11,8 +11,9 @@ namespace singulate::sim {
 void ManipulationConfig::validate(Problems* p, const std::string& file, const std::string& path) const {
   // Each range bounds the work of a motion: speeds and the waypoint spacing set the physics
   // steps and IK solves per metre, heights and settle times the metres and seconds moved.
+  ProblemScope scope(p, file, path);
   auto range = [&](double v, double lo, double hi, const char* name, const char* unit) {
-    p->checkRange(v, lo, hi, file, path + "." + name, unit);
+    scope.checkRange(v, lo, hi, name, unit);
   };
   range(cartesian_speed, 0.01, 0.5, "cartesian_speed", "m/s");
   range(push_speed, 0.01, 0.5, "push_speed", "m/s");
@@ -40,20 +41,20 @@ void ManipulationConfig::validate(Problems* p, const std::string& file, const st
   range(release_ease_effort_n, 0, 100, "release_ease_effort_n", "N");
   range(release_ease_time_s, 0, 5, "release_ease_time_s", "s");
   range(arrangement_spacing_m, 0.02, 0.3, "arrangement_spacing_m", "m");
-  p->checkRange(grasp_descent_retries, 1, 10, file, path + ".grasp_descent_retries");
-  p->checkRange(push_descent_retries, 0, 10, file, path + ".push_descent_retries");
-  p->checkRange(arrangement_columns, 1, 10, file, path + ".arrangement_columns");
-  p->checkRange(arrangement_rows, 1, 10, file, path + ".arrangement_rows");
-  p->check(staging_B.allFinite() && staging_B.cwiseAbs().maxCoeff() <= 2, file, path + ".staging_B",
-           "must be within 2 m of the robot base on every axis");
-  p->check(arrangement_origin_B.allFinite() && arrangement_origin_B.cwiseAbs().maxCoeff() <= 2, file,
-           path + ".arrangement_origin_B", "must be within 2 m of the robot base on every axis");
+  scope.checkRange(grasp_descent_retries, 1, 10, "grasp_descent_retries");
+  scope.checkRange(push_descent_retries, 0, 10, "push_descent_retries");
+  scope.checkRange(arrangement_columns, 1, 10, "arrangement_columns");
+  scope.checkRange(arrangement_rows, 1, 10, "arrangement_rows");
+  scope.check(staging_B.allFinite() && staging_B.cwiseAbs().maxCoeff() <= 2, "staging_B",
+              "must be within 2 m of the robot base on every axis");
+  scope.check(arrangement_origin_B.allFinite() && arrangement_origin_B.cwiseAbs().maxCoeff() <= 2,
+              "arrangement_origin_B", "must be within 2 m of the robot base on every axis");
   // The defaults name every joint of the right arm, so a name they lack is a typo.
   const std::map<std::string, double> arm_joints = ManipulationConfig{}.retract_joints;
   std::string known;
   for (const auto& [name, value] : arm_joints) known += (known.empty() ? "" : ", ") + name;
   for (const auto& [name, q] : retract_joints) {
-    const std::string field = path + ".retract_joints." + name;
+    const std::string field = scope.field("retract_joints." + name);
     if (p->check(arm_joints.count(name) > 0, file, field, "is not a joint of the right arm (" + known + ")")) {
       p->checkRange(q, -2 * std::numbers::pi, 2 * std::numbers::pi, file, field, "rad");
     }

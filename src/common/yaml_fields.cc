@@ -37,7 +37,7 @@ void rejectDuplicateKeys(const YAML::Node& node, const std::string& source, cons
         throw InputError(source, path, fmt::format("a key must be a plain name, not a list or map (line {})", line));
       }
       const std::string& key = kv.first.Scalar();
-      const std::string child = path.empty() ? key : path + "." + key;
+      const std::string child = joinFieldPath(path, key);
       const auto [it, inserted] = first_line.emplace(key, line);
       if (!inserted) {
         throw InputError(source, child, fmt::format("duplicate key (line {}; first at line {})", line, it->second));

@@ -45,7 +45,7 @@ void writeOnce(int fd, const std::string& bytes, const std::string& file) {
 void differences(const json& a, const json& b, const std::string& path, std::vector<std::string>* out) {
   if (a.is_object() && b.is_object()) {
     for (const auto& [key, value] : a.items()) {
-      const std::string sub = path.empty() ? key : path + "." + key;
+      const std::string sub = joinFieldPath(path, key);
       if (!b.contains(key)) {
         out->push_back(fmt::format("{}: {} vs (missing)", sub, value.dump()));
       } else {
@@ -53,7 +53,7 @@ void differences(const json& a, const json& b, const std::string& path, std::vec
       }
     }
     for (const auto& [key, value] : b.items()) {
-      if (!a.contains(key)) out->push_back(fmt::format("{}: (missing) vs {}", path.empty() ? key : path + "." + key, value.dump()));
+      if (!a.contains(key)) out->push_back(fmt::format("{}: (missing) vs {}", joinFieldPath(path, key), value.dump()));
     }
     return;
   }

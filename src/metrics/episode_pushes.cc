@@ -60,7 +60,7 @@ class LineFields {
     return parent[key];
   }
   std::string field(const std::string& path, const std::string& key) const {
-    return where_ + ": " + (path.empty() ? key : path + "." + key);
+    return where_ + ": " + joinFieldPath(path, key);
   }
   [[noreturn]] void fail(const std::string& path, const std::string& key, const std::string& what, const json& v) const {
     throw InputError(file_, field(path, key), fmt::format("{}, got {}", what, v.dump()));
