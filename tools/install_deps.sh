@@ -12,6 +12,7 @@ PACKAGES=(
   liburdfdom-dev libassimp-dev liborocos-kdl-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev                          # MuJoCo 2.2.2 for the peer benchmark (benchmarks/mujoco.cmake)
   python3 python3-matplotlib             # report figures (tools/*.py)
   clang libclang-rt-14-dev               # the 'fuzz' preset: libFuzzer, AddressSanitizer, UBSan
   slurm-wlm munge                        # the 'slurm' tests start a single-node cluster

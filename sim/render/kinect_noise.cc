@@ -19,47 +19,58 @@ namespace {
 
 constexpr const char* kSource = "<kinect noise>";
 
-// Cosine of the angle between the surface normal and the camera ray at each
-// pixel (CV_32FC1), from the ideal depth of neighbours on the same surface, where
-// the angle exceeds 30 degrees; 1 elsewhere and where it cannot tell (edges).
+// The cosine of the angle between the surface normal and the camera ray at one pixel of depth
+// z0, from its neighbours left, right, above and below (0 = none). The derivatives come from
+// a neighbour on the same surface (a depth within `ratio` of the nearer); the result is 1
+// where no neighbour along u or along v is on the surface, or where the angle is below 30
+// degrees (the angle term is then under 0.03 mm). Written without early exits, so the loop
+// over a row's interior vectorises; every pixel does the same float operations either way.
+inline float incidenceCosineAt(float z0, float zl, float zr, float zu, float zd, float rx, float ry, float inv_fx,
+                               float inv_fy, float ratio) {
+  // Bitwise & and | rather than && and ||: no branches in the loop.
+  auto same = [ratio](float a, float b) { return (b > 0.0f) & (std::abs(a - b) <= ratio * std::min(a, b)); };
+  const bool right = same(z0, zr), left = same(z0, zl), down = same(z0, zd), up = same(z0, zu);
+  const float dzdu = right ? zr - z0 : z0 - zl;
+  const float dzdv = down ? zd - z0 : z0 - zu;
+  // Surface P(u, v) = z(u, v) r(u, v), r = ((u - cx) / fx, (v - cy) / fy, 1):
+  // tangents P_u = dz r + z r_u, P_v = dz r + z r_v, with r_u = (1/fx, 0, 0), r_v = (0, 1/fy, 0).
+  const float tu[3] = {dzdu * rx + z0 * inv_fx, dzdu * ry, dzdu};
+  const float tv[3] = {dzdv * rx, dzdv * ry + z0 * inv_fy, dzdv};
+  const float n[3] = {tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2], tu[0] * tv[1] - tu[1] * tv[0]};
+  const float nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+  const float rr = rx * rx + ry * ry + 1.0f;
+  const float dot = n[0] * rx + n[1] * ry + n[2];
+  const bool steep = (z0 > 0.0f) & (right | left) & (down | up) & (nn > 0.0f) & (dot * dot < 0.75f * nn * rr);
+  return steep ? std::abs(dot) / std::sqrt(nn * rr) : 1.0f;
+}
+
+// Rows [v_begin, v_end) of the incidence cosines (CV_32FC1, see incidenceCosineAt).
 void incidenceCosineRows(const cv::Mat& depth_m, const CameraIntrinsics& k, double jump_ratio, cv::Mat* cosines,
                          int v_begin, int v_end) {
   const int w = depth_m.cols, h = depth_m.rows;
   const float ratio = static_cast<float>(jump_ratio);
   const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
-  auto same = [&](float a, float b) { return b > 0.0f && std::abs(a - b) <= ratio * std::min(a, b); };
   for (int v = v_begin; v < v_end; ++v) {
     const float* z = depth_m.ptr<float>(v);
     const float* up = v > 0 ? depth_m.ptr<float>(v - 1) : nullptr;
     const float* down = v + 1 < h ? depth_m.ptr<float>(v + 1) : nullptr;
     float* c = cosines->ptr<float>(v);
-    std::fill(c, c + w, 1.0f);
     const float ry = (static_cast<float>(v) - cy) * inv_fy;
-    for (int u = 0; u < w; ++u) {
-      const float z0 = z[u];
-      if (z0 <= 0.0f) continue;
-      // Depth derivatives along u and v from a neighbour on the same surface.
-      float dzdu = 0.0f, dzdv = 0.0f;
-      if (u + 1 < w && same(z0, z[u + 1])) dzdu = z[u + 1] - z0;
-      else if (u > 0 && same(z0, z[u - 1])) dzdu = z0 - z[u - 1];
-      else continue;
-      if (down && same(z0, down[u])) dzdv = down[u] - z0;
-      else if (up && same(z0, up[u])) dzdv = z0 - up[u];
-      else continue;
-      // Surface P(u, v) = z(u, v) r(u, v), r = ((u - cx) / fx, (v - cy) / fy, 1):
-      // tangents P_u = dz r + z r_u, P_v = dz r + z r_v, with r_u = (1/fx, 0, 0), r_v = (0, 1/fy, 0).
-      const float rx = (static_cast<float>(u) - cx) * inv_fx;
-      const float tu[3] = {dzdu * rx + z0 * inv_fx, dzdu * ry, dzdu};
-      const float tv[3] = {dzdv * rx, dzdv * ry + z0 * inv_fy, dzdv};
-      const float n[3] = {tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2], tu[0] * tv[1] - tu[1] * tv[0]};
-      const float nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-      const float rr = rx * rx + ry * ry + 1.0f;
-      const float dot = n[0] * rx + n[1] * ry + n[2];
-      // Only steeper than 30 degrees matters (see below): skip the sqrt otherwise.
-      if (nn <= 0.0f || dot * dot >= 0.75f * nn * rr) continue;
-      c[u] = std::abs(dot) / std::sqrt(nn * rr);
+    auto at = [&](int u) {
+      return incidenceCosineAt(z[u], u > 0 ? z[u - 1] : 0.0f, u + 1 < w ? z[u + 1] : 0.0f, up ? up[u] : 0.0f,
+                               down ? down[u] : 0.0f, (static_cast<float>(u) - cx) * inv_fx, ry, inv_fx, inv_fy, ratio);
+    };
+    if (!up || !down || w < 3) {
+      for (int u = 0; u < w; ++u) c[u] = at(u);
+      continue;
     }
+    c[0] = at(0);
+    for (int u = 1; u + 1 < w; ++u) {
+      c[u] = incidenceCosineAt(z[u], z[u - 1], z[u + 1], up[u], down[u], (static_cast<float>(u) - cx) * inv_fx, ry,
+                               inv_fx, inv_fy, ratio);
+    }
+    c[w - 1] = at(w - 1);
   }
 }
 
@@ -133,6 +144,75 @@ void edgeRows(const cv::Mat& depth_m, const KinectNoiseConfig& c, cv::Mat* mask,
 // seeded from one draw of the caller's, so the result does not depend on the
 // number of threads.
 constexpr int kRowsPerStream = 16;
+
+// The intermediate images of one frame, kept per thread between frames: a frame then
+// allocates (and the kernel zero-fills) only its own output images.
+struct NoiseWorkspace {
+  cv::Mat shadow, edges, cosines, sigma_add;
+};
+NoiseWorkspace& noiseWorkspace() {
+  thread_local NoiseWorkspace workspace;
+  return workspace;
+}
+
+// Read-only rows of an image by row index, with the data pointer and the row step held in
+// locals (a cv::Mat behind a reference is reloaded after every store through another pointer).
+template <class T>
+struct RowReader {
+  explicit RowReader(const cv::Mat& m) : data(m.data), step(m.step[0]) {}
+  const T* operator[](int v) const { return reinterpret_cast<const T*>(data + step * static_cast<std::size_t>(v)); }
+  const std::uint8_t* data;
+  std::size_t step;
+};
+
+// The standard deviation of the axial noise to add (metres) before quantisation at depth z_m
+// seen at incidence theta_rad: the published sigma_z less the quantisation's own share.
+double addedAxialStddev(const KinectNoiseConfig& c, double fx, double z_m, double theta_rad) {
+  const double sigma = kinectAxialStddev(c, z_m, theta_rad);
+  double variance = sigma * sigma;
+  if (c.disparity_step_px > 0) {
+    const double step = kinectDepthStep(c, fx, z_m);
+    variance -= step * step / 12.0;
+  }
+  return variance > 0 ? std::sqrt(variance) : 0.0;
+}
+
+// One row of addedAxialStddev at normal incidence, -1 where there is no reading (no depth,
+// or in the projector's shadow). The same operations as addedAxialStddev(c, fx, z, 0),
+// written without branches so the row vectorises.
+template <bool kQuantise>
+void frontalStddevRow(const KinectNoiseConfig& c, double fx, const float* z, const std::uint8_t* shadowed, float* out,
+                      int w) {
+  const double base = c.axial_base_m, quadratic = c.axial_quadratic_per_m, offset = c.axial_offset_m;
+  const double step_px = c.disparity_step_px, fb = fx * c.baseline_m;
+  for (int u = 0; u < w; ++u) {
+    const double z_m = z[u];
+    const double dz = z_m - offset;
+    const double sigma = base + quadratic * dz * dz;
+    double variance = sigma * sigma;
+    if constexpr (kQuantise) {
+      const double step = z_m * z_m * step_px / fb;
+      variance -= step * step / 12.0;
+    }
+    const float added = static_cast<float>(std::sqrt(std::max(0.0, variance)));
+    out[u] = ((z[u] <= 0.0f) | (shadowed[u] != 0)) ? -1.0f : added;
+  }
+}
+
+// The depth the Kinect reports, in millimetres (0 = no reading), for each whole number of
+// disparity steps below the table's size: fx b / (steps * step) within the camera's range.
+std::vector<std::uint16_t> millimetresPerDisparityStep(const KinectNoiseConfig& c, const CameraIntrinsics& k) {
+  const double fb = k.fx * c.baseline_m;
+  // Beyond fx b / (min_range step) steps every depth is nearer than the camera's range.
+  const double past_range = std::ceil(fb / (k.min_range * c.disparity_step_px)) + 2.0;
+  const std::size_t size = static_cast<std::size_t>(std::min(past_range, 65536.0));
+  std::vector<std::uint16_t> millimetres(size, 0);
+  for (std::size_t steps = 1; steps < size; ++steps) {
+    const double z = fb / (static_cast<double>(steps) * c.disparity_step_px);
+    if (z >= k.min_range && z <= k.max_range) millimetres[steps] = toMillimetres(z);
+  }
+  return millimetres;
+}
 
 }  // namespace
 
@@ -239,6 +319,8 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
   const bool angle_term = c.axial_angle_m_sqrt_m > 0;
   const bool dropout = c.edge_dropout_probability > 0;
   const double fb = k.fx * c.baseline_m;
+  const std::vector<std::uint16_t> millimetres_per_step =
+      quantise ? millimetresPerDisparityStep(c, k) : std::vector<std::uint16_t>();
 
   // Phase 1, no randomness: what the projector cannot light, pixels beside depth
   // discontinuities, and the standard deviation of the axial noise to add at
@@ -246,33 +328,35 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
   // Axial noise after Nguyen et al. 2012. Their fit is of real, already quantised
   // depth, so only the variance the quantisation does not supply (step^2 / 12)
   // is added: the measured spread then matches the published sigma_z.
-  cv::Mat shadow(h, w, CV_8UC1, cv::Scalar(0)), edges(h, w, CV_8UC1, cv::Scalar(0));
-  cv::Mat cosines = angle_term ? cv::Mat(h, w, CV_32FC1) : cv::Mat();
-  cv::Mat sigma_add(h, w, CV_32FC1);
-  // Below 30 degrees the angle term is under 0.03 mm: its acos is skipped there.
+  NoiseWorkspace& ws = noiseWorkspace();
+  ws.shadow.create(h, w, CV_8UC1);
+  ws.sigma_add.create(h, w, CV_32FC1);
+  if (dropout) ws.edges.create(h, w, CV_8UC1);
+  if (angle_term) ws.cosines.create(h, w, CV_32FC1);
+  // Below 30 degrees the angle term is under 0.03 mm: incidenceCosineAt reports 1 there.
   const float cos_30deg = static_cast<float>(std::cos(std::numbers::pi / 6));
   parallelRows(h, threads, [&](int v0, int v1) {
-    if (c.projector_shadow) shadowRows(images.depth_m, k, c, &shadow, v0, v1);
-    if (dropout) edgeRows(images.depth_m, c, &edges, v0, v1);
-    if (angle_term) incidenceCosineRows(images.depth_m, k, c.edge_jump_ratio, &cosines, v0, v1);
+    if (c.projector_shadow) {
+      shadowRows(images.depth_m, k, c, &ws.shadow, v0, v1);
+    } else {
+      ws.shadow.rowRange(v0, v1).setTo(cv::Scalar(0));
+    }
+    if (dropout) edgeRows(images.depth_m, c, &ws.edges, v0, v1);
+    if (angle_term) incidenceCosineRows(images.depth_m, k, c.edge_jump_ratio, &ws.cosines, v0, v1);
     for (int v = v0; v < v1; ++v) {
       const float* z = images.depth_m.ptr<float>(v);
-      const std::uint8_t* shadowed = shadow.ptr<std::uint8_t>(v);
-      const float* cosine = angle_term ? cosines.ptr<float>(v) : nullptr;
-      float* out = sigma_add.ptr<float>(v);
+      float* out = ws.sigma_add.ptr<float>(v);
+      if (quantise) {
+        frontalStddevRow<true>(c, k.fx, z, ws.shadow.ptr<std::uint8_t>(v), out, w);
+      } else {
+        frontalStddevRow<false>(c, k.fx, z, ws.shadow.ptr<std::uint8_t>(v), out, w);
+      }
+      if (!angle_term) continue;
+      const float* cosine = ws.cosines.ptr<float>(v);
       for (int u = 0; u < w; ++u) {
-        if (z[u] <= 0.0f || shadowed[u]) {
-          out[u] = -1.0f;
-          continue;
+        if (out[u] >= 0.0f && cosine[u] < cos_30deg) {
+          out[u] = static_cast<float>(addedAxialStddev(c, k.fx, z[u], std::acos(static_cast<double>(cosine[u]))));
         }
-        const double theta = (cosine && cosine[u] < cos_30deg) ? std::acos(static_cast<double>(cosine[u])) : 0.0;
-        const double sigma = kinectAxialStddev(c, z[u], theta);
-        double variance = sigma * sigma;
-        if (quantise) {
-          const double step = kinectDepthStep(c, k.fx, z[u]);
-          variance -= step * step / 12.0;
-        }
-        out[u] = variance > 0 ? static_cast<float>(std::sqrt(variance)) : 0.0f;
       }
     }
   });
@@ -281,10 +365,19 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
   // row-major order within it. Depth streams are 2i, colour streams 2i + 1.
   const std::uint64_t frame_seed = rng.bits();
   const ZigguratNormal& normal = zigguratNormal();
-  const double step_px = c.disparity_step_px;
-  frame.rgb = images.rgb.clone();
+  frame.rgb.create(h, w, CV_8UC3);
   const int blocks = (h + kRowsPerStream - 1) / kRowsPerStream;
   parallelRows(blocks, threads, [&](int b0, int b1) {
+    // What the colour loop reads is a local of this body: a store through a byte pointer
+    // may alias anything the body reaches by reference, which would be reloaded per pixel.
+    const double step_px = c.disparity_step_px, p_dropout = c.edge_dropout_probability;
+    const double min_range = k.min_range, max_range = k.max_range;
+    const RowReader<float> ideal_depth(images.depth_m), sigma_add(ws.sigma_add);
+    const RowReader<std::uint8_t> edges(dropout ? ws.edges : ws.shadow), ideal_rgb(images.rgb);
+    const std::int16_t* const lateral_offsets = lateral_table.data();
+    const std::int16_t* const rgb_offsets = rgb_table.data();
+    const std::uint16_t* const quantised_mm = millimetres_per_step.data();
+    const auto quantised_size = static_cast<std::int64_t>(millimetres_per_step.size());
     for (int block = b0; block < b1; ++block) {
       const int v0 = block * kRowsPerStream, v1 = std::min(h, v0 + kRowsPerStream);
       RandomGenerator depth_rng(deriveSeed(frame_seed, 2 * static_cast<std::uint64_t>(block)));
@@ -299,40 +392,48 @@ Frame makeKinectFrame(const KinectRenderer::Images& images, const CameraIntrinsi
           int su = u, sv = v;
           if (lateral) {
             if (u % 2 == 0) lateral_bits = depth_rng.bits();
-            su = std::clamp(u + lateral_table[lateral_bits & 0xFFFF], 0, w - 1);
-            sv = std::clamp(v + lateral_table[(lateral_bits >> 16) & 0xFFFF], 0, h - 1);
+            su = std::clamp(u + lateral_offsets[lateral_bits & 0xFFFF], 0, w - 1);
+            sv = std::clamp(v + lateral_offsets[(lateral_bits >> 16) & 0xFFFF], 0, h - 1);
             lateral_bits >>= 32;
           }
-          out[u] = 0;
-          const float sigma = sigma_add.ptr<float>(sv)[su];
-          if (sigma < 0.0f) continue;
-          if (dropout && edges.ptr<std::uint8_t>(sv)[su] && depth_rng.uniform01() < c.edge_dropout_probability) {
-            continue;
+          std::uint16_t reading = 0;
+          const float sigma = sigma_add[sv][su];
+          if (sigma >= 0.0f && !(dropout && edges[sv][su] && depth_rng.uniform01() < p_dropout)) {
+            double z = ideal_depth[sv][su];
+            if (sigma > 0.0f) z += sigma * normal(depth_rng, &spare_bits, &has_spare);
+            // Disparity quantisation (Khoshelham & Elberink 2012): Z = f b / d with d
+            // rounded to the nearest 1/8 px; then the camera's range.
+            if (!quantise) {
+              if (z >= min_range && z <= max_range) reading = toMillimetres(z);
+            } else if (z > 0.0) {
+              const auto steps = static_cast<std::int64_t>(fb / z / step_px + 0.5);
+              if (steps < quantised_size) {
+                reading = steps > 0 ? quantised_mm[steps] : 0;
+              } else {
+                const double zq = fb / (static_cast<double>(steps) * step_px);
+                if (zq >= min_range && zq <= max_range) reading = toMillimetres(zq);
+              }
+            }
           }
-          double z = images.depth_m.ptr<float>(sv)[su];
-          if (sigma > 0.0f) z += sigma * normal(depth_rng, &spare_bits, &has_spare);
-          // Disparity quantisation (Khoshelham & Elberink 2012): Z = f b / d with d
-          // rounded to the nearest 1/8 px; then the camera's range.
-          if (quantise) {
-            if (z <= 0.0) continue;
-            const auto steps = static_cast<double>(static_cast<std::int64_t>(fb / z / step_px + 0.5));  // z > 0
-            if (steps <= 0.0) continue;
-            z = fb / (steps * step_px);
-          }
-          if (z >= k.min_range && z <= k.max_range) out[u] = toMillimetres(z);
+          out[u] = reading;
         }
       }
 
       // Mild colour noise: each channel plus round(N(0, sigma)) levels, saturated;
       // four channels per 64-bit draw.
-      if (rgb_table.empty()) continue;
+      if (!rgb_offsets) {
+        images.rgb.rowRange(v0, v1).copyTo(frame.rgb.rowRange(v0, v1));
+        continue;
+      }
       RandomGenerator rgb_rng(deriveSeed(frame_seed, 2 * static_cast<std::uint64_t>(block) + 1));
+      const int row_values = 3 * w;
       for (int v = v0; v < v1; ++v) {
+        const std::uint8_t* in = ideal_rgb[v];
         std::uint8_t* px = frame.rgb.ptr<std::uint8_t>(v);
         std::uint64_t bits = 0;
-        for (int i = 0; i < 3 * w; ++i) {
+        for (int i = 0; i < row_values; ++i) {
           if (i % 4 == 0) bits = rgb_rng.bits();
-          const int value = px[i] + rgb_table[bits & 0xFFFF];
+          const int value = in[i] + rgb_offsets[bits & 0xFFFF];
           bits >>= 16;
           px[i] = static_cast<std::uint8_t>(std::clamp(value, 0, 255));
         }

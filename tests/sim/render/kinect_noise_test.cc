@@ -209,6 +209,49 @@ TEST(KinectNoise, AxialNoiseIsGaussian) {
   EXPECT_NEAR(static_cast<double>(beyond3) / n, tailShare(3 * sigma), 0.0008);
 }
 
+TEST(KinectNoise, ASteepWallTakesTheAngleTerm) {
+  // A wall turned 60 degrees about the camera's y axis: at 1 m the angle term adds
+  // 0.0001 * 4 = 0.4 mm to the frontal 1.9 mm. The spread of (reading - ideal depth) over
+  // pixels between 0.8 and 1.4 m matches the model at each pixel's own incidence, and is
+  // well above the spread the model gives without the angle term.
+  const CameraIntrinsics k;
+  KinectRenderer r(k);
+  const int wall = r.addInstance(r.addMesh(makeBoxMesh({6.0, 6.0, 0.02})), 0);
+  Eigen::Isometry3d X_CW = translation(0, 0, 1.0);
+  X_CW.linear() = Eigen::AngleAxisd(M_PI / 3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  r.setPose(wall, X_CW);
+  const KinectRenderer::Images images = r.render(Eigen::Isometry3d::Identity());
+  const Eigen::Vector3d n_C = X_CW.linear() * Eigen::Vector3d::UnitZ();
+
+  KinectNoiseConfig c = allOff();
+  c.axial_base_m = KinectNoiseConfig{}.axial_base_m;
+  c.axial_quadratic_per_m = KinectNoiseConfig{}.axial_quadratic_per_m;
+  c.axial_angle_m_sqrt_m = KinectNoiseConfig{}.axial_angle_m_sqrt_m;
+  RandomGenerator rng(21);
+  const Frame f = makeKinectFrame(images, k, Eigen::Isometry3d::Identity(), c, rng);
+  double residual2 = 0, model2 = 0, frontal2 = 0;
+  int n = 0;
+  for (int v = 2; v < k.height - 2; ++v) {
+    for (int u = 2; u < k.width - 2; ++u) {
+      const double z = images.depth_m.at<float>(v, u);
+      if (z < 0.8 || z > 1.4 || f.depthAt(u, v) == 0) continue;
+      const Eigen::Vector3d ray = Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).normalized();
+      const double theta = std::acos(std::abs(ray.dot(n_C)));
+      const double e = f.depthAt(u, v) - z;
+      residual2 += e * e;
+      model2 += std::pow(kinectAxialStddev(c, z, theta), 2) + 1e-6 / 12;  // plus the millimetre rounding
+      frontal2 += std::pow(kinectAxialStddev(c, z), 2) + 1e-6 / 12;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 50000);
+  const double measured = std::sqrt(residual2 / n), model = std::sqrt(model2 / n), frontal = std::sqrt(frontal2 / n);
+  EXPECT_NEAR(measured, model, 0.03 * model);
+  EXPECT_GT(measured, frontal * 1.1);
+  std::cout << "wall at 60 deg: spread " << measured * 1000 << " mm, model " << model * 1000 << " mm, frontal model "
+            << frontal * 1000 << " mm over " << n << " pixels\n";
+}
+
 TEST(KinectNoise, DepthTakesDisparityQuantisationLevels) {
   const CameraIntrinsics k;
   const double fb = k.fx * 0.075;

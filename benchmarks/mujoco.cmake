@@ -1,0 +1,22 @@
+# The same table-top work in our Bullet world and in MuJoCo 2.2.2, CPU time and outcomes side by
+# side: a plain executable printing a Markdown report. Built only where Debian's libmujoco-dev
+# (2.2.x; the benchmark uses that version's model and file-system API) is installed.
+find_path(SINGULATE_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(SINGULATE_MUJOCO_LIBRARY mujoco)
+set(_mujoco_version "")
+if(SINGULATE_MUJOCO_INCLUDE_DIR AND EXISTS "${SINGULATE_MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h")
+  file(STRINGS "${SINGULATE_MUJOCO_INCLUDE_DIR}/mujoco/mujoco.h" _mujoco_version REGEX "^#define mjVERSION_HEADER ")
+  string(REGEX REPLACE "^#define mjVERSION_HEADER ([0-9]+).*" "\\1" _mujoco_version "${_mujoco_version}")
+endif()
+if(SINGULATE_MUJOCO_LIBRARY AND _mujoco_version MATCHES "^22[0-9]$")
+  message(STATUS "MuJoCo ${_mujoco_version} found (${SINGULATE_MUJOCO_LIBRARY}): building mujoco_peer_bench")
+  add_executable(mujoco_peer_bench ${CMAKE_CURRENT_LIST_DIR}/mujoco_peer_bench.cc)
+  target_include_directories(mujoco_peer_bench PRIVATE ${CMAKE_SOURCE_DIR})
+  target_include_directories(mujoco_peer_bench SYSTEM PRIVATE ${SINGULATE_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(mujoco_peer_bench PRIVATE singulate_sim_world CLI11::CLI11 ${SINGULATE_MUJOCO_LIBRARY})
+  singulate_warnings(mujoco_peer_bench)
+elseif(NOT SINGULATE_MUJOCO_LIBRARY OR _mujoco_version STREQUAL "")
+  message(STATUS "MuJoCo not found (Debian: libmujoco-dev): mujoco_peer_bench is not built")
+else()
+  message(STATUS "MuJoCo ${_mujoco_version} found, not 2.2.x: mujoco_peer_bench is not built")
+endif()
