@@ -29,8 +29,7 @@
 //
 //   mujoco_peer_bench [--repetitions N] [--variants] [--mjcf FILE]
 #include <mujoco/mujoco.h>
-// ItemBox instantiates btBoxShape's inline getPlane, whose btVector4 trips GCC's
-// maybe-uninitialized check inside Bullet's headers.
+// btBoxShape's inline getPlane trips GCC's maybe-uninitialized check inside Bullet's headers.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
@@ -180,7 +179,6 @@ struct EngineSetup {
   Engine engine = Engine::kBullet;
   std::string name;                ///< setting in words, for the report
   PhysicsConfig physics;           ///< Bullet's settings
-  bool bullet_box_shapes = false;  ///< Bullet: box shapes for the single-hull box items, not World's hulls
   double bullet_residual = 0;      ///< Bullet: solver stops below this residual (0: all iterations)
   std::string mjcf;                ///< MuJoCo's model
 };
@@ -229,40 +227,6 @@ btRigidBody& itemBody(World& world, int id) {
   return *body;
 }
 
-/// A box with the contact-breaking threshold of the hull it stands in for (World's items keep
-/// the threshold their grasp tuning rests on).
-class ItemBox final : public btBoxShape {
- public:
-  ItemBox(const btVector3& half_extents, const btCollisionShape& hull) : btBoxShape(half_extents), hull_(hull) {}
-  btScalar getContactBreakingThreshold(btScalar factor) const override {
-    return hull_.getContactBreakingThreshold(factor);
-  }
-
- private:
-  const btCollisionShape& hull_;
-};
-
-/// Gives every item whose collision is one hull, an axis-aligned box about the mesh origin, a box
-/// shape of the same outer size (the hull's plus its margin, the box's margin inside it), before
-/// the first step. The boxes are appended to `boxes`, which must outlive the world's use of them.
-void useBoxShapes(World& world, std::vector<std::unique_ptr<ItemBox>>* boxes) {
-  for (int id = 1; id <= world.itemCount(); ++id) {
-    const ItemType& type = world.itemType(id);
-    if (type.parts.size() != 1) continue;
-    std::vector<Eigen::Vector3d> points;
-    for (const auto& v : type.parts[0].positions) points.push_back(v.cast<double>());
-    Eigen::Vector3d centre, half;
-    if (!isAxisAlignedBox(points, &centre, &half) || centre.norm() > 1e-9) continue;
-    btRigidBody& body = itemBody(world, id);
-    const btCollisionShape& hull = *body.getCollisionShape();
-    const double margin = hull.getMargin();
-    auto box = std::make_unique<ItemBox>(btVector3(half.x() + margin, half.y() + margin, half.z() + margin), hull);
-    box->setMargin(margin);
-    body.setCollisionShape(box.get());
-    boxes->push_back(std::move(box));
-  }
-}
-
 int bulletContactPoints(World& world) {
   btDispatcher* dispatcher = world.bullet()->getDispatcher();
   int n = 0;
@@ -271,7 +235,7 @@ int bulletContactPoints(World& world) {
   return n;
 }
 
-RunResult runBullet(const PhysicsConfig& physics, bool box_shapes, double residual, const TableSpec& table,
+RunResult runBullet(const PhysicsConfig& physics, double residual, const TableSpec& table,
                     const std::vector<Drop>& drops, double item_margin, bool probe) {
   RunResult r;
   const double dt = physics.time_step;
@@ -279,10 +243,8 @@ RunResult runBullet(const PhysicsConfig& physics, bool box_shapes, double residu
             after_steps = stepsOf(kAfterPushTime_s, dt);
 
   double t = cpuSeconds();
-  std::vector<std::unique_ptr<ItemBox>> boxes;  // outlives the world
   World world(physics, table);
   for (const Drop& d : drops) world.addItem(*d.type, d.X_BM);
-  if (box_shapes) useBoxShapes(world, &boxes);
   world.bullet()->getSolverInfo().m_leastSquaresResidualThreshold = residual;
   KinematicFinger finger(world, fingerPose(drops, table, item_margin, 0.0));
   r.build_s = cpuSeconds() - t;
@@ -634,7 +596,7 @@ struct Measured {
 RunResult runSetup(const EngineSetup& s, const TableSpec& table, const std::vector<Drop>& drops,
                    const std::vector<PeerItem>& items, bool probe) {
   if (s.engine == EngineSetup::Engine::kBullet)
-    return runBullet(s.physics, s.bullet_box_shapes, s.bullet_residual, table, drops, items.front().margin, probe);
+    return runBullet(s.physics, s.bullet_residual, table, drops, items.front().margin, probe);
   return runMujoco(s.mjcf, items, probe);
 }
 
@@ -702,9 +664,9 @@ int run(int argc, char** argv) {
     bullet("no sleeping", [](EngineSetup& s) { s.physics.sleep_linear_speed = s.physics.sleep_angular_speed = 0; });
     bullet("no friction anchors", [](EngineSetup& s) { s.physics.friction_anchors = false; });
     bullet("islands by broadphase overlap", [](EngineSetup& s) { s.physics.islands_by_contact = false; });
-    bullet("box shapes for the single-hull boxes", [](EngineSetup& s) { s.bullet_box_shapes = true; });
+    bullet("box shapes for box hulls (box_shapes: true)", [](EngineSetup& s) { s.physics.box_shapes = true; });
     bullet("box shapes, 5 solver iterations", [](EngineSetup& s) {
-      s.bullet_box_shapes = true;
+      s.physics.box_shapes = true;
       s.physics.solver_iterations = 5;
     });
     bullet("solver stops below residual 1e-4", [](EngineSetup& s) { s.bullet_residual = 1e-4; });

@@ -28,9 +28,11 @@ void BM_PhysicsStepSettledPaperA(benchmark::State& state) {
 }
 BENCHMARK(BM_PhysicsStepSettledPaperA)->ArgsProduct({{10}, {1, 2, 3, 4}})->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// Arg: physics.box_shapes (0: convex hulls, the default; 1: box hulls as boxes).
 void BM_PhysicsStepWokenPaperA(benchmark::State& state) {
   // Every item awake: the cost while the arm is pushing into the pile.
-  const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));
+  ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));
+  spec.physics.box_shapes = state.range(0) != 0;
   auto scene = Scene::build(spec, 1, ItemLibrary::shipped());
   World& world = scene->world();
   for (auto _ : state) {
@@ -39,9 +41,14 @@ void BM_PhysicsStepWokenPaperA(benchmark::State& state) {
     state.ResumeTiming();
     world.step();
   }
-  state.SetLabel("240 Hz step, PR2 + 12 awake items");
+  state.SetLabel(std::string("240 Hz step, PR2 + 12 awake items") + (spec.physics.box_shapes ? ", box shapes" : ""));
 }
-BENCHMARK(BM_PhysicsStepWokenPaperA)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PhysicsStepWokenPaperA)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 void BM_GenerateAndSettlePile12(benchmark::State& state) {
   const ScenarioSpec spec = loadScenario(dataPath("scenarios/paper_a.yaml"));

@@ -30,6 +30,12 @@ struct PhysicsConfig {
   /// touch. Bullet joins them while their broadphase boxes, padded 5 cm, overlap: the always-awake
   /// arm then keeps every item near it awake, and a push wakes the whole pile.
   bool islands_by_contact = true;
+  /// true: item hulls that are axis-aligned boxes (box items, the bars of an L, T or cross) are
+  /// simulated as boxes: a face resting on the table or on another box gets its whole contact
+  /// patch in one step, at a fraction of the cost of GJK between hulls. Their broadphase boxes,
+  /// inertias and contact thresholds stay the hulls'. Off by default: in one of 300 episodes a
+  /// held cross was driven into the table while being set down (README, "Physics").
+  bool box_shapes = false;
   double motor_kp = 1.0;  ///< position gain of the joint motors (Bullet's velocity-level units)
   double motor_kd = 1.0;  ///< velocity gain of the joint motors
   /// Lists the fields for readConfig and configToJson (common/config_fields.h).
@@ -45,6 +51,7 @@ struct PhysicsConfig {
     f("sleep_angular_speed", sleep_angular_speed);
     f("friction_anchors", friction_anchors);
     f("islands_by_contact", islands_by_contact);
+    f("box_shapes", box_shapes);
     f("motor_kp", motor_kp);
     f("motor_kd", motor_kd);
   }

@@ -3,7 +3,12 @@
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+// HullBox instantiates btBoxShape's inline getPlane, whose btVector4 trips GCC's
+// maybe-uninitialized check inside Bullet's header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#pragma GCC diagnostic pop
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
@@ -12,6 +17,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <LinearMath/btAabbUtil2.h>
 #include <fmt/format.h>
 
 #include "common/error.h"
@@ -41,13 +47,97 @@ constexpr double kAabbPadding = 0.005;
 template <class Shape>
 class ItemShape final : public Shape {
  public:
+  using Shape::Shape;
   btScalar getContactBreakingThreshold(btScalar factor) const override { return angular_motion_disc_ * factor; }
   /// Fixes the threshold at what the cached box gives now, before the box is tightened.
   void keepContactBreakingThreshold() { angular_motion_disc_ = Shape::getAngularMotionDisc(); }
+  /// Takes the threshold of a shape this one stands in for.
+  template <class Other>
+  void shareContactBreakingThreshold(const ItemShape<Other>& other) {
+    angular_motion_disc_ = other.getContactBreakingThreshold(1.0);
+  }
 
  private:
   btScalar angular_motion_disc_ = 0;
 };
+
+// A box standing in for a convex hull that is that box: the same outer faces (the hull's plus
+// its margin; a box's margin lies inside its half extents), and the hull's broadphase box and
+// inertia, so only the contacts differ. Bullet's box-box test gives a resting face its whole
+// contact patch in one step, where GJK between hulls adds one point per pair per step, and costs
+// a fraction of it.
+class HullBox : public btBoxShape {
+ public:
+  HullBox(const btConvexHullShape& hull, const btVector3& half_extents)
+      : btBoxShape(half_extents + btVector3(hull.getMargin(), hull.getMargin(), hull.getMargin())) {
+    setMargin(hull.getMargin());
+    btVector3 lo, hi;
+    hull.getAabb(btTransform::getIdentity(), lo, hi);
+    aabb_half_extents_ = 0.5 * (hi - lo);
+    hull.calculateLocalInertia(1.0, unit_mass_inertia_);
+  }
+  void getAabb(const btTransform& X, btVector3& aabb_min, btVector3& aabb_max) const override {
+    btTransformAabb(aabb_half_extents_, 0.0, X, aabb_min, aabb_max);
+  }
+  void calculateLocalInertia(btScalar mass, btVector3& inertia) const override { inertia = mass * unit_mass_inertia_; }
+
+ private:
+  btVector3 aabb_half_extents_;
+  btVector3 unit_mass_inertia_;
+};
+
+// Box-box pairs by Bullet's box-box test, except a robot link against a HullBox: the robot's
+// contacts with items stay GJK's, as against the hull the box stands in for, because the grasp
+// and push tuning rests on them (the box-box test keeps no contact closer than touching, and a
+// grasped box slipped out of the fingers in transfer).
+class BoxBoxUnlessRobotOnItem final : public btCollisionAlgorithmCreateFunc {
+ public:
+  explicit BoxBoxUnlessRobotOnItem(btCollisionConfiguration& config)
+      : box_box_(config.getCollisionAlgorithmCreateFunc(BOX_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE)),
+        gjk_(config.getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE, CONVEX_HULL_SHAPE_PROXYTYPE)) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* a,
+                                                 const btCollisionObjectWrapper* b) override {
+    auto robotOnItem = [](const btCollisionObjectWrapper* robot, const btCollisionObjectWrapper* item) {
+      return btMultiBodyLinkCollider::upcast(robot->getCollisionObject()) &&
+             dynamic_cast<const HullBox*>(item->getCollisionShape());
+    };
+    return (robotOnItem(a, b) || robotOnItem(b, a) ? gjk_ : box_box_)->CreateCollisionAlgorithm(info, a, b);
+  }
+
+ private:
+  btCollisionAlgorithmCreateFunc* box_box_;
+  btCollisionAlgorithmCreateFunc* gjk_;
+};
+
+// The centre and half extents of a hull whose points are all corners of their bounding box
+// (with all eight present): a box. False for any other hull.
+bool hullIsAxisAlignedBox(const btConvexHullShape& hull, btVector3* centre, btVector3* half_extents) {
+  const btVector3* points = hull.getUnscaledPoints();
+  const int n = hull.getNumPoints();
+  if (n < 8) return false;
+  btVector3 lo = points[0], hi = points[0];
+  for (int i = 1; i < n; ++i) {
+    lo.setMin(points[i]);
+    hi.setMax(points[i]);
+  }
+  const btScalar tolerance = 1e-9 + 1e-7 * (hi - lo).length();
+  int corners_seen = 0;  // bit c: corner c (bit k of c set: the maximum along axis k)
+  for (int i = 0; i < n; ++i) {
+    int corner = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(points[i][k] - hi[k]) <= tolerance) {
+        corner |= 1 << k;
+      } else if (std::abs(points[i][k] - lo[k]) > tolerance) {
+        return false;
+      }
+    }
+    corners_seen |= 1 << corner;
+  }
+  *centre = 0.5 * (lo + hi);
+  *half_extents = 0.5 * (hi - lo);
+  return corners_seen == 0xFF && (*half_extents)[half_extents->minAxis()] > 0;
+}
 
 // Recomputes a hull's cached box, `padding` beyond its collision margin.
 void padLocalAabb(btConvexHullShape& hull, btScalar padding) {
@@ -69,7 +159,7 @@ void buildHull(btConvexHullShape& hull, const std::vector<const TriMesh*>& parts
 
 // The collision shape of an item: one convex hull, or a compound of one hull per part, with a
 // box kAabbPadding beyond the hull and the contact-breaking threshold of the old 4 cm box.
-std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type) {
+std::unique_ptr<btCollisionShape> makeHullItemShape(const ItemType& type) {
   if (type.collision == ItemType::Collision::kConvexHull || type.parts.size() == 1) {
     std::vector<const TriMesh*> all;
     for (const auto& p : type.parts) all.push_back(&p);
@@ -110,17 +200,53 @@ void deleteShape(btCollisionShape* shape) {
   delete shape;
 }
 
+// makeHullItemShape's shape with every hull that is an axis-aligned box made a HullBox (with
+// `box_shapes`), in the same place; the hulls' thresholds, broadphase boxes and inertias stay.
+std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type, bool box_shapes) {
+  std::unique_ptr<btCollisionShape> hull_shape = makeHullItemShape(type);
+  if (!box_shapes) return hull_shape;
+  btVector3 centre, half;
+  if (auto* hull = dynamic_cast<ItemShape<btConvexHullShape>*>(hull_shape.get())) {
+    if (!hullIsAxisAlignedBox(*hull, &centre, &half) || !centre.fuzzyZero()) return hull_shape;
+    auto box = std::make_unique<ItemShape<HullBox>>(*hull, half);
+    box->shareContactBreakingThreshold(*hull);
+    return box;
+  }
+  auto* hulls = static_cast<ItemShape<btCompoundShape>*>(hull_shape.get());
+  bool any_box = false;
+  for (int i = 0; i < hulls->getNumChildShapes(); ++i)
+    any_box |= hullIsAxisAlignedBox(*static_cast<btConvexHullShape*>(hulls->getChildShape(i)), &centre, &half);
+  if (!any_box) return hull_shape;
+  // The new compound takes the other hulls over; the old one is deleted without its children.
+  auto compound = std::make_unique<ItemShape<btCompoundShape>>();
+  for (int i = 0; i < hulls->getNumChildShapes(); ++i) {
+    auto* hull = static_cast<btConvexHullShape*>(hulls->getChildShape(i));
+    if (hullIsAxisAlignedBox(*hull, &centre, &half)) {
+      compound->addChildShape(btTransform(btQuaternion::getIdentity(), centre), new HullBox(*hull, half));
+      delete hull;
+    } else {
+      compound->addChildShape(btTransform::getIdentity(), hull);
+    }
+  }
+  compound->shareContactBreakingThreshold(*hulls);
+  delete hull_shape.release();
+  return compound;
+}
+
 }  // namespace
 
 struct World::Impl {
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
+  BoxBoxUnlessRobotOnItem box_box{collision_config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   ContactIslandWorld world;
 
   explicit Impl(bool islands_by_contact)
-      : world(&dispatcher, &broadphase, &solver, &collision_config, islands_by_contact) {}
+      : world(&dispatcher, &broadphase, &solver, &collision_config, islands_by_contact) {
+    dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, &box_box);
+  }
 
   std::vector<std::unique_ptr<btCollisionShape>> static_shapes;
   std::vector<std::unique_ptr<btRigidBody>> static_bodies;
@@ -190,7 +316,7 @@ RobotMultibody& World::addRobot(const RobotModel& model, const std::string& sour
 int World::addItem(const ItemType& type, const Eigen::Isometry3d& X_BM) {
   Impl::Item item;
   item.type = &type;
-  item.shape = makeItemShape(type).release();
+  item.shape = makeItemShape(type, physics_.box_shapes).release();
   for (const TriMesh& part : type.parts)
     for (const auto& p : part.positions) item.box_M.extend(p.cast<double>());
   btVector3 inertia(0, 0, 0);

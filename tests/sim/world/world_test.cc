@@ -9,6 +9,7 @@
 
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "common/error.h"
@@ -80,6 +81,74 @@ TEST(WorldItemShape, TheBoxIsTightAndTheContactThresholdIsTheLooseBoxs) {
     EXPECT_GT(loose_threshold, 0.002);
     EXPECT_NEAR(shape->getContactBreakingThreshold(gContactBreakingThreshold), loose_threshold, 1e-12);
   }
+}
+
+// The dynamic body of the only item in `world`.
+const btRigidBody& onlyItem(World& world) {
+  const btCollisionObjectArray& objects = world.bullet()->getCollisionObjectArray();
+  for (int i = 0; i < objects.size(); ++i) {
+    const btRigidBody* body = btRigidBody::upcast(objects[i]);
+    if (body != nullptr && body->getInvMass() > 0) return *body;
+  }
+  throw std::logic_error("no item");
+}
+
+// The shape types of a collision shape, or of each child of a compound.
+std::vector<int> shapeTypes(const btCollisionShape& shape) {
+  if (const auto* compound = dynamic_cast<const btCompoundShape*>(&shape)) {
+    std::vector<int> types;
+    for (int i = 0; i < compound->getNumChildShapes(); ++i) types.push_back(compound->getChildShape(i)->getShapeType());
+    return types;
+  }
+  return {shape.getShapeType()};
+}
+
+TEST(WorldItemShape, BoxHullsBecomeBoxesWithTheHullsInertiaBroadphaseBoxAndThreshold) {
+  struct Case {
+    const char* type;
+    int with_boxes;  ///< the shape type of the item, or of each of its parts, with box_shapes
+  };
+  for (const Case& c : {Case{"box_checker", BOX_SHAPE_PROXYTYPE}, Case{"toy_l", BOX_SHAPE_PROXYTYPE},
+                        Case{"can_checker", CONVEX_HULL_SHAPE_PROXYTYPE}}) {
+    SCOPED_TRACE(c.type);
+    const ItemType& type = ItemLibrary::shipped().get(c.type);
+    PhysicsConfig with_boxes;
+    with_boxes.box_shapes = true;
+    World boxes(with_boxes, TableSpec{}), hulls(PhysicsConfig{}, TableSpec{});
+    boxes.addItem(type, at(0.7, -0.1, 0.85));
+    hulls.addItem(type, at(0.7, -0.1, 0.85));
+    const btRigidBody &a = onlyItem(boxes), &b = onlyItem(hulls);
+    for (int t : shapeTypes(*a.getCollisionShape())) EXPECT_EQ(t, c.with_boxes);
+    for (int t : shapeTypes(*b.getCollisionShape())) EXPECT_EQ(t, CONVEX_HULL_SHAPE_PROXYTYPE);
+    EXPECT_EQ(shapeTypes(*a.getCollisionShape()).size(), type.parts.size() > 1 ? type.parts.size() : 1u);
+    for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(a.getLocalInertia()[k], b.getLocalInertia()[k]) << k;
+    btVector3 lo_a, hi_a, lo_b, hi_b;
+    a.getCollisionShape()->getAabb(a.getWorldTransform(), lo_a, hi_a);
+    b.getCollisionShape()->getAabb(b.getWorldTransform(), lo_b, hi_b);
+    EXPECT_LT((lo_a - lo_b).length() + (hi_a - hi_b).length(), 1e-12);
+    EXPECT_DOUBLE_EQ(a.getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold),
+                     b.getCollisionShape()->getContactBreakingThreshold(gContactBreakingThreshold));
+  }
+}
+
+TEST(WorldItemShape, ABoxOnTheTableTouchesWithItsWholeFaceAtOnce) {
+  // A box set 0.2 mm into the table top: Bullet's box-box test gives the face's four corners
+  // in the first step; GJK between hulls finds one point per step.
+  auto contactsAfterOneStep = [](bool box_shapes) {
+    PhysicsConfig physics;
+    physics.box_shapes = box_shapes;
+    World world(physics, TableSpec{});
+    const ItemType& type = ItemLibrary::shipped().get("box_checker");
+    world.addItem(type, at(0.7, -0.1, world.tableTop() + 0.5 * type.extents.z() + 0.001 - 0.0002));
+    world.step();
+    int points = 0;
+    btDispatcher* dispatcher = world.bullet()->getDispatcher();
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i)
+      points += dispatcher->getManifoldByIndexInternal(i)->getNumContacts();
+    return points;
+  };
+  EXPECT_EQ(contactsAfterOneStep(true), 4);
+  EXPECT_LT(contactsAfterOneStep(false), 4);  // the test can tell
 }
 
 TEST_F(WorldTest, AnItemFallsOntoTheTableAndRests) {
