@@ -33,8 +33,8 @@ struct PhysicsConfig {
   /// true: item hulls that are axis-aligned boxes (box items, the bars of an L, T or cross) are
   /// simulated as boxes: a face resting on the table or on another box gets its whole contact
   /// patch in one step, at a fraction of the cost of GJK between hulls. Their broadphase boxes,
-  /// inertias and contact thresholds stay the hulls'. Off by default: in one of 300 episodes a
-  /// held cross was driven into the table while being set down (README, "Physics").
+  /// inertias and contact thresholds stay the hulls'. Off by default until the episodes it
+  /// changes have been regenerated and checked (README).
   bool box_shapes = false;
   double motor_kp = 1.0;  ///< position gain of the joint motors (Bullet's velocity-level units)
   double motor_kd = 1.0;  ///< velocity gain of the joint motors

@@ -499,18 +499,21 @@ bool World::heldItemSetDown(const std::set<std::string>& holding_links, double m
                             double max_support_speed) const {
   if (!robot_) return false;
   btDispatcher* dispatcher = impl_->world.getDispatcher();
-  const auto touching = [](const btPersistentManifold& m, double normal_z) {
+  const auto touching = [](const btPersistentManifold& m, double normal_z, double max_distance) {
     for (int c = 0; c < m.getNumContacts(); ++c) {
       const btManifoldPoint& point = m.getContactPoint(c);
-      if (point.getDistance() <= 0.0 && std::abs(point.m_normalWorldOnB.z()) >= normal_z) return true;
+      if (point.getDistance() <= max_distance && std::abs(point.m_normalWorldOnB.z()) >= normal_z) return true;
     }
     return false;
   };
+  // A finger holds an item through contacts at or below zero distance; with box shapes, within
+  // the collision margin: squeezing a HullBox, the pads' GJK contacts settle 0.1-0.7 mm apart.
+  const double holding_distance = physics_.box_shapes ? kCollisionMargin : 0.0;
   std::set<const btCollisionObject*> held;
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
     const bool a = robot_->owns(m->getBody0()), b = robot_->owns(m->getBody1());
-    if (a == b || !touching(*m, 0.0)) continue;
+    if (a == b || !touching(*m, 0.0, holding_distance)) continue;
     const btCollisionObject* link = a ? m->getBody0() : m->getBody1();
     if (holding_links.count(robot_->linkNameOf(link)) == 0) continue;
     held.insert(a ? m->getBody1() : m->getBody0());
@@ -525,7 +528,7 @@ bool World::heldItemSetDown(const std::set<std::string>& holding_links, double m
     // An item carried along with the held one (a second item lifted with it) is no support.
     const btRigidBody* body = btRigidBody::upcast(other);
     if (body && body->getInvMass() > 0 && body->getLinearVelocity().length() > max_support_speed) continue;
-    if (touching(*m, min_normal_z)) return true;
+    if (touching(*m, min_normal_z, 0.0)) return true;
   }
   return false;
 }

@@ -226,6 +226,27 @@ TEST(SimulatedPr2, PlaceCarriesTheHeldItemToTheArrangementArea) {
   EXPECT_TRUE(lostItems(scene->world(), scene->spec()).empty());
 }
 
+TEST(SimulatedPr2, WithBoxShapesAHeldBoxIsSetDownInItsSlotNotPressedIntoTheTable) {
+  // Squeezing a HullBox, the pads' contacts settle just above zero distance; the set-down
+  // guard still knows the item is held, so the hand stops when it rests on the table.
+  for (const char* type : {"box_checker", "box_blocks"}) {
+    for (std::uint64_t seed : {1, 2}) {
+      ScenarioSpec spec = singleItem(type);
+      spec.physics.box_shapes = true;
+      auto scene = Scene::build(spec, seed, ItemLibrary::shipped());
+      SimulatedPr2 robot(*scene, ManipulationConfig{}, 1);
+      ASSERT_TRUE(robot.grasp(truthGrasp(*scene, 1)).holding) << type << " seed " << seed;
+      const ActionReport report = robot.place();
+      EXPECT_EQ(report.status, ActionStatus::kDone) << type << " seed " << seed << ": " << report.reason;
+      scene->world().step(240);
+      EXPECT_EQ(itemsInArea(scene->world(), robot.arrangementSlots()), std::vector<int>{1}) << type << " seed " << seed;
+      const World& world = scene->world();
+      EXPECT_GT(world.item(1).X_BM.translation().z(), world.tableTop() + 0.4 * world.itemType(1).extents.z())
+          << type << " seed " << seed << ": pressed into the table";
+    }
+  }
+}
+
 TEST(SimulatedPr2, APlaceWithNothingInHandKeepsTheSlotForTheNextItem) {
   // An item that slips out on the way leaves the hand empty above the slot: the slot stays
   // free, and the next item held goes into it.
