@@ -146,7 +146,12 @@ int run(int argc, char** argv) {
   app.add_flag("--multi", multi, "with --piles: grasp units of several items (counted: never; see landings)");
   app.add_flag("--verbose", verbose, "log the planners' and the robot's debug messages");
   app.add_flag("--list-misses", list_misses, "list every trial that did not count the item, below the table");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; a bad flag or value exits 2 after CLI11 has named it.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::warn);  // pile rebuilds log at info
 
   ItemLibrary& library = ItemLibrary::shipped();

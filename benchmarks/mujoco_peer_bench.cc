@@ -622,10 +622,16 @@ int run(int argc, char** argv) {
   int repetitions = 5;
   bool variants = false;
   std::string mjcf_file;
-  app.add_option("--repetitions", repetitions, "timed runs per setup (medians reported)")->check(CLI::PositiveNumber);
+  app.add_option("--repetitions", repetitions, "timed runs per setup (medians reported), 1-100")
+      ->check(CLI::Range(1, 100));
   app.add_flag("--variants", variants, "also run other settings of either engine");
   app.add_option("--mjcf", mjcf_file, "write the default MuJoCo model to this file");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; a bad flag or value exits 2 after CLI11 has named it.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   if (mj_version() != mjVERSION_HEADER)
     throw std::runtime_error(

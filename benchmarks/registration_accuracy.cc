@@ -69,7 +69,12 @@ int run(int argc, char** argv) {
   app.add_option("--config", config_file, "perception config YAML (perception_config.h; default: the core's defaults)");
   app.add_flag("--list-misses", list_misses,
                "list every trial outside 3 mm/3 deg (ideal) or 5 mm/5 deg (noisy) below the table");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; a bad flag or value exits 2 after CLI11 has named it.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   ItemLibrary& library = ItemLibrary::shipped();
   if (types.empty()) types = library.names();
