@@ -30,13 +30,17 @@
 //   mujoco_peer_bench [--repetitions N] [--variants] [--mjcf FILE]
 #include <mujoco/mujoco.h>
 // btBoxShape's inline getPlane trips GCC's maybe-uninitialized check inside Bullet's headers.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #include <fmt/format.h>
 #include <time.h>
 

@@ -5,10 +5,14 @@
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 // HullBox instantiates btBoxShape's inline getPlane, whose btVector4 trips GCC's
 // maybe-uninitialized check inside Bullet's header.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
