@@ -217,16 +217,22 @@ std::unique_ptr<btCollisionShape> makeItemShape(const ItemType& type, bool box_s
     return box;
   }
   auto* hulls = static_cast<ItemShape<btCompoundShape>*>(hull_shape.get());
+  std::vector<std::unique_ptr<HullBox>> boxes(static_cast<std::size_t>(hulls->getNumChildShapes()));
   bool any_box = false;
-  for (int i = 0; i < hulls->getNumChildShapes(); ++i)
-    any_box |= hullIsAxisAlignedBox(*static_cast<btConvexHullShape*>(hulls->getChildShape(i)), &centre, &half);
+  std::vector<btVector3> centres(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    auto* hull = static_cast<btConvexHullShape*>(hulls->getChildShape(static_cast<int>(i)));
+    if (!hullIsAxisAlignedBox(*hull, &centres[i], &half)) continue;
+    boxes[i] = std::make_unique<HullBox>(*hull, half);
+    any_box = true;
+  }
   if (!any_box) return hull_shape;
   // The new compound takes the other hulls over; the old one is deleted without its children.
   auto compound = std::make_unique<ItemShape<btCompoundShape>>();
-  for (int i = 0; i < hulls->getNumChildShapes(); ++i) {
-    auto* hull = static_cast<btConvexHullShape*>(hulls->getChildShape(i));
-    if (hullIsAxisAlignedBox(*hull, &centre, &half)) {
-      compound->addChildShape(btTransform(btQuaternion::getIdentity(), centre), new HullBox(*hull, half));
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    auto* hull = static_cast<btConvexHullShape*>(hulls->getChildShape(static_cast<int>(i)));
+    if (boxes[i]) {
+      compound->addChildShape(btTransform(btQuaternion::getIdentity(), centres[i]), boxes[i].release());
       delete hull;
     } else {
       compound->addChildShape(btTransform::getIdentity(), hull);
